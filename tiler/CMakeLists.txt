@@ -1,0 +1,1 @@
+# owned by the tiler work; see docs/tile-format.md
