@@ -1,0 +1,331 @@
+// The one JS reader of merian tile content (docs/tile-format.md, ".glb content").
+// Parses a binary glTF 2.0 (glTF spec §4.4 "GLB File Format Specification"):
+// JSON + BIN chunks, KHR_draco_mesh_compression geometry, CESIUM_primitive_outline
+// indices, EXT_mesh_features ids and the EXT_structural_metadata property table.
+// No GL; runs in node and the browser. The Draco decoder module is passed in
+// (node: npm draco3d's createDecoderModule(); browser: the served script).
+// Never throws: every failure is a value {ok: false, error} naming object and reason.
+import { ok, fail } from './result.js';
+import { decodePropertyTable } from './metadata.js';
+import { bufferViewBytes } from './buffers.js';
+
+export { bufferViewBytes };
+
+const GLB_MAGIC = 0x46546c67; // 'glTF'
+const CHUNK_JSON = 0x4e4f534a; // 'JSON'
+const CHUNK_BIN = 0x004e4942; // 'BIN\0'
+
+// glTF accessor componentType → typed array constructor (glTF §3.6.2.2).
+const COMPONENT_ARRAYS = {
+  5120: Int8Array,
+  5121: Uint8Array,
+  5122: Int16Array,
+  5123: Uint16Array,
+  5125: Uint32Array,
+  5126: Float32Array,
+};
+const TYPE_SIZES = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4, MAT2: 4, MAT3: 9, MAT4: 16 };
+
+// Splits a GLB into {json, bin}. bin is a Uint8Array view (possibly null).
+export function readGlbChunks(buffer, name = 'glb') {
+  const bytes = toBytes(buffer);
+  if (!bytes) return fail(`${name}: not an ArrayBuffer or typed array`);
+  if (bytes.byteLength < 20) return fail(`${name}: ${bytes.byteLength} bytes, shorter than a GLB header`);
+  const dv = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  if (dv.getUint32(0, true) !== GLB_MAGIC) return fail(`${name}: bad magic (not a binary glTF)`);
+  const version = dv.getUint32(4, true);
+  if (version !== 2) return fail(`${name}: GLB version ${version}, expected 2`);
+  const length = dv.getUint32(8, true);
+  if (length > bytes.byteLength) return fail(`${name}: header length ${length} exceeds the ${bytes.byteLength} bytes received (truncated)`);
+  let offset = 12;
+  let json = null;
+  let bin = null;
+  let index = 0;
+  while (offset + 8 <= length) {
+    const chunkLength = dv.getUint32(offset, true);
+    const chunkType = dv.getUint32(offset + 4, true);
+    const start = offset + 8;
+    if (start + chunkLength > length) return fail(`${name}: chunk ${index} (${chunkLength} bytes) runs past the end of the file`);
+    if (index === 0) {
+      if (chunkType !== CHUNK_JSON) return fail(`${name}: first chunk is not JSON`);
+      let text;
+      try {
+        text = new TextDecoder('utf-8', { fatal: true }).decode(bytes.subarray(start, start + chunkLength));
+        json = JSON.parse(text);
+      } catch (err) {
+        return fail(`${name}: JSON chunk does not parse: ${err.message}`);
+      }
+      if (!json || typeof json !== 'object' || Array.isArray(json)) return fail(`${name}: JSON chunk is not an object`);
+    } else if (chunkType === CHUNK_BIN && bin === null) {
+      bin = bytes.subarray(start, start + chunkLength);
+    }
+    // Chunks are 4-byte aligned (GLB spec); unknown chunk types are skipped.
+    offset = start + ((chunkLength + 3) & ~3);
+    index += 1;
+  }
+  if (!json) return fail(`${name}: no JSON chunk`);
+  return ok({ json, bin });
+}
+
+function toBytes(buffer) {
+  if (buffer instanceof ArrayBuffer) return new Uint8Array(buffer);
+  if (ArrayBuffer.isView(buffer)) return new Uint8Array(buffer.buffer, buffer.byteOffset, buffer.byteLength);
+  return null;
+}
+
+// Reads a non-compressed accessor into a fresh typed array (count * components).
+export function readAccessor(json, bin, index, what) {
+  const accessors = json.accessors;
+  if (!Number.isInteger(index) || !Array.isArray(accessors) || index < 0 || index >= accessors.length) {
+    return fail(`${what}: accessor ${index} does not exist`);
+  }
+  const acc = accessors[index];
+  const Ctor = COMPONENT_ARRAYS[acc.componentType];
+  const comps = TYPE_SIZES[acc.type];
+  if (!Ctor || !comps) return fail(`${what}: accessor ${index} has unsupported componentType ${acc.componentType} / type ${acc.type}`);
+  const count = acc.count;
+  if (!Number.isInteger(count) || count < 0) return fail(`${what}: accessor ${index} count ${count} is not a non-negative integer`);
+  if (acc.bufferView === undefined) return fail(`${what}: accessor ${index} has no bufferView`);
+  if (acc.sparse) return fail(`${what}: accessor ${index} is sparse (unsupported)`);
+  const view = bufferViewBytes(json, bin, acc.bufferView, `${what} accessor ${index}`);
+  if (!view.ok) return view;
+  const elemSize = Ctor.BYTES_PER_ELEMENT * comps;
+  const stride = view.value.byteStride || elemSize;
+  const start = acc.byteOffset ?? 0;
+  const bytes = view.value.bytes;
+  if (count > 0 && start + stride * (count - 1) + elemSize > bytes.byteLength) {
+    return fail(`${what}: accessor ${index} (${count} × ${acc.type}) overruns bufferView ${acc.bufferView}`);
+  }
+  const out = new Ctor(count * comps);
+  const dv = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  const getter = DATA_VIEW_GETTERS[acc.componentType];
+  for (let i = 0; i < count; i++) {
+    const base = start + i * stride;
+    for (let c = 0; c < comps; c++) out[i * comps + c] = getter(dv, base + c * Ctor.BYTES_PER_ELEMENT);
+  }
+  return ok(out);
+}
+
+const DATA_VIEW_GETTERS = {
+  5120: (dv, o) => dv.getInt8(o),
+  5121: (dv, o) => dv.getUint8(o),
+  5122: (dv, o) => dv.getInt16(o, true),
+  5123: (dv, o) => dv.getUint16(o, true),
+  5125: (dv, o) => dv.getUint32(o, true),
+  5126: (dv, o) => dv.getFloat32(o, true),
+};
+
+// Decodes a Draco mesh: indices (Uint32Array) and the named attributes as Float32Arrays.
+// attributeIds: {POSITION: uniqueId, ...} from KHR_draco_mesh_compression.attributes.
+export function decodeDracoMesh(draco, bytes, attributeIds, what) {
+  if (!draco || typeof draco.Decoder !== 'function') return fail(`${what}: no Draco decoder module given`);
+  let decoder = null;
+  let mesh = null;
+  try {
+    decoder = new draco.Decoder();
+    mesh = new draco.Mesh();
+    const status = decoder.DecodeArrayToMesh(bytes, bytes.byteLength, mesh);
+    if (!status.ok() || mesh.ptr === 0) return fail(`${what}: Draco decoding failed: ${status.error_msg()}`);
+    const numPoints = mesh.num_points();
+    const numFaces = mesh.num_faces();
+    const indices = copyFromHeap(draco, numFaces * 3, Uint32Array, (len, ptr) =>
+      decoder.GetTrianglesUInt32Array(mesh, len, ptr));
+    if (!indices) return fail(`${what}: Draco triangle indices could not be read`);
+    const attributes = {};
+    for (const [semantic, uniqueId] of Object.entries(attributeIds)) {
+      const attr = decoder.GetAttributeByUniqueId(mesh, uniqueId);
+      if (!attr || attr.ptr === 0) return fail(`${what}: Draco attribute ${semantic} (unique id ${uniqueId}) missing`);
+      const comps = attr.num_components();
+      const data = copyFromHeap(draco, numPoints * comps, Float32Array, (len, ptr) =>
+        decoder.GetAttributeDataArrayForAllPoints(mesh, attr, draco.DT_FLOAT32, len, ptr));
+      if (!data) return fail(`${what}: Draco attribute ${semantic} could not be read`);
+      attributes[semantic] = { data, components: comps };
+    }
+    return ok({ indices, attributes, vertexCount: numPoints });
+  } catch (err) {
+    return fail(`${what}: Draco decoder threw: ${err && err.message ? err.message : err}`);
+  } finally {
+    if (mesh) draco.destroy(mesh);
+    if (decoder) draco.destroy(decoder);
+  }
+}
+
+function copyFromHeap(draco, n, Ctor, fill) {
+  const byteLength = n * Ctor.BYTES_PER_ELEMENT;
+  const ptr = draco._malloc(Math.max(byteLength, 4));
+  try {
+    if (!fill(byteLength, ptr)) return null;
+    // The heap may have grown during decoding: take the current buffer.
+    const heap = Ctor === Float32Array ? draco.HEAPF32 : draco.HEAPU32;
+    return new Ctor(heap.buffer, ptr, n).slice();
+  } finally {
+    draco._free(ptr);
+  }
+}
+
+const ATTRIBUTE_COMPONENTS = { POSITION: 3, NORMAL: 3, _FEATURE_ID_0: 1 };
+
+// Parses a merian tile .glb. Returns Result<{
+//   json, vertexCount, positions (Float32Array xyz, glTF y-up, tile-local metres),
+//   normals (Float32Array|null), featureIds (Float32Array|null), indices (Uint32Array),
+//   outlineIndices (Uint32Array|null, line pairs), featureCount,
+//   propertyTable ({class, count, properties: {name: array}}|null), bounds {min, max}
+// }>.
+// options: {draco (decoder module), name (for messages), requireDraco (default false)}.
+export function parseGlb(buffer, options = {}) {
+  const name = options.name || 'glb';
+  try {
+    return parseGlbUnsafe(buffer, options, name);
+  } catch (err) {
+    // Defensive: malformed input must become a value, never an exception.
+    return fail(`${name}: ${err && err.message ? err.message : err}`);
+  }
+}
+
+function parseGlbUnsafe(buffer, options, name) {
+  const chunks = readGlbChunks(buffer, name);
+  if (!chunks.ok) return chunks;
+  const { json, bin } = chunks.value;
+  const warnings = [];
+  if (!json.asset || typeof json.asset.version !== 'string' || !json.asset.version.startsWith('2.')) {
+    return fail(`${name}: asset.version missing or not 2.x`);
+  }
+  const supported = new Set(['KHR_draco_mesh_compression', 'EXT_mesh_features', 'EXT_structural_metadata', 'CESIUM_primitive_outline']);
+  for (const ext of json.extensionsRequired || []) {
+    if (!supported.has(ext)) return fail(`${name}: required extension ${ext} is not supported`);
+  }
+  const mesh = json.meshes && json.meshes[0];
+  if (!mesh || !Array.isArray(mesh.primitives) || mesh.primitives.length === 0) return fail(`${name}: no mesh with a primitive`);
+  if (json.meshes.length > 1 || mesh.primitives.length > 1) warnings.push(`${name}: only the first primitive of the first mesh is read`);
+  const prim = mesh.primitives[0];
+  const what = `${name} mesh 0 primitive 0`;
+  if ((prim.mode ?? 4) !== 4) return fail(`${what}: mode ${prim.mode}, expected 4 (triangles)`);
+  const attrs = prim.attributes || {};
+  if (attrs.POSITION === undefined) return fail(`${what}: no POSITION attribute`);
+
+  let vertexCount;
+  let indices;
+  const data = {};
+  const dracoExt = prim.extensions && prim.extensions.KHR_draco_mesh_compression;
+  if (dracoExt) {
+    const view = bufferViewBytes(json, bin, dracoExt.bufferView, `${what} KHR_draco_mesh_compression`);
+    if (!view.ok) return view;
+    const ids = {};
+    for (const semantic of Object.keys(ATTRIBUTE_COMPONENTS)) {
+      if (attrs[semantic] === undefined) continue;
+      const id = dracoExt.attributes && dracoExt.attributes[semantic];
+      if (!Number.isInteger(id)) return fail(`${what}: ${semantic} has no Draco attribute id`);
+      ids[semantic] = id;
+    }
+    const decoded = decodeDracoMesh(options.draco, view.value.bytes, ids, what);
+    if (!decoded.ok) return decoded;
+    vertexCount = decoded.value.vertexCount;
+    indices = decoded.value.indices;
+    for (const [semantic, { data: arr, components }] of Object.entries(decoded.value.attributes)) {
+      if (components !== ATTRIBUTE_COMPONENTS[semantic]) return fail(`${what}: Draco ${semantic} has ${components} components, expected ${ATTRIBUTE_COMPONENTS[semantic]}`);
+      data[semantic] = arr;
+    }
+  } else {
+    if (options.requireDraco) return fail(`${what}: not Draco-compressed`);
+    for (const semantic of Object.keys(ATTRIBUTE_COMPONENTS)) {
+      if (attrs[semantic] === undefined) continue;
+      const arr = readAccessor(json, bin, attrs[semantic], `${what} ${semantic}`);
+      if (!arr.ok) return arr;
+      data[semantic] = arr.value instanceof Float32Array ? arr.value : Float32Array.from(arr.value);
+    }
+    vertexCount = data.POSITION.length / 3;
+    if (prim.indices !== undefined) {
+      const idx = readAccessor(json, bin, prim.indices, `${what} indices`);
+      if (!idx.ok) return idx;
+      indices = Uint32Array.from(idx.value);
+    } else {
+      indices = Uint32Array.from({ length: vertexCount }, (_, i) => i);
+    }
+  }
+  for (const semantic of Object.keys(data)) {
+    const expected = vertexCount * ATTRIBUTE_COMPONENTS[semantic];
+    if (data[semantic].length !== expected) return fail(`${what}: ${semantic} has ${data[semantic].length} values, expected ${expected}`);
+  }
+  if (indices.length % 3 !== 0) return fail(`${what}: ${indices.length} triangle indices is not a multiple of 3`);
+  for (let i = 0; i < indices.length; i++) {
+    if (indices[i] >= vertexCount) return fail(`${what}: triangle index ${indices[i]} ≥ vertex count ${vertexCount}`);
+  }
+
+  // CESIUM_primitive_outline: line pairs indexing the decoded vertices.
+  let outlineIndices = null;
+  const outline = prim.extensions && prim.extensions.CESIUM_primitive_outline;
+  if (outline) {
+    const arr = readAccessor(json, bin, outline.indices, `${what} CESIUM_primitive_outline`);
+    if (!arr.ok) return arr;
+    if (arr.value.length % 2 !== 0) return fail(`${what} CESIUM_primitive_outline: ${arr.value.length} indices is not a multiple of 2`);
+    outlineIndices = Uint32Array.from(arr.value);
+    for (let i = 0; i < outlineIndices.length; i++) {
+      if (outlineIndices[i] >= vertexCount) return fail(`${what} CESIUM_primitive_outline: index ${outlineIndices[i]} ≥ vertex count ${vertexCount}`);
+    }
+  }
+
+  // EXT_mesh_features: feature count and the property table it points to.
+  let featureCount = 0;
+  let tableIndex = null;
+  const features = prim.extensions && prim.extensions.EXT_mesh_features;
+  if (features) {
+    const fid = (features.featureIds || [])[0];
+    if (!fid || !Number.isInteger(fid.featureCount)) return fail(`${what} EXT_mesh_features: featureIds[0].featureCount missing`);
+    featureCount = fid.featureCount;
+    if (fid.attribute !== undefined && fid.attribute !== 0) warnings.push(`${what}: feature id attribute ${fid.attribute}, only _FEATURE_ID_0 is read`);
+    if (fid.propertyTable !== undefined) tableIndex = fid.propertyTable;
+    if (data._FEATURE_ID_0) {
+      const ids = data._FEATURE_ID_0;
+      for (let i = 0; i < ids.length; i++) {
+        const v = ids[i];
+        if (!(v >= 0 && v < featureCount && Number.isInteger(v))) {
+          return fail(`${what}: _FEATURE_ID_0 value ${v} at vertex ${i} outside 0..${featureCount - 1}`);
+        }
+      }
+    }
+  }
+
+  let propertyTable = null;
+  if (tableIndex !== null) {
+    const table = decodePropertyTable(json, bin, tableIndex, name);
+    if (!table.ok) return table;
+    propertyTable = table.value;
+    if (propertyTable.count !== featureCount) {
+      return fail(`${name}: property table ${tableIndex} has ${propertyTable.count} rows but EXT_mesh_features declares ${featureCount} features`);
+    }
+  }
+
+  return ok({
+    json,
+    vertexCount,
+    positions: data.POSITION,
+    normals: data.NORMAL || null,
+    featureIds: data._FEATURE_ID_0 || null,
+    indices,
+    outlineIndices,
+    featureCount,
+    propertyTable,
+    bounds: computeBounds(data.POSITION),
+  }, warnings);
+}
+
+function computeBounds(p) {
+  const min = [Infinity, Infinity, Infinity];
+  const max = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < p.length; i += 3) {
+    for (let c = 0; c < 3; c++) {
+      if (p[i + c] < min[c]) min[c] = p[i + c];
+      if (p[i + c] > max[c]) max[c] = p[i + c];
+    }
+  }
+  return { min, max };
+}
+
+// One row of the property table as a plain object (for the picking panel).
+export function featureProperties(content, featureId) {
+  const table = content && content.propertyTable;
+  if (!table || !Number.isInteger(featureId) || featureId < 0 || featureId >= table.count) return null;
+  const row = {};
+  for (const [key, values] of Object.entries(table.properties)) row[key] = values[featureId];
+  return row;
+}
