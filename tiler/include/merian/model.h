@@ -1,0 +1,170 @@
+// Plain data passed between the tiler's stages (DESIGN.md "Data flow"). No
+// behaviour here: every stage in pipeline.h is a free function from these
+// structs to these structs, so each can be tested alone.
+#pragma once
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace merian {
+
+// ---------------------------------------------------------------- read ----
+
+struct LonLat {
+  double lon = 0, lat = 0;  // degrees, WGS84
+};
+using LonLatRing = std::vector<LonLat>;
+
+// The tags a stage may look at, in source order. Kept generic so that GeoJSON
+// attributes and OSM tags look the same to the model stage.
+struct Tags {
+  std::vector<std::pair<std::string, std::string>> items;
+
+  const std::string* find(std::string_view key) const {
+    for (const auto& kv : items)
+      if (kv.first == key) return &kv.second;
+    return nullptr;
+  }
+};
+
+// One building object of the input, as read: rings still in lon/lat, possibly
+// broken (unclosed, duplicated points, self-intersecting...).
+struct SourceBuilding {
+  std::string source_id;  // "way/123", "relation/456", GeoJSON feature id
+  bool is_part = false;   // OSM building:part (Simple 3D Buildings)
+  std::vector<LonLatRing> outers;
+  std::vector<LonLatRing> inners;  // holes; assigned to their outer by repair
+  Tags tags;
+};
+
+// An input object that cannot leave as a feature (report.json `incomplete`).
+struct Incomplete {
+  std::string id;
+  std::string reason;
+};
+
+struct SourceData {
+  std::vector<SourceBuilding> buildings;
+  std::vector<Incomplete> incomplete;
+  std::vector<std::string> inputs;  // paths read, for the report
+};
+
+// --------------------------------------------------------------- frames ---
+
+struct Vec2 {
+  double x = 0, y = 0;
+};
+struct Vec3 {
+  double x = 0, y = 0, z = 0;
+};
+using Ring = std::vector<Vec2>;
+
+// A polygon in the root ENU frame (metres): outer ring counter-clockwise,
+// holes clockwise (after repair).
+struct Polygon {
+  Ring outer;
+  std::vector<Ring> holes;
+};
+
+// The root frame of a dataset (docs/tile-format.md "Frames").
+struct Frame {
+  double lon0 = 0, lat0 = 0, h0 = 0;
+  std::array<double, 16> enu_to_ecef{};  // column-major
+};
+
+// ---------------------------------------------------------------- model ---
+
+// Roof description. LoD1 only uses `height` (the roof is part of the prism);
+// LoD2 roof builders (later) read `shape` and `height` and replace the flat cap.
+struct Roof {
+  std::string shape;    // roof:shape as given, "" if none
+  double height = 0;    // roof:height (m), 0 if unknown
+};
+
+struct Building {
+  std::string source_id;
+  std::string name;
+  std::string building;  // `building` or `building:part` value
+  bool is_part = false;
+  std::vector<Polygon> footprint;  // ENU metres, repaired; empty → no geometry
+  double height = 0;       // top above ground (m)
+  double min_height = 0;   // bottom above ground (m)
+  int levels = -1;         // building:levels, -1 unknown
+  Roof roof;
+  Vec2 centroid;           // footprint centroid, for partitioning
+  double area = 0;         // footprint area, m²
+  std::vector<std::string> fallbacks;  // reasons, in the order they happened
+};
+
+// Tallies a stage adds to; merged into report.json.
+struct Counters {
+  std::vector<std::pair<std::string, long>> items;  // kept sorted by key
+  void add(std::string_view key, long n = 1);
+  long get(std::string_view key) const;
+};
+
+// ------------------------------------------------------------ mesh/edges --
+
+// Triangle mesh in the glTF frame of one tile (y up, metres, relative to the
+// tile centre). Flat normals: vertices are not shared across faces.
+struct Mesh {
+  std::vector<float> positions;       // xyz
+  std::vector<float> normals;         // xyz
+  std::vector<uint32_t> feature_ids;  // per vertex
+  std::vector<uint32_t> indices;      // triangles, counter-clockwise seen from outside
+  std::size_t vertex_count() const { return feature_ids.size(); }
+};
+
+enum class EdgeClass : uint8_t { crease = 0, border = 1 };
+
+// Principal edges as vertex index pairs into a Mesh; each pair is an edge of
+// one of the mesh's triangles.
+struct EdgeSet {
+  std::vector<uint32_t> lines;  // pairs
+  std::vector<EdgeClass> classes;  // one per pair
+};
+
+// ---------------------------------------------------------------- tiles ---
+
+struct Box {
+  Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  bool empty() const { return lo.x > hi.x; }
+  void add(const Vec3& p) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  void add(const Box& b) {
+    if (!b.empty()) { add(b.lo); add(b.hi); }
+  }
+};
+
+// A quadtree node. Leaves hold building indices (into the building vector,
+// sorted by source id); inner nodes hold children only.
+struct TileNode {
+  int level = 0, x = 0, y = 0;
+  std::vector<uint32_t> buildings;
+  std::vector<TileNode> children;
+  Box bounds;                 // root frame, filled when the content is built
+  double max_height = 0;      // of buildings in the subtree
+  Vec3 centre;                // leaf: tile frame origin in the root frame
+  bool leaf() const { return children.empty(); }
+};
+
+// One row of the property table (docs/tile-format.md).
+struct FeatureRow {
+  std::string source_id, name, building, roof_shape, fallbacks;
+  float height = 0, min_height = 0;
+  int16_t levels = -1;
+};
+
+struct TileContent {
+  Mesh mesh;
+  EdgeSet edges;
+  std::vector<FeatureRow> features;  // feature id i = row i
+};
+
+}  // namespace merian

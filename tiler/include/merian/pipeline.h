@@ -1,0 +1,122 @@
+// The tiler's stages, one free function each (after gltfpack's gltfpack.h):
+// read → frame → repair → heights → partition → extrude → edges → encode →
+// tileset. Each takes plain data (model.h) and returns plain data; failures of
+// a stage are values (result.h), bad input data is counted, never thrown.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "merian/model.h"
+#include "merian/result.h"
+
+namespace merian {
+
+// ---- io (src/io) -----------------------------------------------------------
+
+// OSM PBF/XML via libosmium: building ways, building multipolygon relations
+// (inner members as holes) and building:part ways/relations. Objects whose
+// nodes or member ways are missing from the extract go to `incomplete`.
+Result<SourceData> read_osm(const std::string& path);
+// GeoJSON (or any OGR vector source): every Polygon/MultiPolygon feature is a
+// building; attributes become tags.
+Result<SourceData> read_ogr(const std::string& path);
+// Picks the reader by file name (.pbf/.osm → OSM, anything else → OGR).
+Result<SourceData> read_input(const std::string& path);
+
+// ---- geo (src/geo) ---------------------------------------------------------
+
+// Root frame at the centre of the lon/lat bounding box, height 0.
+Frame make_frame(const SourceData& data);
+// WGS84 → ECEF → ENU of the frame (GeographicLib LocalCartesian), x y only.
+void to_enu(const Frame& frame, const LonLatRing& in, Ring& out);
+
+// ---- model (src/model) -----------------------------------------------------
+
+struct RepairOptions {
+  double snap = 0.005;           // m: vertices closer than this are merged
+  double collinear_sine = 1e-4;  // |sin| of the turn below which a vertex is dropped
+  double min_area = 0.5;         // m²: smaller rings are zero-area
+};
+// Normalises one building's rings into valid polygons: closes rings, removes
+// duplicate and collinear vertices, drops zero-area rings, orients outer CCW
+// and holes CW, assigns holes to outers, repairs self-intersections (or falls
+// back to the convex hull) and drops holes that touch or cross their shell.
+// Every fix taken is appended to `fallbacks` (and counted).
+std::vector<Polygon> repair_footprint(const std::vector<Ring>& outers,
+                                      const std::vector<Ring>& inners,
+                                      const RepairOptions& opt,
+                                      std::vector<std::string>& fallbacks);
+
+struct HeightOptions {
+  double level_height = 3.0;    // m per building:level (and roof:level)
+  double default_height = 9.0;  // m when nothing is tagged (three levels)
+  double max_height = 1000.0;   // m: higher is absurd → clamped
+};
+// Resolves height/min_height/levels/roof from tags (docs in heights.cpp).
+// Unparseable tags are counted in `invalid_tags` by key.
+void resolve_heights(const Tags& tags, const HeightOptions& opt, Building& b,
+                     Counters& invalid_tags);
+
+// Whole model stage for one source object: frame, repair, heights, metadata.
+Building build_building(const SourceBuilding& src, const Frame& frame,
+                        const RepairOptions& ropt, const HeightOptions& hopt,
+                        Counters& invalid_tags);
+
+// Outlines whose building:parts cover them keep no geometry of their own
+// (Simple 3D Buildings: the parts represent them). Returns how many.
+long apply_building_parts(std::vector<Building>& buildings);
+
+// Triangulates a polygon with holes (CGAL constrained Delaunay). Vertices are
+// numbered outer first, then each hole in order; appends CCW triangles.
+// Returns false if CGAL had to add vertices (input not simple).
+bool triangulate_polygon(const Polygon& poly, std::vector<uint32_t>& triangles);
+
+// LoD1 prism: walls, top cap and bottom cap, closed and watertight, appended
+// to `mesh` in the glTF frame relative to `origin` (root ENU) with the given
+// feature id. Returns false if the caps could not be triangulated cleanly.
+bool extrude_lod1(const Building& b, const Vec3& origin, uint32_t feature_id,
+                  Mesh& mesh, std::vector<uint32_t>& scratch);
+
+// ---- derive (src/derive) ---------------------------------------------------
+
+struct EdgeOptions {
+  double crease_degrees = 30.0;  // dihedral angle above which an edge is drawn
+};
+// Principal edges of the triangles [first_index, indices.size()) of `mesh`:
+// creases (dihedral angle above the threshold) and borders (one triangle).
+void derive_edges(const Mesh& mesh, std::size_t first_index,
+                  const EdgeOptions& opt, EdgeSet& edges);
+
+// ---- tiles (src/tiles) -----------------------------------------------------
+
+struct PartitionOptions {
+  int max_features_per_tile = 256;
+  int max_depth = 12;
+};
+// Quadtree over the building centroids (buildings sorted by source id).
+TileNode partition(const std::vector<Building>& buildings, const PartitionOptions& opt);
+
+struct EncodeOptions {
+  double position_error = 0.001;  // m
+  int normal_bits = 10;
+  int position_bits = 0;          // >0 forces the bit count (benchmarks)
+  int speed = 5;                  // Draco encoder speed 0 (best) .. 10
+};
+// Position quantisation rule of docs/tile-format.md.
+int position_bits_for(double extent, double error);
+// Writes one .glb (Draco + EXT_mesh_features + EXT_structural_metadata +
+// CESIUM_primitive_outline indices remapped to the decoded Draco vertices).
+Result<std::vector<uint8_t>> write_glb(const TileContent& content, const EncodeOptions& opt);
+
+// tileset.json for the tree (content URIs tiles/<level>/<x>/<y>.glb).
+nlohmann::json make_tileset(const TileNode& root, const Frame& frame,
+                            const std::string& generator);
+std::string tile_uri(const TileNode& node);
+
+// Canonical JSON text: sorted keys, 2-space indent, trailing newline.
+std::string canonical_json(const nlohmann::json& j);
+
+}  // namespace merian

@@ -1,0 +1,355 @@
+// One tile → one .glb (docs/tile-format.md ".glb content").
+// Geometry is Draco-compressed (KHR_draco_mesh_compression) with draco::Encoder
+// directly. Draco's edgebreaker reorders (and may split) vertices, so after
+// encoding we decode the buffer again and remap the CESIUM_primitive_outline
+// indices onto the decoded vertices: a vertex is matched by (feature id,
+// quantised position) and, among those, the closest normal; identical tuples
+// are interchangeable, and every remapped pair is checked to be an edge of a
+// decoded triangle (CESIUM_primitive_outline requires triangle edges).
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <unordered_map>
+#include <unordered_set>
+
+#include <draco/attributes/attribute_quantization_transform.h>
+#include <draco/compression/decode.h>
+#include <draco/compression/encode.h>
+#include <draco/mesh/mesh.h>
+
+#include "merian/pipeline.h"
+
+namespace merian {
+namespace {
+
+using json = nlohmann::json;
+
+int draco_attribute(draco::Mesh& dm, draco::GeometryAttribute::Type type, int comps,
+                    draco::DataType dt, std::size_t n, const void* data) {
+  draco::GeometryAttribute ga;
+  const int size = static_cast<int>(draco::DataTypeLength(dt)) * comps;
+  ga.Init(type, nullptr, static_cast<int8_t>(comps), dt, false, size, 0);
+  const int id = dm.AddAttribute(ga, true, static_cast<uint32_t>(n));
+  auto* att = dm.attribute(id);
+  const auto* bytes = static_cast<const uint8_t*>(data);
+  for (std::size_t i = 0; i < n; ++i)
+    att->SetAttributeValue(draco::AttributeValueIndex(static_cast<uint32_t>(i)), bytes + i * size);
+  return id;
+}
+
+struct Decoded {
+  std::vector<float> pos, nrm;
+  std::vector<uint32_t> fid, tri;
+};
+
+Decoded decode_points(const draco::Mesh& m, int pos_id, int nrm_id, int fid_id) {
+  Decoded d;
+  const auto n = m.num_points();
+  d.pos.resize(3 * n);
+  d.nrm.resize(3 * n);
+  d.fid.resize(n);
+  const auto* pa = m.GetAttributeByUniqueId(pos_id);
+  const auto* na = m.GetAttributeByUniqueId(nrm_id);
+  const auto* fa = m.GetAttributeByUniqueId(fid_id);
+  for (draco::PointIndex p(0); p < n; ++p) {
+    pa->ConvertValue<float>(pa->mapped_index(p), 3, &d.pos[3 * p.value()]);
+    na->ConvertValue<float>(na->mapped_index(p), 3, &d.nrm[3 * p.value()]);
+    fa->ConvertValue<uint32_t>(fa->mapped_index(p), 1, &d.fid[p.value()]);
+  }
+  d.tri.reserve(3 * m.num_faces());
+  for (draco::FaceIndex f(0); f < m.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) d.tri.push_back(m.face(f)[k].value());
+  return d;
+}
+
+// Draco's own quantiser (AttributeQuantizationTransform + Quantizer): the same
+// grid for the original and the decoded positions, so keys match exactly.
+struct Grid {
+  float min[3];
+  float inv_delta;
+  uint64_t key(const float* p, uint32_t fid) const {
+    uint64_t k = fid;
+    for (int i = 0; i < 3; ++i) {
+      const auto q = static_cast<int64_t>(std::floor((p[i] - min[i]) * inv_delta + 0.5f));
+      k = k * 1000003ull ^ static_cast<uint64_t>(q + (1ll << 21));
+      k ^= k >> 29;
+    }
+    return k;
+  }
+};
+
+uint64_t edge_key(uint32_t a, uint32_t b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<uint64_t>(a) << 32) | b;
+}
+
+// Remaps original line pairs onto decoded vertices. Returns the number of
+// pairs that could not be matched to a decoded triangle edge.
+std::size_t remap_outline(const Mesh& mesh, const EdgeSet& edges, const Decoded& d,
+                          const Grid& grid, std::vector<uint32_t>& out) {
+  std::unordered_multimap<uint64_t, uint32_t> by_key;
+  by_key.reserve(d.fid.size());
+  for (uint32_t p = 0; p < d.fid.size(); ++p) by_key.emplace(grid.key(&d.pos[3 * p], d.fid[p]), p);
+  std::unordered_set<uint64_t> tri_edges;
+  tri_edges.reserve(d.tri.size());
+  for (std::size_t t = 0; t + 2 < d.tri.size(); t += 3)
+    for (int k = 0; k < 3; ++k) tri_edges.insert(edge_key(d.tri[t + k], d.tri[t + (k + 1) % 3]));
+
+  // Candidates for an original vertex, best normal first; ties (identical
+  // tuples, e.g. vertices Draco split) are all kept.
+  auto candidates = [&](uint32_t v, std::vector<std::pair<float, uint32_t>>& c) {
+    c.clear();
+    const float* n = &mesh.normals[3 * v];
+    auto [lo, hi] = by_key.equal_range(grid.key(&mesh.positions[3 * v], mesh.feature_ids[v]));
+    for (auto it = lo; it != hi; ++it) {
+      const uint32_t p = it->second;
+      if (d.fid[p] != mesh.feature_ids[v]) continue;  // hash collision
+      const float dot = n[0] * d.nrm[3 * p] + n[1] * d.nrm[3 * p + 1] + n[2] * d.nrm[3 * p + 2];
+      c.emplace_back(-dot, p);
+    }
+    std::sort(c.begin(), c.end());
+  };
+  std::vector<std::pair<float, uint32_t>> ca, cb;
+  std::size_t failed = 0;
+  out.clear();
+  out.reserve(edges.lines.size());
+  for (std::size_t i = 0; i + 1 < edges.lines.size(); i += 2) {
+    candidates(edges.lines[i], ca);
+    candidates(edges.lines[i + 1], cb);
+    bool found = false;
+    for (const auto& [da, pa] : ca) {
+      for (const auto& [db, pb] : cb) {
+        if (tri_edges.count(edge_key(pa, pb))) {
+          out.push_back(pa);
+          out.push_back(pb);
+          found = true;
+          break;
+        }
+      }
+      if (found) break;
+    }
+    if (!found) ++failed;
+  }
+  return failed;
+}
+
+void align(std::vector<uint8_t>& bin, std::size_t a) {
+  while (bin.size() % a) bin.push_back(0);
+}
+
+// Appends raw bytes as a new bufferView (8-byte aligned, as
+// EXT_structural_metadata requires) and returns its index.
+int add_view(json& views, std::vector<uint8_t>& bin, const void* data, std::size_t n) {
+  align(bin, 8);
+  json v = {{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", n}};
+  const auto* b = static_cast<const uint8_t*>(data);
+  bin.insert(bin.end(), b, b + n);
+  views.push_back(v);
+  return static_cast<int>(views.size() - 1);
+}
+
+json string_property(json& views, std::vector<uint8_t>& bin,
+                     const std::vector<FeatureRow>& rows, std::string FeatureRow::*field) {
+  std::string chars;
+  std::vector<uint32_t> offsets{0};
+  for (const auto& r : rows) {
+    chars += r.*field;
+    offsets.push_back(static_cast<uint32_t>(chars.size()));
+  }
+  const int values = add_view(views, bin, chars.data(), chars.size());
+  const int offs = add_view(views, bin, offsets.data(), offsets.size() * 4);
+  return {{"values", values}, {"stringOffsets", offs}, {"stringOffsetType", "UINT32"}};
+}
+
+template <class T, class F>
+json scalar_property(json& views, std::vector<uint8_t>& bin, const std::vector<FeatureRow>& rows, F get) {
+  std::vector<T> v;
+  v.reserve(rows.size());
+  for (const auto& r : rows) v.push_back(get(r));
+  return {{"values", add_view(views, bin, v.data(), v.size() * sizeof(T))}};
+}
+
+json schema() {
+  auto str = json{{"type", "STRING"}};
+  auto f32 = json{{"type", "SCALAR"}, {"componentType", "FLOAT32"}};
+  return {{"id", "merian"},
+          {"classes",
+           {{"building",
+             {{"properties",
+               {{"source_id", str},
+                {"name", str},
+                {"height", f32},
+                {"min_height", f32},
+                {"levels", {{"type", "SCALAR"}, {"componentType", "INT16"}, {"noData", -1}}},
+                {"building", str},
+                {"roof_shape", str},
+                {"fallbacks", str}}}}}}}};
+}
+
+}  // namespace
+
+int position_bits_for(double extent, double error) {
+  for (int bits = 10; bits <= 20; ++bits)
+    if (extent / ((1 << bits) - 1) <= 2 * error) return bits;
+  return 20;
+}
+
+Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions& opt) {
+  const Mesh& m = c.mesh;
+  const std::size_t nv = m.vertex_count();
+  if (nv == 0 || m.indices.empty()) return Result<std::vector<uint8_t>>::failure("tile has no triangles");
+  if (c.features.size() > 65535) return Result<std::vector<uint8_t>>::failure("more than 65535 features in a tile");
+
+  // --- Draco mesh: positions deduplicated so edgebreaker sees the connectivity.
+  draco::Mesh dm;
+  dm.set_num_points(static_cast<uint32_t>(nv));
+  const int pos_id = draco_attribute(dm, draco::GeometryAttribute::POSITION, 3, draco::DT_FLOAT32, nv, m.positions.data());
+  const int nrm_id = draco_attribute(dm, draco::GeometryAttribute::NORMAL, 3, draco::DT_FLOAT32, nv, m.normals.data());
+  std::vector<uint16_t> fid16(m.feature_ids.begin(), m.feature_ids.end());
+  const int fid_id = draco_attribute(dm, draco::GeometryAttribute::GENERIC, 1, draco::DT_UINT16, nv, fid16.data());
+  dm.SetNumFaces(m.indices.size() / 3);
+  for (std::size_t t = 0; t < m.indices.size() / 3; ++t)
+    dm.SetFace(draco::FaceIndex(static_cast<uint32_t>(t)),
+               {draco::PointIndex(m.indices[3 * t]), draco::PointIndex(m.indices[3 * t + 1]),
+                draco::PointIndex(m.indices[3 * t + 2])});
+  dm.DeduplicateAttributeValues();
+  dm.DeduplicatePointIds();
+
+  float lo[3] = {1e30f, 1e30f, 1e30f}, hi[3] = {-1e30f, -1e30f, -1e30f};
+  for (std::size_t i = 0; i < nv; ++i)
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], m.positions[3 * i + k]);
+      hi[k] = std::max(hi[k], m.positions[3 * i + k]);
+    }
+  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  const int bits = opt.position_bits > 0 ? opt.position_bits : position_bits_for(extent, opt.position_error);
+
+  draco::Encoder enc;
+  enc.SetAttributeQuantization(draco::GeometryAttribute::POSITION, bits);
+  enc.SetAttributeQuantization(draco::GeometryAttribute::NORMAL, opt.normal_bits);
+  enc.SetSpeedOptions(opt.speed, opt.speed);
+  enc.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
+  draco::EncoderBuffer eb;
+  if (auto st = enc.EncodeMeshToBuffer(dm, &eb); !st.ok())
+    return Result<std::vector<uint8_t>>::failure(std::string("draco encode: ") + st.error_msg());
+
+  // --- decode what we wrote, remap the outline onto the decoded vertices.
+  draco::DecoderBuffer db;
+  db.Init(eb.data(), eb.size());
+  draco::Decoder dec;
+  auto decoded = dec.DecodeMeshFromBuffer(&db);
+  if (!decoded.ok()) return Result<std::vector<uint8_t>>::failure("draco decode of own output failed");
+  const draco::Mesh& out_mesh = *decoded.value();
+  const Decoded d = decode_points(out_mesh, dm.attribute(pos_id)->unique_id(),
+                                  dm.attribute(nrm_id)->unique_id(), dm.attribute(fid_id)->unique_id());
+  draco::AttributeQuantizationTransform qt;
+  qt.ComputeParameters(*dm.attribute(pos_id), bits);
+  Grid grid{{qt.min_value(0), qt.min_value(1), qt.min_value(2)},
+            static_cast<float>((1u << bits) - 1) / qt.range()};
+  std::vector<uint32_t> outline;
+  const std::size_t failed = remap_outline(m, c.edges, d, grid, outline);
+  if (failed) return Result<std::vector<uint8_t>>::failure(std::to_string(failed) + " outline edges not found after Draco");
+
+  const std::size_t np = d.fid.size();
+  float dlo[3] = {1e30f, 1e30f, 1e30f}, dhi[3] = {-1e30f, -1e30f, -1e30f};
+  for (std::size_t i = 0; i < np; ++i)
+    for (int k = 0; k < 3; ++k) {
+      dlo[k] = std::min(dlo[k], d.pos[3 * i + k]);
+      dhi[k] = std::max(dhi[k], d.pos[3 * i + k]);
+    }
+
+  // --- binary chunk and JSON.
+  std::vector<uint8_t> bin;
+  json views = json::array();
+  const int draco_view = add_view(views, bin, eb.data(), eb.size());
+  const bool short_idx = np <= 65535;
+  const int idx_type = short_idx ? 5123 : 5125;
+  int outline_view;
+  if (short_idx) {
+    std::vector<uint16_t> o16(outline.begin(), outline.end());
+    outline_view = add_view(views, bin, o16.data(), o16.size() * 2);
+  } else {
+    outline_view = add_view(views, bin, outline.data(), outline.size() * 4);
+  }
+  views[outline_view]["target"] = 34963;
+
+  json props;
+  props["source_id"] = string_property(views, bin, c.features, &FeatureRow::source_id);
+  props["name"] = string_property(views, bin, c.features, &FeatureRow::name);
+  props["building"] = string_property(views, bin, c.features, &FeatureRow::building);
+  props["roof_shape"] = string_property(views, bin, c.features, &FeatureRow::roof_shape);
+  props["fallbacks"] = string_property(views, bin, c.features, &FeatureRow::fallbacks);
+  props["height"] = scalar_property<float>(views, bin, c.features, [](const FeatureRow& r) { return r.height; });
+  props["min_height"] = scalar_property<float>(views, bin, c.features, [](const FeatureRow& r) { return r.min_height; });
+  props["levels"] = scalar_property<int16_t>(views, bin, c.features, [](const FeatureRow& r) { return r.levels; });
+  align(bin, 8);
+
+  auto minmax = [](const float* a) { return json::array({a[0], a[1], a[2]}); };
+  json accessors = json::array({
+      {{"componentType", 5126}, {"count", np}, {"type", "VEC3"}, {"min", minmax(dlo)}, {"max", minmax(dhi)}},
+      {{"componentType", 5126}, {"count", np}, {"type", "VEC3"}},
+      {{"componentType", 5126}, {"count", np}, {"type", "SCALAR"}},
+      {{"componentType", idx_type}, {"count", d.tri.size()}, {"type", "SCALAR"}},
+      {{"bufferView", outline_view}, {"componentType", idx_type}, {"count", outline.size()}, {"type", "SCALAR"}},
+  });
+  json primitive = {
+      {"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"_FEATURE_ID_0", 2}}},
+      {"indices", 3},
+      {"material", 0},
+      {"mode", 4},
+      {"extensions",
+       {{"KHR_draco_mesh_compression",
+         {{"bufferView", draco_view},
+          {"attributes",
+           {{"POSITION", dm.attribute(pos_id)->unique_id()},
+            {"NORMAL", dm.attribute(nrm_id)->unique_id()},
+            {"_FEATURE_ID_0", dm.attribute(fid_id)->unique_id()}}}}},
+        {"CESIUM_primitive_outline", {{"indices", 4}}},
+        {"EXT_mesh_features",
+         {{"featureIds", json::array({{{"featureCount", c.features.size()}, {"attribute", 0}, {"propertyTable", 0}}})}}}}}};
+  json gltf = {
+      {"asset", {{"version", "2.0"}, {"generator", "merian-tiler"}}},
+      {"scene", 0},
+      {"scenes", json::array({{{"nodes", json::array({0})}}})},
+      {"nodes", json::array({{{"mesh", 0}}})},
+      {"meshes", json::array({{{"primitives", json::array({primitive})}}})},
+      {"materials", json::array({{{"pbrMetallicRoughness",
+                                   {{"baseColorFactor", json::array({1.0, 1.0, 1.0, 1.0})},
+                                    {"metallicFactor", 0.0},
+                                    {"roughnessFactor", 1.0}}},
+                                  {"doubleSided", false}}})},
+      {"accessors", accessors},
+      {"bufferViews", views},
+      {"buffers", json::array({{{"byteLength", bin.size()}}})},
+      {"extensionsUsed", json::array({"CESIUM_primitive_outline", "EXT_mesh_features",
+                                      "EXT_structural_metadata", "KHR_draco_mesh_compression"})},
+      {"extensionsRequired", json::array({"KHR_draco_mesh_compression"})},
+      {"extensions",
+       {{"EXT_structural_metadata",
+         {{"schema", schema()},
+          {"propertyTables", json::array({{{"class", "building"}, {"count", c.features.size()}, {"properties", props}}})}}}}},
+  };
+  std::string text = gltf.dump();
+  while (text.size() % 4) text.push_back(' ');
+
+  // GLB container (glTF 2.0 §4.4): header, JSON chunk, BIN chunk.
+  std::vector<uint8_t> glb;
+  auto u32 = [&](uint32_t v) {
+    uint8_t b[4];
+    std::memcpy(b, &v, 4);
+    glb.insert(glb.end(), b, b + 4);
+  };
+  const uint32_t total = 12 + 8 + static_cast<uint32_t>(text.size()) + 8 + static_cast<uint32_t>(bin.size());
+  u32(0x46546C67);
+  u32(2);
+  u32(total);
+  u32(static_cast<uint32_t>(text.size()));
+  u32(0x4E4F534A);
+  glb.insert(glb.end(), text.begin(), text.end());
+  u32(static_cast<uint32_t>(bin.size()));
+  u32(0x004E4942);
+  glb.insert(glb.end(), bin.begin(), bin.end());
+  return Result<std::vector<uint8_t>>::success(std::move(glb));
+}
+
+}  // namespace merian

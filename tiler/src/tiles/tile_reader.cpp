@@ -1,0 +1,201 @@
+// The one C++ reader of the tile contract (docs/tile-format.md): tinygltf
+// (with Draco) decodes the geometry; the property table is read from the
+// EXT_structural_metadata JSON and buffer views directly.
+#include "merian/tile_reader.h"
+
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include <tiny_gltf.h>
+
+namespace merian {
+namespace {
+
+using json = nlohmann::json;
+
+// Reads an accessor as uint32/float values. Buffer views that tinygltf created
+// while decoding Draco are tightly packed even where tinygltf records the
+// Draco attribute's own stride (it converts to the accessor's type), so for
+// those the stride is the element size.
+template <class Out>
+bool read_accessor(const tinygltf::Model& m, int index, std::size_t original_views,
+                   std::vector<Out>& out, std::string& err) {
+  if (index < 0 || index >= static_cast<int>(m.accessors.size())) {
+    err = "accessor " + std::to_string(index) + " missing";
+    return false;
+  }
+  const auto& a = m.accessors[index];
+  if (a.bufferView < 0 || a.bufferView >= static_cast<int>(m.bufferViews.size())) {
+    err = "accessor " + std::to_string(index) + " has no bufferView";
+    return false;
+  }
+  const auto& v = m.bufferViews[a.bufferView];
+  const auto& b = m.buffers[v.buffer];
+  const int comps = tinygltf::GetNumComponentsInType(a.type);
+  const int csize = tinygltf::GetComponentSizeInBytes(a.componentType);
+  if (comps <= 0 || csize <= 0) {
+    err = "accessor " + std::to_string(index) + " has a bad type";
+    return false;
+  }
+  std::size_t stride = static_cast<std::size_t>(comps * csize);
+  if (static_cast<std::size_t>(a.bufferView) < original_views && v.byteStride) stride = v.byteStride;
+  const std::size_t start = v.byteOffset + a.byteOffset;
+  if (a.count > 0 && start + stride * (a.count - 1) + comps * csize > b.data.size()) {
+    err = "accessor " + std::to_string(index) + " exceeds its buffer";
+    return false;
+  }
+  out.resize(a.count * comps);
+  for (std::size_t i = 0; i < a.count; ++i) {
+    const uint8_t* p = b.data.data() + start + i * stride;
+    for (int k = 0; k < comps; ++k, p += csize) {
+      Out& o = out[i * comps + k];
+      switch (a.componentType) {
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); o = static_cast<Out>(f); break; }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t u; std::memcpy(&u, p, 4); o = static_cast<Out>(u); break; }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t u; std::memcpy(&u, p, 2); o = static_cast<Out>(u); break; }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: o = static_cast<Out>(*p); break;
+        default: err = "accessor " + std::to_string(index) + ": unsupported component type"; return false;
+      }
+    }
+  }
+  return true;
+}
+
+bool view_bytes(const tinygltf::Model& m, const json& idx, const uint8_t*& data, std::size_t& n) {
+  if (!idx.is_number_integer()) return false;
+  const int i = idx.get<int>();
+  if (i < 0 || i >= static_cast<int>(m.bufferViews.size())) return false;
+  const auto& v = m.bufferViews[i];
+  if (v.buffer < 0 || v.buffer >= static_cast<int>(m.buffers.size())) return false;
+  const auto& b = m.buffers[v.buffer];
+  if (v.byteOffset + v.byteLength > b.data.size()) return false;
+  data = b.data.data() + v.byteOffset;
+  n = v.byteLength;
+  return true;
+}
+
+// The property table as {"class", "count", "properties": {name: [...]}}.
+Result<json> read_properties(const tinygltf::Model& m, const json& gltf) {
+  const auto* meta = gltf.contains("extensions") ? &gltf["extensions"] : nullptr;
+  if (!meta || !meta->contains("EXT_structural_metadata"))
+    return Result<json>::failure("no EXT_structural_metadata");
+  const json& ext = (*meta)["EXT_structural_metadata"];
+  if (!ext.contains("propertyTables") || ext["propertyTables"].empty())
+    return Result<json>::failure("no property table");
+  const json& table = ext["propertyTables"][0];
+  const std::string cls = table.value("class", "");
+  const auto& classes = ext["schema"]["classes"];
+  if (!classes.contains(cls)) return Result<json>::failure("class " + cls + " not in schema");
+  const json& defs = classes[cls]["properties"];
+  const std::size_t count = table.value("count", 0u);
+  json props = json::object();
+  for (const auto& [name, p] : table["properties"].items()) {
+    if (!defs.contains(name)) return Result<json>::failure("property " + name + " not in schema");
+    const json& def = defs[name];
+    const std::string type = def.value("type", "");
+    const uint8_t* data;
+    std::size_t n;
+    if (!view_bytes(m, p["values"], data, n)) return Result<json>::failure("property " + name + ": bad values view");
+    json values = json::array();
+    if (type == "STRING") {
+      const uint8_t* offs;
+      std::size_t no;
+      if (!view_bytes(m, p["stringOffsets"], offs, no) || no < (count + 1) * 4)
+        return Result<json>::failure("property " + name + ": bad stringOffsets");
+      for (std::size_t i = 0; i < count; ++i) {
+        uint32_t a, b;
+        std::memcpy(&a, offs + 4 * i, 4);
+        std::memcpy(&b, offs + 4 * (i + 1), 4);
+        if (a > b || b > n) return Result<json>::failure("property " + name + ": string offset out of range");
+        values.push_back(std::string(reinterpret_cast<const char*>(data + a), b - a));
+      }
+    } else if (type == "SCALAR") {
+      const std::string ct = def.value("componentType", "");
+      const std::size_t size = ct == "FLOAT32" || ct == "INT32" || ct == "UINT32" ? 4 : ct == "INT16" || ct == "UINT16" ? 2 : 0;
+      if (!size || n < count * size) return Result<json>::failure("property " + name + ": unsupported or short");
+      for (std::size_t i = 0; i < count; ++i) {
+        const uint8_t* q = data + i * size;
+        if (ct == "FLOAT32") { float f; std::memcpy(&f, q, 4); values.push_back(f); }
+        else if (ct == "INT32") { int32_t v; std::memcpy(&v, q, 4); values.push_back(v); }
+        else if (ct == "UINT32") { uint32_t v; std::memcpy(&v, q, 4); values.push_back(v); }
+        else if (ct == "INT16") { int16_t v; std::memcpy(&v, q, 2); values.push_back(v); }
+        else { uint16_t v; std::memcpy(&v, q, 2); values.push_back(v); }
+      }
+    } else {
+      return Result<json>::failure("property " + name + ": unsupported type " + type);
+    }
+    props[name] = std::move(values);
+  }
+  return Result<json>::success({{"class", cls}, {"count", count}, {"properties", props}});
+}
+
+}  // namespace
+
+Result<DecodedTile> read_glb_bytes(const std::vector<uint8_t>& bytes) {
+  using R = Result<DecodedTile>;
+  // JSON chunk as written (GLB: 12-byte header, then chunk length + type).
+  if (bytes.size() < 20) return R::failure("not a glb: too short");
+  uint32_t magic, json_len, json_type;
+  std::memcpy(&magic, bytes.data(), 4);
+  std::memcpy(&json_len, bytes.data() + 12, 4);
+  std::memcpy(&json_type, bytes.data() + 16, 4);
+  if (magic != 0x46546C67 || json_type != 0x4E4F534A || 20ull + json_len > bytes.size())
+    return R::failure("not a glb: bad header");
+  DecodedTile tile;
+  tile.gltf = json::parse(bytes.begin() + 20, bytes.begin() + 20 + json_len, nullptr, false);
+  if (tile.gltf.is_discarded()) return R::failure("glb JSON chunk does not parse");
+
+  const std::size_t original_views = tile.gltf.contains("bufferViews") ? tile.gltf["bufferViews"].size() : 0;
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model model;
+  std::string err, warn;
+  if (!loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size())))
+    return R::failure("tinygltf: " + err);
+  for (const auto& mesh : model.meshes) {
+    for (const auto& prim : mesh.primitives) {
+      DecodedPrimitive out;
+      std::string e;
+      auto attr = [&](const char* name) {
+        auto it = prim.attributes.find(name);
+        return it == prim.attributes.end() ? -1 : it->second;
+      };
+      if (!read_accessor(model, attr("POSITION"), original_views, out.positions, e) ||
+          !read_accessor(model, attr("NORMAL"), original_views, out.normals, e) ||
+          !read_accessor(model, prim.indices, original_views, out.indices, e))
+        return R::failure("primitive: " + e);
+      if (attr("_FEATURE_ID_0") >= 0) {
+        std::vector<float> f;
+        if (!read_accessor(model, attr("_FEATURE_ID_0"), original_views, f, e)) return R::failure("primitive: " + e);
+        out.feature_ids.reserve(f.size());
+        for (float v : f) out.feature_ids.push_back(static_cast<uint32_t>(v + 0.5f));
+      }
+      auto ext = prim.extensions.find("CESIUM_primitive_outline");
+      if (ext != prim.extensions.end() && ext->second.Has("indices")) {
+        if (!read_accessor(model, ext->second.Get("indices").GetNumberAsInt(), original_views, out.outline, e))
+          return R::failure("outline: " + e);
+      }
+      const std::size_t nv = out.positions.size() / 3;
+      for (uint32_t i : out.indices)
+        if (i >= nv) return R::failure("triangle index out of range");
+      for (uint32_t i : out.outline)
+        if (i >= nv) return R::failure("outline index out of range");
+      tile.primitives.push_back(std::move(out));
+    }
+  }
+  auto props = read_properties(model, tile.gltf);
+  if (!props.ok()) return R::failure(props.errors.front());
+  tile.properties = std::move(*props.value);
+  return R::success(std::move(tile));
+}
+
+Result<DecodedTile> read_glb_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Result<DecodedTile>::failure("cannot open " + path);
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto r = read_glb_bytes(bytes);
+  if (!r.ok()) r.errors.front() = path + ": " + r.errors.front();
+  return r;
+}
+
+}  // namespace merian
