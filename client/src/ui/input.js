@@ -1,0 +1,51 @@
+// Pointer and wheel events → controls (client/src/core/controls.js).
+// left-drag pans, right-drag or ctrl/shift-drag orbits around the ground point
+// under the cursor, wheel zooms toward the cursor, a click (no drag) picks.
+import { pan, orbit, zoom, wheelFactor, dragToOrbit, groundPointUnder } from '../core/controls.js';
+
+const CLICK_SLOP = 4; // px of movement still counted as a click
+
+export function attachInput(canvas, { getCamera, setCamera, onClick, viewport }) {
+  let drag = null;
+  const pos = (e) => {
+    const r = canvas.getBoundingClientRect();
+    return { x: e.clientX - r.left, y: e.clientY - r.top };
+  };
+  canvas.addEventListener('contextmenu', (e) => e.preventDefault());
+  canvas.addEventListener('pointerdown', (e) => {
+    canvas.setPointerCapture(e.pointerId);
+    const p = pos(e);
+    const mode = e.button === 2 || e.ctrlKey || e.shiftKey ? 'orbit' : e.button === 0 ? 'pan' : null;
+    if (!mode) return;
+    const cam = getCamera();
+    drag = { mode, start: p, last: p, moved: false, pivot: mode === 'orbit' ? groundPointUnder(cam, p.x, p.y, viewport()) : null };
+  });
+  canvas.addEventListener('pointermove', (e) => {
+    if (!drag) return;
+    const p = pos(e);
+    if (Math.hypot(p.x - drag.start.x, p.y - drag.start.y) > CLICK_SLOP) drag.moved = true;
+    if (!drag.moved) return;
+    const cam = getCamera();
+    if (drag.mode === 'pan') {
+      setCamera(pan(cam, drag.last, p, viewport()));
+    } else {
+      const { dHeading, dPitch } = dragToOrbit(p.x - drag.last.x, p.y - drag.last.y, viewport());
+      setCamera(orbit(cam, drag.pivot, dHeading, -dPitch));
+    }
+    drag.last = p;
+  });
+  const end = (e) => {
+    if (!drag) return;
+    const d = drag;
+    drag = null;
+    if (!d.moved && d.mode === 'pan' && e.type === 'pointerup') onClick(d.start.x, d.start.y);
+  };
+  canvas.addEventListener('pointerup', end);
+  canvas.addEventListener('pointercancel', end);
+  canvas.addEventListener('wheel', (e) => {
+    e.preventDefault();
+    const p = pos(e);
+    const dy = e.deltaMode === 1 ? e.deltaY * 16 : e.deltaY;
+    setCamera(zoom(getCamera(), p.x, p.y, viewport(), wheelFactor(dy)));
+  }, { passive: false });
+}

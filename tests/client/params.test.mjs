@@ -1,0 +1,30 @@
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { parseViewerParams } from '../../client/src/core/params.js';
+
+test('full camera and fixed size', () => {
+  const r = parseViewerParams('?tileset=helsinki&lon=24.94&lat=60.17&height=800&heading=30&pitch=-50&fov=40&style=two-tone&w=640&h=480');
+  assert.ok(r.ok, r.error);
+  assert.deepEqual(r.value.camera, { lon: 24.94, lat: 60.17, height: 800, heading: 30, pitch: -50, fov: 40 });
+  assert.equal(r.value.style, 'two-tone');
+  assert.equal(r.value.width, 640);
+  assert.equal(r.value.height, 480);
+});
+
+test('defaults and partial cameras', () => {
+  const r = parseViewerParams('');
+  assert.equal(r.value.tileset, 'helsinki');
+  assert.equal(r.value.camera, null);
+  assert.equal(r.value.width, null);
+  const p = parseViewerParams('?lon=24&lat=60');
+  assert.equal(p.value.camera, null);
+  assert.equal(p.warnings.length, 1);
+  assert.equal(parseViewerParams('?lon=24&lat=60&height=100').value.camera.pitch, -45);
+});
+
+test('bad values are errors naming the parameter', () => {
+  assert.match(parseViewerParams('?lon=abc').error, /lon=abc/);
+  assert.match(parseViewerParams('?lat=95').error, /lat=95/);
+  assert.match(parseViewerParams('?tileset=../etc').error, /tileset/);
+  assert.match(parseViewerParams('?w=0&h=10').error, /w=0/);
+});
