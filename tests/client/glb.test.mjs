@@ -125,3 +125,8 @@ test('random byte flips never throw', () => {
   }
   assert.ok(failures > 0, 'some flipped inputs must be detected');
 });
+
+test('good fixtures carry POSITION min/max (no warnings)', () => {
+  const r = parseGlb(fixture('good.glb'), { draco, name: 'good.glb' });
+  assert.deepEqual(r.warnings, []);
+});

@@ -202,6 +202,10 @@ function parseGlbUnsafe(buffer, options, name) {
   if ((prim.mode ?? 4) !== 4) return fail(`${what}: mode ${prim.mode}, expected 4 (triangles)`);
   const attrs = prim.attributes || {};
   if (attrs.POSITION === undefined) return fail(`${what}: no POSITION attribute`);
+  const posAcc = json.accessors && json.accessors[attrs.POSITION];
+  if (!posAcc) return fail(`${what}: POSITION accessor ${attrs.POSITION} does not exist`);
+  // glTF 2.0 §5.1.1 requires POSITION min/max; CesiumJS fails tiles without them.
+  if (!Array.isArray(posAcc.min) || !Array.isArray(posAcc.max)) warnings.push(`${what}: POSITION accessor has no min/max (required by glTF 2.0)`);
 
   let vertexCount;
   let indices;

@@ -105,6 +105,13 @@ async function decodedTriangles(bytes) {
 
 const pad4 = (n) => (n + 3) & ~3;
 
+// glTF 2.0 §5.1.1: POSITION accessors must carry min and max.
+function positionBounds(p) {
+  const min = [Infinity, Infinity, Infinity], max = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < p.length; i++) { min[i % 3] = Math.min(min[i % 3], p[i]); max[i % 3] = Math.max(max[i % 3], p[i]); }
+  return { min, max };
+}
+
 function stringColumn(strings) {
   const enc = new TextEncoder();
   const parts = strings.map((s) => enc.encode(s));
@@ -157,7 +164,7 @@ export async function buildTileGlb(boxes, options = {}) {
     json.extensionsUsed.push('KHR_draco_mesh_compression');
     json.extensionsRequired = ['KHR_draco_mesh_compression'];
     for (const [sem, type] of [['POSITION', 'VEC3'], ['NORMAL', 'VEC3'], ['_FEATURE_ID_0', 'SCALAR']]) {
-      json.accessors.push({ componentType: 5126, count: nv, type });
+      json.accessors.push({ componentType: 5126, count: nv, type, ...(sem === 'POSITION' ? positionBounds(mesh.positions) : {}) });
       prim.attributes[sem] = json.accessors.length - 1;
     }
     json.accessors.push({ componentType: 5125, count: tri.length, type: 'SCALAR' });
@@ -165,7 +172,7 @@ export async function buildTileGlb(boxes, options = {}) {
   } else {
     for (const [sem, arr, type] of [['POSITION', mesh.positions, 'VEC3'], ['NORMAL', mesh.normals, 'VEC3'], ['_FEATURE_ID_0', mesh.featureIds, 'SCALAR']]) {
       const bv = addView(new Uint8Array(arr.buffer));
-      json.accessors.push({ bufferView: bv, componentType: 5126, count: n, type });
+      json.accessors.push({ bufferView: bv, componentType: 5126, count: n, type, ...(sem === 'POSITION' ? positionBounds(mesh.positions) : {}) });
       prim.attributes[sem] = json.accessors.length - 1;
     }
     const bv = addView(new Uint8Array(mesh.indices.buffer));

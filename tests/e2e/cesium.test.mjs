@@ -1,0 +1,187 @@
+// CesiumJS as a real third-party client of our tiles: it loads the tileset served by
+// merian-server in headless Chromium (no Ion, no imagery, no terrain, no globe),
+// every tile loads without failure, features carry our properties, and the
+// CESIUM_primitive_outline edges are drawn (pixels differ with showOutline off).
+// Frames are driven with viewer.render(): scene.render() never advances loading.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { existsSync } from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { launchBrowser, collectPageErrors } from '../support/browser.mjs';
+import { startServer } from '../support/server.mjs';
+import { repoRoot, serverBin } from '../support/paths.mjs';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const cesiumDir = path.join(repoRoot, 'node_modules', 'cesium', 'Build', 'Cesium');
+const fixtureTileset = path.join(here, '..', 'client', 'fixtures', 'tilesets', 'good');
+const helsinki = process.env.MERIAN_HELSINKI_TILESET;
+
+const skip = !existsSync(serverBin) ? `merian-server not built (${serverBin})`
+  : !existsSync(path.join(cesiumDir, 'Cesium.js')) ? 'npm cesium not installed' : false;
+
+let server;
+let browser;
+before(async () => {
+  if (skip) return;
+  const tilesets = { fixture: fixtureTileset };
+  if (helsinki && existsSync(path.join(helsinki, 'tileset.json'))) tilesets.helsinki = helsinki;
+  server = await startServer({ tilesets, mounts: { '/cesium': cesiumDir } });
+  browser = await launchBrowser({ viewport: { width: 800, height: 600 } });
+});
+after(async () => {
+  if (browser) await browser.close();
+  if (server) await server.stop();
+});
+
+// The page: a bare Cesium Viewer without Ion or imagery, preserveDrawingBuffer so
+// the test can read pixels; the default render loop is off (we call viewer.render()).
+const PAGE = `<!doctype html><html><head><meta charset="utf-8">
+<script>window.CESIUM_BASE_URL = '/cesium/';</script>
+<script src="/cesium/Cesium.js"></script>
+<style>html,body,#c{margin:0;width:800px;height:600px;overflow:hidden}</style></head>
+<body><div id="c"></div><script>
+const viewer = new Cesium.Viewer('c', {
+  baseLayer: false, baseLayerPicker: false, geocoder: false, homeButton: false,
+  sceneModePicker: false, navigationHelpButton: false, animation: false, timeline: false,
+  fullscreenButton: false, infoBox: false, selectionIndicator: false,
+  terrainProvider: new Cesium.EllipsoidTerrainProvider(), globe: false, skyBox: false,
+  skyAtmosphere: false, useDefaultRenderLoop: false, requestRenderMode: false,
+  contextOptions: { webgl: { preserveDrawingBuffer: true, antialias: false } },
+});
+viewer.scene.backgroundColor = Cesium.Color.WHITE;
+viewer.scene.fxaa = false;
+viewer.scene.postProcessStages.fxaa.enabled = false;
+window.viewer = viewer;
+</script></body></html>`;
+
+async function openCesium(name) {
+  const page = await browser.newPage();
+  const errors = collectPageErrors(page);
+  const pageUrl = `${server.url}/__cesium_check.html`;
+  await page.route(pageUrl, (route) => route.fulfill({ status: 200, contentType: 'text/html', body: PAGE }));
+  await page.goto(pageUrl);
+  await page.waitForFunction(() => window.viewer !== undefined, null, { timeout: 60000 });
+  const result = await page.evaluate(async (tilesetUrl) => {
+    const failures = [];
+    const loaded = [];
+    const samples = [];
+    const ts = await Cesium.Cesium3DTileset.fromUrl(tilesetUrl, { showOutline: true, outlineColor: Cesium.Color.BLACK, maximumScreenSpaceError: 16 });
+    ts.tileFailed.addEventListener((e) => failures.push(`${e.url}: ${e.message}`));
+    ts.tileLoad.addEventListener((tile) => loaded.push(tile.content.url));
+    ts.tileVisible.addEventListener((tile) => {
+      const c = tile.content;
+      if (samples.length < 5 && c.featuresLength > 0) {
+        const f = c.getFeature(0);
+        samples.push({ url: c.url, features: c.featuresLength, ids: f.getPropertyIds(), source_id: f.getProperty('source_id'), height: f.getProperty('height') });
+      }
+    });
+    viewer.scene.primitives.add(ts);
+    const bs = ts.boundingSphere;
+    viewer.camera.viewBoundingSphere(bs, new Cesium.HeadingPitchRange(0, Cesium.Math.toRadians(-45), bs.radius * 1.6));
+    viewer.camera.lookAtTransform(Cesium.Matrix4.IDENTITY);
+    const t0 = performance.now();
+    let frames = 0;
+    while (performance.now() - t0 < 120000) {
+      viewer.render();
+      frames += 1;
+      if (ts.tilesLoaded && frames > 5) break;
+      await new Promise((r) => setTimeout(r, 25));
+    }
+    for (let i = 0; i < 3; i++) viewer.render();
+    window.ts = ts;
+    return { tilesLoaded: ts.tilesLoaded, failures, loaded: [...new Set(loaded)], samples, frames, ms: performance.now() - t0 };
+  }, `/tilesets/${name}/tileset.json`);
+  return { page, errors, result };
+}
+
+// Canvas pixels as RGBA bytes (drawing buffer preserved).
+async function pixels(page) {
+  return page.evaluate(() => {
+    viewer.render();
+    const src = viewer.scene.canvas;
+    const c = document.createElement('canvas');
+    c.width = src.width; c.height = src.height;
+    const ctx = c.getContext('2d');
+    ctx.drawImage(src, 0, 0);
+    return Array.from(ctx.getImageData(0, 0, c.width, c.height).data);
+  });
+}
+
+// Finds a pixel where scene.pick hits a feature and returns its properties.
+async function pickSomething(page) {
+  return page.evaluate(() => {
+    const w = viewer.scene.canvas.clientWidth, h = viewer.scene.canvas.clientHeight;
+    for (let y = Math.floor(h / 2); y < h; y += 13) {
+      for (let x = 20; x < w; x += 17) {
+        for (const yy of [y, h - y]) {
+          const f = viewer.scene.pick(new Cesium.Cartesian2(x, yy));
+          if (f instanceof Cesium.Cesium3DTileFeature) {
+            const props = {};
+            for (const id of f.getPropertyIds()) props[id] = f.getProperty(id);
+            return { x, y: yy, props };
+          }
+        }
+      }
+    }
+    return null;
+  });
+}
+
+async function checkTileset(name, { expectTiles }) {
+  const { page, errors, result } = await openCesium(name);
+  try {
+    assert.deepEqual(result.failures, [], 'no tile failures');
+    assert.ok(result.tilesLoaded, `tiles loaded within the time limit (${result.frames} frames)`);
+    assert.ok(result.loaded.length >= expectTiles, `${result.loaded.length} tiles loaded, expected ≥ ${expectTiles}`);
+    assert.ok(result.samples.length > 0, 'some tile became visible');
+    for (const s of result.samples) {
+      for (const key of ['source_id', 'name', 'height', 'min_height', 'levels', 'building', 'roof_shape', 'fallbacks']) {
+        assert.ok(s.ids.includes(key), `${s.url}: property ${key} in ${s.ids}`);
+      }
+      assert.match(String(s.source_id), /^(way|relation|node)\/\d+$|.+/);
+      assert.ok(Number.isFinite(s.height) && s.height > 0, `${s.url}: height ${s.height}`);
+    }
+    const hit = await pickSomething(page);
+    assert.ok(hit, 'a pick on the canvas hits a building feature');
+    assert.ok(typeof hit.props.source_id === 'string' && hit.props.source_id.length > 0, JSON.stringify(hit.props));
+
+    // Outlines: the same view with showOutline off must differ, and the pixels that
+    // change must turn lighter (black lines removed), on a noticeable count.
+    const withOutline = await pixels(page);
+    await page.evaluate(() => { window.ts.showOutline = false; });
+    const without = await pixels(page);
+    await page.evaluate(() => { window.ts.showOutline = true; });
+    const again = await pixels(page);
+    let changed = 0, darker = 0, unstable = 0;
+    for (let i = 0; i < withOutline.length; i += 4) {
+      const a = withOutline[i] + withOutline[i + 1] + withOutline[i + 2];
+      const b = without[i] + without[i + 1] + without[i + 2];
+      const c = again[i] + again[i + 1] + again[i + 2];
+      if (a !== c) unstable += 1;
+      if (Math.abs(a - b) > 30) { changed += 1; if (a < b) darker += 1; }
+    }
+    const total = withOutline.length / 4;
+    assert.ok(unstable <= total * 0.001, `rendering is deterministic (${unstable} unstable pixels)`);
+    assert.ok(changed >= 100, `outline toggling changes ${changed} pixels (need ≥ 100)`);
+    assert.ok(darker >= changed * 0.8, `outlined pixels are darker: ${darker}/${changed}`);
+    const relevant = errors.filter((e) => !/net::ERR_|Failed to load resource/.test(e));
+    assert.deepEqual(relevant, [], 'no page errors');
+    return { ...result, outlinePixels: changed, pick: hit };
+  } finally {
+    await page.close();
+  }
+}
+
+test('CesiumJS loads the fixture tileset with properties and outlines', { skip, timeout: 180000 }, async () => {
+  const r = await checkTileset('fixture', { expectTiles: 2 });
+  console.log(`# cesium fixture: ${r.loaded.length} tiles in ${r.ms.toFixed(0)} ms, ${r.frames} frames, ${r.outlinePixels} outline pixels`);
+});
+
+test('CesiumJS loads the Helsinki tileset with properties and outlines', {
+  skip: skip || (!helsinki ? 'MERIAN_HELSINKI_TILESET is not set' : !existsSync(path.join(helsinki, 'tileset.json')) ? `no tileset.json in ${helsinki}` : false),
+  timeout: 300000,
+}, async () => {
+  const r = await checkTileset('helsinki', { expectTiles: 1 });
+  console.log(`# cesium helsinki: ${r.loaded.length} tiles in ${r.ms.toFixed(0)} ms, ${r.frames} frames, ${r.outlinePixels} outline pixels, picked ${r.pick.props.source_id}`);
+});
