@@ -1,1 +1,36 @@
-# owned by the server work
+# merian-server: static tiles, client, styles, and OSMesa thumbnails (cpp-httplib).
+# cpp-httplib 0.11 on Debian ships pkg-config only; its .pc carries the
+# OpenSSL/zlib/brotli defines the compiled library was built with.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(ZLIB REQUIRED)
+
+# RENDER's library (merian_render); optional until it exists so the server still
+# builds and serves tiles, with /thumbnail.png answering 503.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/render/CMakeLists.txt)
+  add_subdirectory(src/render)
+endif()
+
+# Everything but main(): the unit tests link it too.
+add_library(merian_http STATIC
+  src/http/options.cpp
+  src/http/paths.cpp
+  src/http/mime.cpp
+  src/http/http_util.cpp
+  src/http/thumbnail_params.cpp
+  src/http/static_files.cpp
+  src/http/server.cpp)
+target_include_directories(merian_http PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/src
+  ${PROJECT_SOURCE_DIR}/tiler/include)
+target_link_libraries(merian_http PUBLIC
+  PkgConfig::HTTPLIB nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads)
+target_compile_definitions(merian_http PUBLIC MERIAN_VERSION="${PROJECT_VERSION}")
+if(TARGET merian_render)
+  target_link_libraries(merian_http PUBLIC merian_render)
+  target_compile_definitions(merian_http PUBLIC MERIAN_HAVE_RENDER=1)
+endif()
+merian_target(merian_http)
+
+add_executable(merian-server src/main.cpp)
+target_link_libraries(merian-server PRIVATE merian_http)
+merian_target(merian-server)

@@ -1,0 +1,37 @@
+// Validation of /thumbnail.png query parameters (docs/server.md). Everything is
+// checked before the renderer sees it: unknown or repeated names, numbers that are
+// not finite, ranges, image size and pixel count. Existence of the tileset and the
+// style is the route's business (404 / 400).
+#pragma once
+#include <map>
+#include <string>
+#include <variant>
+
+#include "render/thumbnail.h"
+
+namespace merian::server {
+
+struct ThumbnailLimits {
+  int default_size = 512;
+  int min_size = 16;
+  int max_size = 2048;
+  long long max_pixels = 2048LL * 1024;
+};
+
+struct ThumbnailQuery {
+  std::string tileset;
+  std::string style;  // empty: the server's default style
+  bool use_bbox = false;
+  double bbox[4] = {0, 0, 0, 0};  // west, south, east, north
+  render::Camera camera;
+  int width = 512, height = 512;
+};
+
+struct ParamError {
+  std::string reason;
+};
+
+std::variant<ThumbnailQuery, ParamError> parse_thumbnail_params(
+    const std::multimap<std::string, std::string>& params, const ThumbnailLimits& limits);
+
+}  // namespace merian::server

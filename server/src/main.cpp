@@ -1,0 +1,74 @@
+// merian-server: serves tilesets, the web client, styles and OSMesa thumbnails.
+// Options and exit codes: server/src/http/options.cpp, exit_codes.h; URLs: docs/server.md.
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include <pthread.h>
+
+#include "http/exit_codes.h"
+#include "http/options.h"
+#include "http/server.h"
+
+namespace fs = std::filesystem;
+using namespace merian::server;
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  std::error_code ec;
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) exe = fs::absolute(argv[0]);
+
+  ExitCode code = kExitArgs;
+  auto parsed = parse_options(args, exe, fs::current_path(), &code);
+  if (!parsed.ok()) {
+    for (auto& e : parsed.errors) std::cerr << "merian-server: " << e << "\n";
+    return code;
+  }
+  const ServerOptions& options = *parsed.value;
+  if (options.help) {
+    std::cout << usage_text();
+    return kExitOk;
+  }
+  if (options.version) {
+    std::cout << "merian-server " << MERIAN_VERSION << "\n";
+    return kExitOk;
+  }
+
+  // SIGINT/SIGTERM go to one thread that stops the server: block them everywhere
+  // before the worker threads exist, then wait for them there.
+  std::signal(SIGPIPE, SIG_IGN);
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  code = kExitPaths;
+  auto created = App::create(options, &code);
+  for (auto& w : created.warnings) std::cerr << "merian-server: warning: " << w << "\n";
+  if (!created.ok()) {
+    for (auto& e : created.errors) std::cerr << "merian-server: " << e << "\n";
+    return code;
+  }
+  App& app = **created.value;
+
+  int port = app.bind();
+  if (port < 0) {
+    std::cerr << "merian-server: cannot listen on " << options.host << ":" << options.port << "\n";
+    return kExitListen;
+  }
+  std::thread signal_thread([&] {
+    int sig = 0;
+    sigwait(&stop_signals, &sig);
+    app.stop();
+  });
+  // Tests and scripts wait for exactly this line.
+  std::cout << "merian-server listening on http://" << options.host << ":" << port << std::endl;
+  bool ok = app.listen();
+  // listen() returned without a signal (an error): wake the signal thread.
+  pthread_kill(signal_thread.native_handle(), SIGTERM);
+  signal_thread.join();
+  return ok ? kExitOk : kExitListen;
+}
