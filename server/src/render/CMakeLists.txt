@@ -1,0 +1,31 @@
+# merian_render: OSMesa thumbnails running shaders/ and shaders/passes.json
+# (docs/rendering.md). Linked by the server and by tests/server/render.cmake.
+find_package(GeographicLib REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+add_library(merian_render STATIC
+  camera.cpp
+  offscreen.cpp
+  pass_graph.cpp
+  pass_runner.cpp
+  png.cpp
+  style.cpp
+  thumbnail.cpp
+  tileset.cpp)
+merian_target(merian_render)
+target_include_directories(merian_render
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tiler/include
+  PRIVATE ${GeographicLib_INCLUDE_DIRS})
+target_include_directories(merian_render SYSTEM PRIVATE /usr/include/stb)
+target_compile_definitions(merian_render PUBLIC GL_GLEXT_PROTOTYPES=1 GLM_FORCE_CXX17)
+# libOSMesa exports every gl* function: never link libGL as well.
+target_link_libraries(merian_render
+  PUBLIC nlohmann_json::nlohmann_json PkgConfig::OSMESA Threads::Threads
+  PRIVATE ${GeographicLib_LIBRARIES})
+option(MERIAN_RENDER_TILES_IO "merian_render decodes tiles with merian_tiles_io" ON)
+if(TARGET merian_tiles_io AND MERIAN_RENDER_TILES_IO)
+  target_link_libraries(merian_render PRIVATE merian_tiles_io)
+  target_compile_definitions(merian_render PRIVATE MERIAN_HAVE_TILES_IO=1)
+else()
+  message(STATUS "merian_render: merian_tiles_io not defined yet; tiles cannot be decoded")
+endif()

@@ -1,0 +1,52 @@
+// shaders/passes.json as plain data (the pass graph both runners read) plus the
+// shader sources it names, read from the shader directory at runtime.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "merian/result.h"
+
+namespace merian::render {
+
+struct TargetDesc {
+  std::string name;
+  std::string format;  // RGBA8, RGBA16F, R32F, RG32UI, DEPTH24_STENCIL8 ...
+};
+
+struct UniformDesc {
+  std::string name;
+  std::string type;    // float, int, uint, vec2, vec3, vec4, mat4, float[], vec3[]
+  std::string source;  // style, style_length, camera, drawable, constant
+  nlohmann::json key;  // style path "a.b", camera/drawable field, or the constant value
+};
+
+struct PassDesc {
+  std::string name;
+  std::string type;    // scene | fullscreen
+  std::string vertex, fragment;
+  std::vector<std::pair<std::string, std::string>> inputs;  // sampler uniform → target
+  std::vector<std::string> outputs;                         // targets, or "screen"
+  std::string depth_stencil;                                // target or empty
+  nlohmann::json clear;                                     // may be null
+  bool depth_test = false, depth_write = false, blend = false;
+  std::string cull = "none";                                // none | back | front
+  std::vector<UniformDesc> uniforms;
+};
+
+struct PassGraph {
+  std::vector<TargetDesc> targets;
+  std::vector<PassDesc> passes;
+  std::map<std::string, std::string> sources;  // file name → GLSL text
+};
+
+// Parses and checks passes.json (every referenced target and shader exists).
+Result<PassGraph> parse_pass_graph(const nlohmann::json& doc, const std::string& shader_dir);
+Result<PassGraph> load_pass_graph(const std::string& shader_dir);
+
+// Looks up "a.b.c" in a style; null if absent.
+const nlohmann::json* style_lookup(const nlohmann::json& style, const std::string& path);
+
+}  // namespace merian::render

@@ -1,0 +1,88 @@
+// Runs the pass graph (shaders/passes.json) in the current GL context: creates
+// the targets and programs it declares and draws the passes in order. Nothing
+// about individual passes is written here; client/src/gl is the WebGL2 twin.
+#pragma once
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <nlohmann/json.hpp>
+
+#include "camera.h"
+#include "gl.h"
+#include "merian/result.h"
+#include "pass_graph.h"
+
+namespace merian::render {
+
+// Triangle mesh in the drawable format of client/src/gl/README.md.
+struct MeshData {
+  std::vector<float> positions;    // xyz
+  std::vector<float> normals;      // xyz
+  std::vector<float> feature_ids;  // one per vertex
+  std::vector<uint32_t> indices;   // triangles
+};
+
+// GL buffers of one mesh; release() needs the owning context current.
+struct GpuMesh {
+  GLuint vao = 0, buffers[4] = {0, 0, 0, 0};
+  GLsizei count = 0;
+  size_t bytes = 0;
+  void release();
+};
+GpuMesh upload_mesh(const MeshData& mesh);
+
+struct Drawable {
+  const GpuMesh* mesh = nullptr;
+  glm::dmat4 model{1.0};  // mesh frame → root frame
+};
+
+class PassRunner {
+ public:
+  static Result<std::unique_ptr<PassRunner>> create(const PassGraph& graph);
+  ~PassRunner();
+  PassRunner(const PassRunner&) = delete;
+  PassRunner& operator=(const PassRunner&) = delete;
+
+  // Draws every pass; the last one writes the default framebuffer ("screen").
+  Result<bool> render(const std::vector<Drawable>& drawables, const FrameCamera& camera, const nlohmann::json& style);
+
+  // Reads a colour target after render(), rows top-down, for tests: floats per
+  // channel (normalized formats as 0..1), integer targets as uints.
+  std::vector<float> read_float(const std::string& target, int channels);
+  std::vector<uint32_t> read_uint(const std::string& target, int channels);
+
+ private:
+  PassRunner() = default;
+  struct Target {
+    TargetDesc desc;
+    GLuint texture = 0;
+  };
+  struct Uniform {
+    UniformDesc desc;
+    GLint location = -1;
+    GLint size = 1;  // array length declared in the shader
+  };
+  struct Pass {
+    PassDesc desc;
+    GLuint program = 0, fbo = 0;
+    std::vector<std::pair<GLint, std::string>> samplers;  // location, target
+    std::vector<Uniform> uniforms;
+  };
+
+  Result<bool> resize(int width, int height);
+  Result<bool> set_uniform(const Uniform& u, const FrameCamera& cam, const nlohmann::json& style,
+                           const glm::dmat4* model, uint32_t drawable_id);
+  void clear(const Pass& pass);
+  GLuint read_fbo(const std::string& target);
+
+  std::map<std::string, Target> targets_;
+  std::vector<Pass> passes_;
+  GLuint empty_vao_ = 0, read_fbo_ = 0;
+  int width_ = 0, height_ = 0;
+};
+
+}  // namespace merian::render

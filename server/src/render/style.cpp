@@ -1,0 +1,139 @@
+#include "style.h"
+
+#include <cmath>
+#include <set>
+
+namespace merian::render {
+namespace {
+
+using nlohmann::json;
+
+struct Checker {
+  std::vector<std::string> errors;
+
+  void fail(const std::string& path, const std::string& why) { errors.push_back("style." + path + ": " + why); }
+
+  static bool is_number(const json& v) { return v.is_number() && std::isfinite(v.get<double>()); }
+
+  // Object with exactly the allowed keys (required ones present). Returns false if not an object.
+  bool object(const json& v, const std::string& path, const std::set<std::string>& required,
+              const std::set<std::string>& optional = {}) {
+    if (!v.is_object()) { fail(path, "expected an object"); return false; }
+    for (const auto& key : required)
+      if (!v.contains(key)) fail(path.empty() ? key : path + "." + key, "missing");
+    for (const auto& [key, _] : v.items())
+      if (!required.count(key) && !optional.count(key))
+        fail(path.empty() ? key : path + "." + key, "unknown key");
+    return true;
+  }
+
+  bool number(const json& v, const std::string& path, double lo, double hi, bool lo_open = false) {
+    if (!is_number(v)) { fail(path, "expected a number"); return false; }
+    double x = v.get<double>();
+    if (x < lo || x > hi || (lo_open && x == lo)) {
+      fail(path, "must be in " + std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(x));
+      return false;
+    }
+    return true;
+  }
+
+  static std::string fmt(double x) {
+    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+    std::string s = std::to_string(x);
+    while (s.size() > 1 && s.back() == '0') s.pop_back();
+    if (!s.empty() && s.back() == '.') s.pop_back();
+    return s;
+  }
+
+  void color(const json& v, const std::string& path) {
+    if (!v.is_array() || v.size() != 3) { fail(path, "expected a colour [r, g, b]"); return; }
+    for (size_t i = 0; i < 3; ++i) number(v[i], path + "[" + std::to_string(i) + "]", 0, 1);
+  }
+
+  void colors(const json& v, const std::string& path, size_t lo, size_t hi) {
+    if (!v.is_array() || v.size() < lo || v.size() > hi) {
+      fail(path, "expected " + std::to_string(lo) + " to " + std::to_string(hi) + " colours");
+      return;
+    }
+    for (size_t i = 0; i < v.size(); ++i) color(v[i], path + "[" + std::to_string(i) + "]");
+  }
+};
+
+constexpr double kInf = INFINITY;
+
+}  // namespace
+
+std::vector<std::string> validate_style(const json& s) {
+  Checker c;
+  if (!c.object(s, "", {"tones", "base_colors", "edges", "light", "background", "fog"},
+                {"name", "description", "max_sse"})) {
+    c.errors = {"style: expected a JSON object"};
+    return c.errors;
+  }
+  if (s.contains("name") && !s["name"].is_string()) c.fail("name", "expected a string");
+  if (s.contains("description") && !s["description"].is_string()) c.fail("description", "expected a string");
+  if (s.contains("max_sse")) c.number(s["max_sse"], "max_sse", 0, kInf, true);
+
+  if (s.contains("tones") && c.object(s["tones"], "tones", {"thresholds", "colors"})) {
+    const json& t = s["tones"];
+    if (t.contains("colors")) c.colors(t["colors"], "tones.colors", 2, 3);
+    if (t.contains("colors") && t.contains("thresholds") && t["colors"].is_array()) {
+      const json& th = t["thresholds"];
+      size_t want = t["colors"].size() - 1;
+      if (!th.is_array() || th.size() != want) {
+        c.fail("tones.thresholds", "expected " + std::to_string(want) + " numbers for " +
+                                       std::to_string(want + 1) + " tones");
+      } else {
+        for (size_t i = 0; i < th.size(); ++i) {
+          std::string p = "tones.thresholds[" + std::to_string(i) + "]";
+          if (c.number(th[i], p, -1, 1) && i > 0 && Checker::is_number(th[i - 1]) &&
+              th[i].get<double>() <= th[i - 1].get<double>())
+            c.fail(p, "thresholds must increase");
+        }
+      }
+    }
+  }
+  if (s.contains("base_colors")) c.colors(s["base_colors"], "base_colors", 1, 8);
+
+  if (s.contains("edges") &&
+      c.object(s["edges"], "edges",
+               {"color", "strength", "normal_threshold", "depth_threshold", "fade_start", "fade_end"})) {
+    const json& e = s["edges"];
+    if (e.contains("color")) c.color(e["color"], "edges.color");
+    if (e.contains("strength")) c.number(e["strength"], "edges.strength", 0, 1);
+    if (e.contains("normal_threshold")) c.number(e["normal_threshold"], "edges.normal_threshold", 0, 2);
+    if (e.contains("depth_threshold")) c.number(e["depth_threshold"], "edges.depth_threshold", 0, kInf, true);
+    bool a = e.contains("fade_start") && c.number(e["fade_start"], "edges.fade_start", 0, kInf);
+    bool b = e.contains("fade_end") && c.number(e["fade_end"], "edges.fade_end", 0, kInf);
+    if (a && b && e["fade_end"].get<double>() <= e["fade_start"].get<double>())
+      c.fail("edges.fade_end", "must be greater than edges.fade_start");
+  }
+
+  if (s.contains("light") && c.object(s["light"], "light", {"direction"}) && s["light"].contains("direction")) {
+    const json& d = s["light"]["direction"];
+    bool ok = d.is_array() && d.size() == 3;
+    double len2 = 0;
+    for (size_t i = 0; ok && i < 3; ++i) {
+      ok = Checker::is_number(d[i]);
+      if (ok) len2 += d[i].get<double>() * d[i].get<double>();
+    }
+    if (!ok) c.fail("light.direction", "expected 3 numbers [east, north, up]");
+    else if (len2 < 1e-12) c.fail("light.direction", "must not be the zero vector");
+  }
+
+  if (s.contains("background") && c.object(s["background"], "background", {"sky", "ground"})) {
+    if (s["background"].contains("sky")) c.color(s["background"]["sky"], "background.sky");
+    if (s["background"].contains("ground")) c.color(s["background"]["ground"], "background.ground");
+  }
+
+  if (s.contains("fog") && c.object(s["fog"], "fog", {"color", "start", "end"})) {
+    const json& f = s["fog"];
+    if (f.contains("color")) c.color(f["color"], "fog.color");
+    bool a = f.contains("start") && c.number(f["start"], "fog.start", 0, kInf);
+    bool b = f.contains("end") && c.number(f["end"], "fog.end", 0, kInf);
+    if (a && b && f["end"].get<double>() <= f["start"].get<double>()) c.fail("fog.end", "must be greater than fog.start");
+  }
+  return c.errors;
+}
+
+}  // namespace merian::render

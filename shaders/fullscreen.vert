@@ -1,0 +1,7 @@
+#version 300 es
+// One triangle that covers the viewport (after three.js postprocessing's shared
+// full-screen triangle); positions come from gl_VertexID, so no vertex buffer.
+void main() {
+  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+  gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}

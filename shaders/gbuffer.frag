@@ -1,0 +1,26 @@
+#version 300 es
+// G-buffer pass, fragment stage: writes the four MRT targets of passes.json
+// (base colour, view-space normal, linear depth, feature id + drawable id).
+precision highp float;
+precision highp int;
+
+uniform vec3 u_base_colors[8];   // style.base_colors, chosen by feature id
+uniform int u_base_color_count;
+uniform uint u_drawable_id;      // 1-based drawable index, 0 = background
+
+in vec3 v_normal;
+in float v_depth;
+flat in uint v_feature;
+
+layout(location = 0) out vec4 o_color;
+layout(location = 1) out vec4 o_normal;
+layout(location = 2) out float o_depth;
+layout(location = 3) out uvec2 o_feature;
+
+void main() {
+  uint n = uint(clamp(u_base_color_count, 1, 8));
+  o_color = vec4(u_base_colors[int(v_feature % n)], 1.0);
+  o_normal = vec4(normalize(v_normal), 1.0);
+  o_depth = v_depth;
+  o_feature = uvec2(v_feature, u_drawable_id);
+}

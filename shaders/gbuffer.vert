@@ -1,0 +1,23 @@
+#version 300 es
+// G-buffer pass, vertex stage. Attribute locations are part of the drawable
+// contract (client/src/gl/README.md): 0 position, 1 normal, 2 feature id.
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in float a_feature_id;
+
+uniform mat4 u_model_view;   // tile → root frame → view, composed in double on the CPU
+uniform mat4 u_projection;
+
+out vec3 v_normal;           // view space
+out float v_depth;           // linear view depth, metres
+flat out uint v_feature;
+
+void main() {
+  vec4 p = u_model_view * vec4(a_position, 1.0);
+  // model_view is rigid (translations and rotations only), so its 3x3 part
+  // transforms normals as well.
+  v_normal = mat3(u_model_view) * a_normal;
+  v_depth = -p.z;
+  v_feature = uint(a_feature_id + 0.5);
+  gl_Position = u_projection * p;
+}
