@@ -136,6 +136,12 @@ void App::install_routes() {
   http_.set_keep_alive_max_count(100000);
   http_.set_keep_alive_timeout(5);
   http_.set_payload_max_length(1 << 20);  // nothing here takes a body
+  // The library's default adds SO_REUSEPORT, which lets a second server bind a port
+  // that is in use and silently share its connections: keep SO_REUSEADDR only.
+  http_.set_socket_options([](socket_t sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, reinterpret_cast<const void*>(&yes), sizeof(yes));
+  });
   http_.set_default_headers({{"Access-Control-Allow-Origin", "*"},
                              {"Access-Control-Expose-Headers", "ETag, Content-Length, Content-Encoding"}});
 
