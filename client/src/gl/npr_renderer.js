@@ -1,0 +1,100 @@
+// createNprRenderer: runs shaders/passes.json in WebGL2 — the twin of
+// server/src/render/pass_runner.cpp. Pass types map to pass files; the graph
+// (targets, order, inputs, state, uniforms) is read, never written here.
+import { Targets } from './targets.js';
+import { ScenePass } from './scene_pass.js';
+import { FullscreenPass } from './fullscreen_pass.js';
+import { validateStyle } from './style.js';
+import { uploadPrimitive, disposeDrawable } from './upload.js';
+import { loadPassGraph } from './load.js';
+
+const PASS_TYPES = { scene: ScenePass, fullscreen: FullscreenPass };
+
+function checkedStyle(style) {
+  const errors = validateStyle(style);
+  if (errors.length) throw new Error(`invalid style: ${errors.join('; ')}`);
+  return style;
+}
+
+class NprRenderer {
+  constructor(gl, passGraph, shaderSources, style) {
+    if (!(typeof WebGL2RenderingContext !== 'undefined' && gl instanceof WebGL2RenderingContext) && !gl.texStorage2D) {
+      throw new Error('createNprRenderer: needs a WebGL2 context');
+    }
+    if (!gl.getExtension('EXT_color_buffer_float')) {
+      throw new Error('createNprRenderer: WebGL2 extension EXT_color_buffer_float (float render targets) is missing');
+    }
+    if (!passGraph || typeof passGraph.targets !== 'object' || !Array.isArray(passGraph.passes)) {
+      throw new Error('passes.json: expected {targets: {...}, passes: [...]}');
+    }
+    this.gl = gl;
+    this.graph = passGraph;
+    this.style = checkedStyle(style);
+    this.targets = new Targets(gl, passGraph.targets);
+    this.passes = passGraph.passes.map((desc, i) => {
+      const Type = PASS_TYPES[desc.type];
+      if (!Type) throw new Error(`passes.json: passes[${i}].type: scene or fullscreen, got ${desc.type}`);
+      for (const t of [...Object.values(desc.inputs || {}), ...desc.outputs, ...(desc.depth_stencil ? [desc.depth_stencil] : [])]) {
+        if (t !== 'screen' && !(t in passGraph.targets)) throw new Error(`passes.json: passes[${i}]: unknown target '${t}'`);
+      }
+      return new Type(gl, desc, shaderSources, this.targets);
+    });
+  }
+
+  setSize(width, height) {
+    if (this.targets.setSize(width, height)) for (const p of this.passes) p.setSize();
+  }
+
+  setStyle(style) {
+    this.style = checkedStyle(style);
+  }
+
+  createDrawable({ id = 0, content, matrix = null }) {
+    return uploadPrimitive(this.gl, content, { id, matrix });
+  }
+
+  disposeDrawable(d) {
+    disposeDrawable(this.gl, d);
+  }
+
+  // camera: cameraAt() of client/src/core/camera.js; drawn at camera.width × camera.height.
+  render({ drawables = [], camera, style = this.style }) {
+    const gl = this.gl;
+    if (style !== this.style) this.setStyle(style);
+    this.setSize(camera.width, camera.height);
+    gl.viewport(0, 0, camera.width, camera.height);
+    gl.disable(gl.SCISSOR_TEST);
+    const frame = { camera, style: this.style, drawables };
+    for (const p of this.passes) p.render(frame);
+    for (let i = 0; i < 8; i++) { gl.activeTexture(gl.TEXTURE0 + i); gl.bindTexture(gl.TEXTURE_2D, null); }
+    gl.activeTexture(gl.TEXTURE0);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+  }
+
+  // Canvas pixel (origin top-left) → {drawableId, featureId} of the last frame, or null.
+  readFeatureId(x, y) {
+    const gl = this.gl;
+    const target = this.graph.picking;
+    const pass = this.passes.find((p) => p.outputs.includes(target));
+    if (!pass || x < 0 || y < 0 || x >= this.targets.width || y >= this.targets.height) return null;
+    gl.bindFramebuffer(gl.READ_FRAMEBUFFER, pass.fbo);
+    gl.readBuffer(gl.COLOR_ATTACHMENT0 + pass.outputs.indexOf(target));
+    const px = new Uint32Array(4);
+    gl.readPixels(Math.floor(x), this.targets.height - 1 - Math.floor(y), 1, 1, gl.RGBA_INTEGER, gl.UNSIGNED_INT, px);
+    gl.bindFramebuffer(gl.READ_FRAMEBUFFER, null);
+    if (px[1] === 0) return null; // background
+    return { drawableId: px[1] - 1, featureId: px[0] };
+  }
+
+  dispose() {
+    for (const p of this.passes) p.dispose();
+    this.targets.dispose();
+  }
+}
+
+// With {passGraph, shaderSources}: the renderer. With {shaderBase} instead: a Promise of
+// it, after fetching passes.json and the shaders from there.
+export function createNprRenderer(gl, { passGraph, shaderSources, style, shaderBase = '/shaders/' } = {}) {
+  if (passGraph && shaderSources) return new NprRenderer(gl, passGraph, shaderSources, style);
+  return loadPassGraph(shaderBase).then((g) => new NprRenderer(gl, g.passGraph, g.shaderSources, style));
+}

@@ -1,0 +1,121 @@
+// Programs of the pass graph and uniform values from their declared sources
+// (style field / camera / drawable / constant) — the twin of pass_runner.cpp.
+import { multiply } from '../core/camera.js';
+
+function compile(gl, stage, name, source) {
+  const s = gl.createShader(stage);
+  gl.shaderSource(s, source); // as is: the "#version 300 es" line stays first
+  gl.compileShader(s);
+  if (!gl.getShaderParameter(s, gl.COMPILE_STATUS)) {
+    const log = gl.getShaderInfoLog(s);
+    gl.deleteShader(s);
+    throw new Error(`shader ${name}: ${log}`);
+  }
+  return s;
+}
+
+export function createProgram(gl, desc, sources) {
+  for (const f of [desc.vertex, desc.fragment]) {
+    if (typeof sources[f] !== 'string') throw new Error(`pass ${desc.name}: shader ${f} not loaded`);
+  }
+  const vs = compile(gl, gl.VERTEX_SHADER, desc.vertex, sources[desc.vertex]);
+  const fs = compile(gl, gl.FRAGMENT_SHADER, desc.fragment, sources[desc.fragment]);
+  const program = gl.createProgram();
+  gl.attachShader(program, vs);
+  gl.attachShader(program, fs);
+  gl.linkProgram(program);
+  gl.deleteShader(vs);
+  gl.deleteShader(fs);
+  if (!gl.getProgramParameter(program, gl.LINK_STATUS)) {
+    throw new Error(`pass ${desc.name}: link: ${gl.getProgramInfoLog(program)}`);
+  }
+  // Declared array sizes, so a longer style array is clamped like in C++.
+  const sizes = new Map();
+  const n = gl.getProgramParameter(program, gl.ACTIVE_UNIFORMS);
+  for (let i = 0; i < n; i++) {
+    const info = gl.getActiveUniform(program, i);
+    sizes.set(info.name.replace(/\[0\]$/, ''), info.size);
+  }
+  const uniforms = Object.entries(desc.uniforms || {}).map(([name, spec]) => ({
+    name,
+    type: spec.type,
+    kind: Object.keys(spec.source)[0],
+    key: Object.values(spec.source)[0],
+    source: spec.source,
+    location: gl.getUniformLocation(program, name),
+    size: sizes.get(name) ?? 1,
+  }));
+  const samplers = Object.entries(desc.inputs || {}).map(([name, target]) => ({
+    location: gl.getUniformLocation(program, name),
+    target,
+  }));
+  return { program, uniforms, samplers };
+}
+
+// "a.b.c" in a style; undefined if absent.
+export function styleLookup(style, path) {
+  let cur = style;
+  for (const k of path.split('.')) {
+    if (cur === null || typeof cur !== 'object' || Array.isArray(cur) || !(k in cur)) return undefined;
+    cur = cur[k];
+  }
+  return cur;
+}
+
+const flat = (v) => (Array.isArray(v) ? v.flatMap(flat) : typeof v === 'number' ? [v] : []);
+const COMPONENTS = { vec2: 2, vec3: 3, 'vec3[]': 3, vec4: 4, mat4: 16 };
+
+function values(u, frame, drawable) {
+  const cam = frame.camera;
+  switch (u.kind) {
+    case 'style':
+    case 'style_length': {
+      const v = styleLookup(frame.style, u.key);
+      if (v === undefined) throw new Error(`uniform ${u.name}: style has no '${u.key}'`);
+      return u.kind === 'style_length' ? [Array.isArray(v) ? v.length : 0] : flat(v);
+    }
+    case 'constant':
+      return flat(u.key);
+    case 'camera':
+      switch (u.key) {
+        case 'view': return cam.view;
+        case 'projection': return cam.projection;
+        case 'inverse_projection': return cam.inverseProjection;
+        case 'eye': return cam.eye;
+        case 'near': return [cam.near];
+        case 'far': return [cam.far];
+        case 'viewport': return [cam.width, cam.height];
+        default: throw new Error(`uniform ${u.name}: unknown camera field ${u.key}`);
+      }
+    case 'drawable':
+      switch (u.key) {
+        case 'model_view': return multiply(cam.view, drawable.modelMatrix);
+        case 'id': return [(drawable.id ?? drawable.index) + 1];
+        default: throw new Error(`uniform ${u.name}: unknown drawable field ${u.key}`);
+      }
+    default:
+      throw new Error(`uniform ${u.name}: unknown source ${u.kind}`);
+  }
+}
+
+export function setUniform(gl, u, frame, drawable) {
+  if (u.location === null) return; // not used by the shader
+  const v = Float32Array.from(values(u, frame, drawable)); // doubles → float32 at the upload, as in C++
+  const n = COMPONENTS[u.type] ?? 1;
+  const array = u.type.endsWith('[]');
+  const count = array ? Math.min(Math.floor(v.length / n), u.size) : 1;
+  if ((!array && v.length !== n) || v.length < n * count) {
+    throw new Error(`uniform ${u.name}: expected ${u.type}, got ${v.length} numbers`);
+  }
+  const data = v.subarray(0, n * count);
+  switch (u.type) {
+    case 'int': gl.uniform1i(u.location, Math.trunc(v[0])); break;
+    case 'uint': gl.uniform1ui(u.location, Math.trunc(v[0])); break;
+    case 'float': case 'float[]': gl.uniform1fv(u.location, data); break;
+    case 'vec2': gl.uniform2fv(u.location, data); break;
+    case 'vec3': case 'vec3[]': gl.uniform3fv(u.location, data); break;
+    case 'vec4': gl.uniform4fv(u.location, data); break;
+    case 'mat4': gl.uniformMatrix4fv(u.location, false, data); break;
+    default: throw new Error(`uniform ${u.name}: unknown type ${u.type}`);
+  }
+}
