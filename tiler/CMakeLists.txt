@@ -14,6 +14,41 @@ merian_target(merian_tiles_io)
 # tinygltf and stb are third-party code: don't drown our warnings in theirs.
 set_source_files_properties(src/tiles/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.core.cmake)
-  include(CMakeLists.core.cmake)
-endif()
+find_package(CGAL REQUIRED)
+find_package(GeographicLib REQUIRED)
+find_package(GDAL REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(BZip2 REQUIRED)
+find_package(EXPAT REQUIRED)
+
+# CGAL lives in its own TU and library: it is slow to compile.
+add_library(merian_triangulate STATIC src/model/triangulate.cpp)
+target_include_directories(merian_triangulate PUBLIC include)
+target_link_libraries(merian_triangulate PUBLIC CGAL::CGAL nlohmann_json::nlohmann_json)
+merian_target(merian_triangulate)
+
+# merian_tiler_core: every stage of pipeline.h plus the run; the CLI and the
+# tests link it.
+add_library(merian_tiler_core STATIC
+  src/io/read_osm.cpp
+  src/io/read_ogr.cpp
+  src/geo/frames.cpp
+  src/model/footprint_repair.cpp
+  src/model/heights.cpp
+  src/model/building.cpp
+  src/model/extrude.cpp
+  src/derive/edges.cpp
+  src/tiles/partition.cpp
+  src/tiles/tileset_writer.cpp
+  src/cli/output_dir.cpp
+  src/cli/run.cpp)
+target_include_directories(merian_tiler_core PUBLIC include)
+target_include_directories(merian_tiler_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
+target_compile_definitions(merian_tiler_core PUBLIC MERIAN_VERSION="${PROJECT_VERSION}")
+target_link_libraries(merian_tiler_core PUBLIC merian_tiles_io merian_triangulate
+  ${GeographicLib_LIBRARIES} GDAL::GDAL ZLIB::ZLIB BZip2::BZip2 EXPAT::EXPAT Threads::Threads)
+merian_target(merian_tiler_core)
+
+add_executable(merian-tiler src/cli/main.cpp src/cli/options.cpp)
+target_link_libraries(merian-tiler PRIVATE merian_tiler_core)
+merian_target(merian-tiler)

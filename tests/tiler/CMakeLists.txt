@@ -4,6 +4,15 @@ target_link_libraries(merian_tiles_io_test PRIVATE merian_tiles_io GTest::gtest_
 merian_target(merian_tiles_io_test)
 gtest_discover_tests(merian_tiles_io_test)
 
-if(TARGET merian_tiler_core)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/core_tests.cmake)
-endif()
+# Unit tests per stage and end-to-end runs on fixtures (tests/data) and on
+# the Helsinki extract.
+file(GLOB MERIAN_TILER_STAGE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stage_*.test.cpp)
+add_executable(merian_tiler_test ${MERIAN_TILER_STAGE_TESTS} test_meshes.cpp)
+target_link_libraries(merian_tiler_test PRIVATE merian_tiler_core GTest::gtest_main)
+target_compile_definitions(merian_tiler_test PRIVATE
+  MERIAN_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../data"
+  MERIAN_HELSINKI_PBF="${CMAKE_CURRENT_SOURCE_DIR}/../../data/osm/Helsinki.osm.pbf"
+  MERIAN_TILER_BIN="$<TARGET_FILE:merian-tiler>")
+add_dependencies(merian_tiler_test merian-tiler)
+merian_target(merian_tiler_test)
+gtest_discover_tests(merian_tiler_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)

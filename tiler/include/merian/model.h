@@ -145,7 +145,8 @@ struct Box {
 // A quadtree node. Leaves hold building indices (into the building vector,
 // sorted by source id); inner nodes hold children only.
 struct TileNode {
-  int level = 0, x = 0, y = 0;
+  int level = 0, x = 0, y = 0;  // x grows east, y grows north, per level
+  double x0 = 0, y0 = 0, size = 0;  // the node's square in the root frame
   std::vector<uint32_t> buildings;
   std::vector<TileNode> children;
   Box bounds;                 // root frame, filled when the content is built

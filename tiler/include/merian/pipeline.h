@@ -96,8 +96,13 @@ struct PartitionOptions {
   int max_features_per_tile = 256;
   int max_depth = 12;
 };
-// Quadtree over the building centroids (buildings sorted by source id).
+// Quadtree over the centroids of the buildings that have geometry (buildings
+// sorted by source id); the others join the leaf nearest to their centroid,
+// so that every building is in exactly one leaf and no leaf is without
+// geometry.
 TileNode partition(const std::vector<Building>& buildings, const PartitionOptions& opt);
+// Fills inner nodes' bounds and max_height from their children (post-order).
+void finish_bounds(TileNode& node);
 
 struct EncodeOptions {
   double position_error = 0.001;  // m

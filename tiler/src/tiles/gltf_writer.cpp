@@ -156,6 +156,8 @@ json string_property(json& views, std::vector<uint8_t>& bin,
     chars += r.*field;
     offsets.push_back(static_cast<uint32_t>(chars.size()));
   }
+  // a bufferView may not be empty (glTF 2.0: byteLength >= 1)
+  if (chars.empty()) chars.push_back(' ');
   const int values = add_view(views, bin, chars.data(), chars.size());
   const int offs = add_view(views, bin, offsets.data(), offsets.size() * 4);
   return {{"values", values}, {"stringOffsets", offs}, {"stringOffsetType", "UINT32"}};

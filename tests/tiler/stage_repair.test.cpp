@@ -1,0 +1,3 @@
+#include <gtest/gtest.h>
+#include "merian/pipeline.h"
+TEST(Repair, Placeholder) { SUCCEED(); }

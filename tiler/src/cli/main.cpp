@@ -1,0 +1,76 @@
+// merian-tiler: OSM / GeoJSON buildings → Draco 3D Tiles 1.1 (see --help).
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "exit_codes.h"
+#include "merian/tile_reader.h"
+#include "options.h"
+
+using namespace merian;
+
+namespace {
+
+// `inspect`: the decoded tile as canonical JSON (sorted keys), so tiles can be
+// compared as text in golden tests.
+int inspect(const std::string& path) {
+  auto tile = read_glb_file(path);
+  if (!tile.ok()) {
+    std::cerr << "merian-tiler: " << tile.errors.front() << "\n";
+    return exit_code::inspect;
+  }
+  nlohmann::json prims = nlohmann::json::array();
+  for (const auto& p : tile.value->primitives)
+    prims.push_back({{"positions", p.positions},
+                     {"normals", p.normals},
+                     {"feature_ids", p.feature_ids},
+                     {"indices", p.indices},
+                     {"outline", p.outline}});
+  nlohmann::json out = {{"gltf", tile.value->gltf}, {"properties", tile.value->properties}, {"primitives", prims}};
+  std::cout << canonical_json(out);
+  return exit_code::ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  auto args = parse_args(argc, argv);
+  if (!args.ok()) {
+    std::cerr << "merian-tiler: " << args.errors.front() << "\n";
+    return exit_code::args;
+  }
+  CliArgs& a = *args.value;
+  if (a.help) {
+    std::cout << help_text();
+    return exit_code::ok;
+  }
+  if (a.version) {
+    std::cout << "merian-tiler " MERIAN_VERSION "\n";
+    return exit_code::ok;
+  }
+  if (!a.inspect.empty()) return inspect(a.inspect);
+
+  const bool tty = !a.quiet && isatty(STDERR_FILENO);
+  Progress progress;
+  if (tty)
+    progress = [](const char* stage, std::size_t done, std::size_t total) {
+      std::fprintf(stderr, "\r%-8s %zu/%zu   ", stage, done, total);
+      if (done == total) std::fputc('\n', stderr);
+    };
+  auto r = run_tiler(a.tiler, progress);
+  for (const auto& w : r.warnings) std::cerr << "merian-tiler: warning: " << w << "\n";
+  if (!r.errors.empty()) {
+    std::cerr << "merian-tiler: " << r.errors.front() << "\n";
+    switch (r.value->error) {
+      case RunError::read: return exit_code::read;
+      case RunError::encode: return exit_code::encode;
+      default: return exit_code::write;
+    }
+  }
+  const auto& c = r.value->report["counts"];
+  if (!a.quiet)
+    std::cerr << "merian-tiler: " << c["buildings_out"] << " buildings in " << c["tiles"] << " tiles, "
+              << c["incomplete"] << " incomplete → " << a.tiler.output << "\n";
+  return exit_code::ok;
+}

@@ -1,0 +1,21 @@
+// The command line: ONE option table that both the parser and --help read,
+// so the two cannot drift (after tippecanoe).
+#pragma once
+#include <string>
+
+#include "merian/tiler.h"
+
+namespace merian {
+
+struct CliArgs {
+  TilerOptions tiler;
+  bool help = false, version = false, quiet = false;
+  std::string inspect;  // `merian-tiler inspect TILE.glb`
+};
+
+// Parses argv; on error returns a message (and the caller exits with
+// exit_code::args).
+Result<CliArgs> parse_args(int argc, char** argv);
+std::string help_text();
+
+}  // namespace merian

@@ -1,0 +1,257 @@
+// One tiler run: the stages of pipeline.h in order, timed, counted, and
+// written atomically (output_dir.h). Leaves are built on a small thread pool;
+// results are written in leaf order, so the output does not depend on
+// scheduling.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "merian/tiler.h"
+#include "../model/geometry2d.h"
+#include "output_dir.h"
+
+namespace merian {
+namespace {
+
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+void collect_leaves(TileNode& n, std::vector<TileNode*>& out) {
+  if (n.leaf()) out.push_back(&n);
+  for (auto& k : n.children) collect_leaves(k, out);
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ",") + x;
+  return s;
+}
+
+struct LeafOut {
+  std::vector<uint8_t> glb;
+  std::string error;
+  double model_ms = 0, derive_ms = 0, encode_ms = 0;
+  std::size_t vertices = 0, triangles = 0, edges = 0;
+  std::vector<std::pair<uint32_t, std::string>> extra_fallbacks;  // building, reason
+};
+
+// Builds one leaf's content: extrusion (with the hull fallback), edges,
+// property rows, and its .glb.
+LeafOut build_leaf(TileNode& leaf, const std::vector<Building>& bs, const TilerOptions& opt) {
+  LeafOut out;
+  TileContent c;
+  std::vector<uint32_t> scratch;
+  Box bounds;
+  for (uint32_t i : leaf.buildings)
+    for (const auto& p : bs[i].footprint)
+      for (const auto& v : p.outer) bounds.add(Vec3{v.x, v.y, bs[i].min_height}), bounds.add(Vec3{v.x, v.y, bs[i].height});
+  if (bounds.empty()) bounds.add(Vec3{bs[leaf.buildings[0]].centroid.x, bs[leaf.buildings[0]].centroid.y, 0});
+  leaf.centre = {(bounds.lo.x + bounds.hi.x) / 2, (bounds.lo.y + bounds.hi.y) / 2, 0};
+  leaf.bounds = bounds;
+  for (uint32_t fid = 0; fid < leaf.buildings.size(); ++fid) {
+    const Building& b = bs[leaf.buildings[fid]];
+    leaf.max_height = std::max(leaf.max_height, b.height);
+    auto t0 = Clock::now();
+    const std::size_t first = c.mesh.indices.size();
+    std::string extra;
+    if (!b.footprint.empty() && !extrude_lod1(b, leaf.centre, fid, c.mesh, scratch)) {
+      // CGAL had to add vertices or lost triangles: the hull always works
+      Building hull = b;
+      Ring pts;
+      for (const auto& p : b.footprint) pts.insert(pts.end(), p.outer.begin(), p.outer.end());
+      hull.footprint = {{geo2::convex_hull(pts), {}}};
+      extra = "triangulation_convex_hull";
+      if (!extrude_lod1(hull, leaf.centre, fid, c.mesh, scratch)) extra = "no_geometry";
+      out.extra_fallbacks.emplace_back(leaf.buildings[fid], extra);
+    }
+    auto t1 = Clock::now();
+    out.model_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
+    derive_edges(c.mesh, first, opt.edges, c.edges);
+    out.derive_ms += ms_since(t1);
+    FeatureRow row;
+    row.source_id = b.source_id;
+    row.name = b.name;
+    row.building = b.building;
+    row.roof_shape = b.roof.shape;
+    std::vector<std::string> fb = b.fallbacks;
+    if (!extra.empty()) fb.push_back(extra);
+    row.fallbacks = join(fb);
+    row.height = static_cast<float>(b.height);
+    row.min_height = static_cast<float>(b.min_height);
+    row.levels = static_cast<int16_t>(b.levels);
+    c.features.push_back(std::move(row));
+  }
+  auto t2 = Clock::now();
+  auto glb = write_glb(c, opt.encode);
+  out.encode_ms = ms_since(t2);
+  if (!glb.ok()) out.error = tile_uri(leaf) + ": " + glb.errors.front();
+  else out.glb = std::move(*glb.value);
+  out.vertices = c.mesh.vertex_count();
+  out.triangles = c.mesh.indices.size() / 3;
+  out.edges = c.edges.lines.size() / 2;
+  return out;
+}
+
+}  // namespace
+
+Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) {
+  Result<RunOutcome> res;
+  res.value = RunOutcome{};
+  auto fail = [&](RunError e, std::string why) {
+    res.value->error = e;
+    res.errors.push_back(std::move(why));
+    return res;
+  };
+  const auto t_start = Clock::now();
+  json timings;
+
+  // ---- read
+  SourceData src;
+  for (const auto& path : opt.inputs) {
+    auto r = read_input(path);
+    if (!r.ok()) return fail(RunError::read, r.errors.empty() ? path + ": read failed" : r.errors.front());
+    auto& d = *r.value;
+    std::move(d.buildings.begin(), d.buildings.end(), std::back_inserter(src.buildings));
+    std::move(d.incomplete.begin(), d.incomplete.end(), std::back_inserter(src.incomplete));
+    src.inputs.insert(src.inputs.end(), d.inputs.begin(), d.inputs.end());
+  }
+  std::stable_sort(src.buildings.begin(), src.buildings.end(),
+                   [](const SourceBuilding& a, const SourceBuilding& b) { return a.source_id < b.source_id; });
+  std::sort(src.incomplete.begin(), src.incomplete.end(),
+            [](const Incomplete& a, const Incomplete& b) { return a.id < b.id; });
+  timings["read"] = ms_since(t_start);
+
+  // ---- frame, repair, heights
+  auto t = Clock::now();
+  const Frame frame = make_frame(src);
+  Counters invalid_tags, fallbacks;
+  std::vector<Building> buildings;
+  buildings.reserve(src.buildings.size());
+  for (std::size_t i = 0; i < src.buildings.size(); ++i) {
+    buildings.push_back(build_building(src.buildings[i], frame, opt.repair, opt.heights, invalid_tags));
+    if (progress && i % 4096 == 0) progress("repair", i, src.buildings.size());
+  }
+  const std::size_t parts = std::count_if(buildings.begin(), buildings.end(), [](const Building& b) { return b.is_part; });
+  const long represented = apply_building_parts(buildings);
+  timings["repair"] = ms_since(t);
+
+  // ---- partition
+  t = Clock::now();
+  TileNode root = partition(buildings, opt.partition);
+  std::vector<TileNode*> leaves;
+  if (!buildings.empty()) collect_leaves(root, leaves);
+  double tile_ms = ms_since(t);
+
+  // ---- per leaf: model, derive, encode (threads pick leaves in turn)
+  std::vector<LeafOut> outs(leaves.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  unsigned nthreads = opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
+  nthreads = std::min<unsigned>(nthreads, std::max<std::size_t>(1, leaves.size()));
+  std::mutex progress_mutex;
+  auto worker = [&] {
+    for (std::size_t i; (i = next++) < leaves.size();) {
+      outs[i] = build_leaf(*leaves[i], buildings, opt);
+      const std::size_t d = ++done;
+      if (progress) {
+        std::lock_guard lock(progress_mutex);
+        progress("tiles", d, leaves.size());
+      }
+    }
+  };
+  const auto t_leaves = Clock::now();
+  std::vector<std::thread> pool;
+  for (unsigned k = 1; k < nthreads; ++k) pool.emplace_back(worker);
+  worker();
+  for (auto& th : pool) th.join();
+  const double leaves_wall = ms_since(t_leaves);
+
+  // ---- write (staging dir, then swap)
+  t = Clock::now();
+  auto dir = OutputDir::begin(opt.output);
+  if (!dir.ok()) return fail(RunError::write, dir.errors.front());
+  double model_ms = 0, derive_ms = 0, encode_ms = 0;
+  std::size_t vertices = 0, triangles = 0, edges = 0, glb_bytes = 0, features_out = 0;
+  std::vector<Incomplete> incomplete = src.incomplete;
+  std::map<uint32_t, std::string> extra;
+  for (std::size_t i = 0; i < leaves.size(); ++i) {
+    LeafOut& o = outs[i];
+    model_ms += o.model_ms, derive_ms += o.derive_ms, encode_ms += o.encode_ms;
+    for (auto& [b, why] : o.extra_fallbacks) extra[b] = why;
+    if (!o.error.empty()) {
+      // a tile that cannot be encoded: its buildings are reported, not lost
+      for (uint32_t b : leaves[i]->buildings) incomplete.push_back({buildings[b].source_id, "tile encoding failed: " + o.error});
+      res.warnings.push_back(o.error);
+      leaves[i]->buildings.clear();
+      continue;
+    }
+    vertices += o.vertices, triangles += o.triangles, edges += o.edges, glb_bytes += o.glb.size();
+    features_out += leaves[i]->buildings.size();
+    if (auto w = dir.value->write(tile_uri(*leaves[i]), o.glb.data(), o.glb.size()); !w.ok())
+      return fail(RunError::write, w.errors.front());
+    std::vector<uint8_t>().swap(o.glb);
+  }
+  for (uint32_t i = 0; i < buildings.size(); ++i) {
+    for (const auto& f : buildings[i].fallbacks) fallbacks.add(f);
+    if (auto it = extra.find(i); it != extra.end()) fallbacks.add(it->second);
+  }
+  std::sort(incomplete.begin(), incomplete.end(), [](const Incomplete& a, const Incomplete& b) { return a.id < b.id; });
+  if (!leaves.empty()) {
+    finish_bounds(root);
+    const json tileset = make_tileset(root, frame, "merian-tiler " MERIAN_VERSION);
+    if (auto w = dir.value->write("tileset.json", canonical_json(tileset)); !w.ok()) return fail(RunError::write, w.errors.front());
+  } else {
+    res.warnings.push_back("no buildings: tileset.json not written");
+  }
+  tile_ms += ms_since(t);
+
+  json counts = {{"buildings_in", src.buildings.size() + src.incomplete.size()},
+                 {"buildings_out", features_out},
+                 {"parts", parts},
+                 {"represented_by_parts", represented},
+                 {"incomplete", incomplete.size()},
+                 {"tiles", leaves.size()},
+                 {"vertices", vertices},
+                 {"triangles", triangles},
+                 {"outline_edges", edges},
+                 {"glb_bytes", glb_bytes}};
+  json fb = json::object(), inv = json::object(), inc = json::array();
+  for (const auto& [k, v] : fallbacks.items) fb[k] = v;
+  for (const auto& [k, v] : invalid_tags.items) inv[k] = v;
+  for (const auto& i : incomplete) inc.push_back({{"id", i.id}, {"reason", i.reason}});
+  // stage times: model/derive/encode are summed over the worker threads;
+  // `tiles_wall` is the wall time of that parallel part.
+  timings["model"] = model_ms;
+  timings["derive"] = derive_ms;
+  timings["encode"] = encode_ms;
+  timings["tiles_wall"] = leaves_wall;
+  timings["tile"] = tile_ms;
+  timings["total"] = ms_since(t_start);
+  json report = {{"input", {{"files", src.inputs}, {"origin", {{"lon", frame.lon0}, {"lat", frame.lat0}, {"height", frame.h0}}}}},
+                 {"options",
+                  {{"max_features_per_tile", opt.partition.max_features_per_tile},
+                   {"max_depth", opt.partition.max_depth},
+                   {"position_error", opt.encode.position_error},
+                   {"normal_bits", opt.encode.normal_bits},
+                   {"crease_degrees", opt.edges.crease_degrees},
+                   {"level_height", opt.heights.level_height},
+                   {"default_height", opt.heights.default_height},
+                   {"max_height", opt.heights.max_height}}},
+                 {"counts", counts},
+                 {"fallbacks", fb},
+                 {"incomplete", inc},
+                 {"invalid_tags", inv},
+                 {"timings_ms", timings}};
+  if (auto w = dir.value->write("report.json", canonical_json(report)); !w.ok()) return fail(RunError::write, w.errors.front());
+  if (auto c = dir.value->commit(); !c.ok()) return fail(RunError::write, c.errors.front());
+  res.value->report = std::move(report);
+  return res;
+}
+
+}  // namespace merian

@@ -1,0 +1,85 @@
+// GeoJSON (and any other OGR vector source) reader. Every feature of every
+// layer is a building object: Polygon and MultiPolygon geometries become
+// rings (transformed to WGS84 lon/lat if the layer has another CRS); features
+// without a polygonal geometry are reported incomplete. Attributes become
+// tags, so `height`, `building:levels`... mean the same as in OSM.
+#include <memory>
+
+#include <gdal_priv.h>
+#include <ogr_spatialref.h>
+#include <ogrsf_frmts.h>
+
+#include "merian/pipeline.h"
+
+namespace merian {
+namespace {
+
+LonLatRing ring_of(const OGRLinearRing* r) {
+  LonLatRing out;
+  if (!r) return out;
+  const int n = r->getNumPoints();
+  out.reserve(n);
+  for (int i = 0; i < n; ++i) out.push_back({r->getX(i), r->getY(i)});
+  // As given: closed rings repeat the first vertex; repair closes the others.
+  return out;
+}
+
+void add_polygon(const OGRPolygon* p, SourceBuilding& b) {
+  b.outers.push_back(ring_of(p->getExteriorRing()));
+  for (int i = 0; i < p->getNumInteriorRings(); ++i) b.inners.push_back(ring_of(p->getInteriorRing(i)));
+}
+
+}  // namespace
+
+Result<SourceData> read_ogr(const std::string& path) {
+  GDALAllRegister();
+  std::unique_ptr<GDALDataset> ds(
+      GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
+  if (!ds) return Result<SourceData>::failure(path + ": cannot open as a vector data source");
+  SourceData out;
+  out.inputs.push_back(path);
+  OGRSpatialReference wgs84;
+  wgs84.SetWellKnownGeogCS("WGS84");
+  wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  for (OGRLayer* layer : ds->GetLayers()) {
+    std::unique_ptr<OGRCoordinateTransformation> ct;
+    if (const OGRSpatialReference* srs = layer->GetSpatialRef(); srs && !srs->IsSame(&wgs84))
+      ct.reset(OGRCreateCoordinateTransformation(srs, &wgs84));
+    const std::string lname = ds->GetLayerCount() > 1 ? std::string(layer->GetName()) + "/" : "";
+    for (auto& f : *layer) {
+      SourceBuilding b;
+      const int idf = f->GetFieldIndex("id");
+      b.source_id = lname + (idf >= 0 && f->IsFieldSetAndNotNull(idf) ? f->GetFieldAsString(idf)
+                                                                     : std::to_string(f->GetFID()));
+      for (int i = 0; i < f->GetFieldCount(); ++i)
+        if (f->IsFieldSetAndNotNull(i) && i != idf)
+          b.tags.items.emplace_back(f->GetFieldDefnRef(i)->GetNameRef(), f->GetFieldAsString(i));
+      if (!b.tags.find("building") && !b.tags.find("building:part")) b.tags.items.emplace_back("building", "yes");
+      if (const auto* v = b.tags.find("building:part"); v && !b.tags.find("building")) b.is_part = true;
+      OGRGeometry* g = f->GetGeometryRef();
+      if (g && ct) g->transform(ct.get());
+      const auto type = g ? wkbFlatten(g->getGeometryType()) : wkbNone;
+      if (type == wkbPolygon) {
+        add_polygon(g->toPolygon(), b);
+      } else if (type == wkbMultiPolygon) {
+        for (const auto* p : g->toMultiPolygon()) add_polygon(p, b);
+      } else {
+        out.incomplete.push_back({b.source_id, g ? "geometry is not a polygon" : "no geometry"});
+        continue;
+      }
+      out.buildings.push_back(std::move(b));
+    }
+  }
+  return Result<SourceData>::success(std::move(out));
+}
+
+Result<SourceData> read_input(const std::string& path) {
+  auto ends = [&](const char* s) {
+    const std::string e = s;
+    return path.size() >= e.size() && path.compare(path.size() - e.size(), e.size(), e) == 0;
+  };
+  if (ends(".pbf") || ends(".osm") || ends(".osm.bz2") || ends(".osm.gz")) return read_osm(path);
+  return read_ogr(path);
+}
+
+}  // namespace merian

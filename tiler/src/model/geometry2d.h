@@ -1,0 +1,88 @@
+// Small exact-enough 2D predicates on ENU metres (doubles), shared by repair,
+// parts and tests. Orientation tests use plain doubles: footprints are a few
+// hundred metres across, far inside double precision.
+#pragma once
+#include <algorithm>
+#include <cmath>
+
+#include "merian/model.h"
+
+namespace merian::geo2 {
+
+inline double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+// Signed area (shoelace), positive for counter-clockwise.
+inline double signed_area(const Ring& r) {
+  double a = 0;
+  for (std::size_t i = 0, n = r.size(); i < n; ++i) {
+    const Vec2& p = r[i];
+    const Vec2& q = r[(i + 1) % n];
+    a += p.x * q.y - q.x * p.y;
+  }
+  return 0.5 * a;
+}
+
+inline Vec2 centroid(const Ring& r) {
+  double a = 0, cx = 0, cy = 0;
+  for (std::size_t i = 0, n = r.size(); i < n; ++i) {
+    const Vec2& p = r[i];
+    const Vec2& q = r[(i + 1) % n];
+    const double w = p.x * q.y - q.x * p.y;
+    a += w, cx += (p.x + q.x) * w, cy += (p.y + q.y) * w;
+  }
+  if (std::fabs(a) < 1e-12) {
+    Vec2 m;
+    for (const auto& p : r) m.x += p.x / r.size(), m.y += p.y / r.size();
+    return m;
+  }
+  return {cx / (3 * a), cy / (3 * a)};
+}
+
+// Even-odd point in ring.
+inline bool inside(const Ring& r, const Vec2& p) {
+  bool in = false;
+  for (std::size_t i = 0, n = r.size(), j = n - 1; i < n; j = i++) {
+    const Vec2& a = r[i];
+    const Vec2& b = r[j];
+    if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x) in = !in;
+  }
+  return in;
+}
+
+inline bool on_segment(const Vec2& a, const Vec2& b, const Vec2& p) {
+  return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y &&
+         p.y <= std::max(a.y, b.y);
+}
+
+// Closed segments ab and cd share a point.
+inline bool segments_intersect(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  const double d1 = cross(c, d, a), d2 = cross(c, d, b), d3 = cross(a, b, c), d4 = cross(a, b, d);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
+  if (d1 == 0 && on_segment(c, d, a)) return true;
+  if (d2 == 0 && on_segment(c, d, b)) return true;
+  if (d3 == 0 && on_segment(a, b, c)) return true;
+  if (d4 == 0 && on_segment(a, b, d)) return true;
+  return false;
+}
+
+// Andrew's monotone chain; counter-clockwise, no collinear points.
+inline Ring convex_hull(Ring pts) {
+  std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  if (pts.size() < 3) return pts;
+  Ring h(2 * pts.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+}  // namespace merian::geo2

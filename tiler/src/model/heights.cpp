@@ -1,0 +1,134 @@
+// Heights from tags (OSM Simple 3D Buildings conventions):
+//   top    = `height`, else `building:levels` × level_height + roof height,
+//            else default_height (fallback "default_height");
+//   bottom = `min_height`, else `building:min_level` × level_height, else 0;
+//   roof height = `roof:height`, else `roof:levels` × level_height, else 0
+//            (LoD1 keeps the roof inside the prism; LoD2 will cut it out).
+// Lengths may carry a unit ("12 m", "12m", "40 ft", "10'6\""); a list
+// "3;4" takes the first value; a decimal comma "12,5" is read as 12.5 — the
+// last two are counted as invalid tags, as is anything else unparseable
+// (which then counts as missing). Heights above max_height are clamped
+// (fallback "height_clamped"); a bottom at or above the top is dropped.
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <string_view>
+
+#include "merian/pipeline.h"
+
+namespace merian {
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  return s;
+}
+
+// Parses a length in metres; `suspicious` is set for lists and decimal commas.
+bool parse_length(std::string_view s, double& out, bool& suspicious) {
+  suspicious = false;
+  if (auto semi = s.find(';'); semi != std::string_view::npos) s = s.substr(0, semi), suspicious = true;
+  std::string t(trim(s));
+  if (auto comma = t.find(','); comma != std::string::npos) t[comma] = '.', suspicious = true;
+  if (t.empty()) return false;
+  const char* begin = t.c_str();
+  char* end = nullptr;
+  const double v = std::strtod(begin, &end);
+  if (end == begin || !std::isfinite(v)) return false;
+  std::string_view unit = trim(std::string_view(end));
+  if (unit.empty() || unit == "m" || unit == "meter" || unit == "meters" || unit == "metre" || unit == "metres") {
+    out = v;
+  } else if (unit == "ft" || unit == "feet" || unit == "'") {
+    out = v * 0.3048;
+  } else if (unit.front() == '\'') {  // feet and inches: 10'6"
+    std::string rest(trim(unit.substr(1)));
+    char* e2 = nullptr;
+    const double inches = std::strtod(rest.c_str(), &e2);
+    if (e2 == rest.c_str() || trim(std::string_view(e2)) != "\"") return false;
+    out = v * 0.3048 + inches * 0.0254;
+  } else {
+    return false;
+  }
+  return out >= 0;
+}
+
+bool parse_count(std::string_view s, double& out, bool& suspicious) {
+  double v;
+  if (!parse_length(s, v, suspicious)) return false;
+  // a count has no unit; parse_length accepted "3 m" → reject by re-checking
+  std::string t(trim(s.substr(0, s.find(';'))));
+  for (char c : t)
+    if (std::isalpha(static_cast<unsigned char>(c))) return false;
+  out = v;
+  return true;
+}
+
+// roof:shape values of Simple 3D Buildings and common OSM practice.
+constexpr std::array<std::string_view, 22> kRoofShapes = {
+    "flat", "skillion", "gabled", "half-hipped", "hipped", "pyramidal", "gambrel", "mansard",
+    "dome", "onion", "round", "saltbox", "side_hipped", "side_half-hipped", "crosspitched",
+    "sawtooth", "butterfly", "cone", "quadruple_saltbox", "double_saltbox", "many", "tented"};
+
+void note(Building& b, const char* reason) {
+  if (std::find(b.fallbacks.begin(), b.fallbacks.end(), reason) == b.fallbacks.end()) b.fallbacks.emplace_back(reason);
+}
+
+}  // namespace
+
+void resolve_heights(const Tags& tags, const HeightOptions& opt, Building& b, Counters& invalid) {
+  auto length = [&](const char* key, double& v) {
+    const std::string* s = tags.find(key);
+    if (!s) return false;
+    bool sus;
+    const bool ok = parse_length(*s, v, sus);
+    if (!ok || sus) invalid.add(key);
+    return ok;
+  };
+  auto count = [&](const char* key, double& v) {
+    const std::string* s = tags.find(key);
+    if (!s) return false;
+    bool sus;
+    const bool ok = parse_count(*s, v, sus);
+    if (!ok || sus) invalid.add(key);
+    return ok;
+  };
+
+  double roof_h = 0, roof_levels = 0, levels = 0, min_level = 0, h = 0, min_h = 0;
+  if (length("roof:height", roof_h)) {
+  } else if (count("roof:levels", roof_levels)) {
+    roof_h = roof_levels * opt.level_height;
+  }
+  const bool has_levels = count("building:levels", levels);
+  if (has_levels) b.levels = static_cast<int>(std::min(levels, 32767.0));
+  if (length("height", h) && h > 0) {
+  } else if (has_levels && levels > 0) {
+    h = levels * opt.level_height + roof_h;
+    note(b, "height_from_levels");
+  } else {
+    h = opt.default_height + roof_h;
+    note(b, "default_height");
+  }
+  if (!length("min_height", min_h)) {
+    min_h = count("building:min_level", min_level) ? min_level * opt.level_height : 0;
+  }
+  if (h > opt.max_height) {
+    h = opt.max_height;
+    note(b, "height_clamped");
+  }
+  if (min_h >= h) {
+    min_h = 0;
+    note(b, "min_height_dropped");
+  }
+  b.height = h;
+  b.min_height = min_h;
+  b.roof.height = std::min(roof_h, h - min_h);
+  if (const std::string* shape = tags.find("roof:shape")) {
+    b.roof.shape = *shape;
+    if (std::find(kRoofShapes.begin(), kRoofShapes.end(), *shape) == kRoofShapes.end()) invalid.add("roof:shape");
+  }
+}
+
+}  // namespace merian

@@ -1,0 +1,88 @@
+// Cap triangulation: CGAL 5.5 constrained Delaunay triangulation of a polygon
+// with holes, inside faces found by nesting level (flood fill from the
+// infinite face, crossing a constraint raises the level; odd = inside), as in
+// the CGAL 2D triangulation manual's "polygon with holes" example. Kept in its
+// own TU: CGAL is heavy to compile.
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <deque>
+
+#include "merian/pipeline.h"
+
+namespace merian {
+namespace {
+
+struct VInfo {
+  uint32_t id = UINT32_MAX;  // UINT32_MAX: a vertex CGAL added (constraints crossed)
+};
+struct FInfo {
+  int nesting = -1;
+  bool inside() const { return nesting % 2 == 1; }
+};
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<VInfo, K>;
+using Fbi = CGAL::Triangulation_face_base_with_info_2<FInfo, K>;
+using Fb = CGAL::Constrained_triangulation_face_base_2<K, Fbi>;
+using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
+
+void mark_domains(CDT& cdt) {
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().nesting = -1;
+  std::deque<std::pair<CDT::Face_handle, int>> border{{cdt.infinite_face(), 0}};
+  while (!border.empty()) {
+    auto [start, level] = border.front();
+    border.pop_front();
+    if (start->info().nesting != -1) continue;
+    std::deque<CDT::Face_handle> queue{start};
+    while (!queue.empty()) {
+      CDT::Face_handle fh = queue.front();
+      queue.pop_front();
+      if (fh->info().nesting != -1) continue;
+      fh->info().nesting = level;
+      for (int i = 0; i < 3; ++i) {
+        CDT::Face_handle n = fh->neighbor(i);
+        if (n->info().nesting != -1) continue;
+        if (cdt.is_constrained({fh, i})) border.emplace_back(n, level + 1);
+        else queue.push_back(n);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+bool triangulate_polygon(const Polygon& poly, std::vector<uint32_t>& out) {
+  CDT cdt;
+  uint32_t next = 0;
+  bool clean = true;
+  auto add_ring = [&](const Ring& r) {
+    if (r.size() < 3) return;
+    CDT::Vertex_handle first, prev;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      CDT::Vertex_handle v = cdt.insert(K::Point_2(r[i].x, r[i].y));
+      if (v->info().id == UINT32_MAX) v->info().id = next;
+      else clean = false;  // the same point twice (touching rings)
+      ++next;
+      if (i == 0) first = v;
+      else if (prev != v) cdt.insert_constraint(prev, v);
+      prev = v;
+    }
+    if (prev != first) cdt.insert_constraint(prev, first);
+  };
+  add_ring(poly.outer);
+  for (const auto& h : poly.holes) add_ring(h);
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
+    if (v->info().id == UINT32_MAX) return false;  // constraints intersected
+  mark_domains(cdt);
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (!f->info().inside()) continue;
+    for (int k = 0; k < 3; ++k) out.push_back(f->vertex(k)->info().id);
+  }
+  return clean;
+}
+
+}  // namespace merian
