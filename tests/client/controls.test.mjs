@@ -96,3 +96,12 @@ test('frameBox looks at the box centre from the documented distance', () => {
   close(hit[0], 50, 1e-6, 'x'); close(hit[1], -20, 1e-6, 'y');
   close(Math.hypot(...cam.eye.map((v, i) => v - hit[i])), (0.6 * 2000) / Math.tan(Math.PI / 8), 1e-6, 'distance');
 });
+
+test('controls axes equal camera.js (RENDER) axes', async () => {
+  const camera = await import('../../client/src/core/camera.js');
+  for (const [h, p] of [[0, -45], [123, -10], [300, -90], [45, -89.999]]) {
+    const a = cameraAxes({ heading: h, pitch: p });
+    const b = camera.cameraAxes(h, p);
+    for (const k of ['forward', 'right', 'up']) for (let i = 0; i < 3; i++) close(a[k][i], b[k][i], 1e-12, `${k}[${i}] at ${h}/${p}`);
+  }
+});

@@ -153,7 +153,9 @@ export class Tileset {
     this.rootTransform = rootTransform;
     this.rootInverse = rootInverse;
     this.geometricError = json.geometricError;
-    this.fetch = options.fetch || globalThis.fetch;
+    // Called unbound: window.fetch throws "Illegal invocation" with another `this`.
+    const f = options.fetch || ((...a) => globalThis.fetch(...a));
+    this.fetch = (url) => f(url);
     this.parseContent = options.parseContent || (async (buffer) => ok({ byteLength: buffer.byteLength }));
     this.disposeContent = options.disposeContent || (() => {});
     this.maxConcurrent = options.maxConcurrent ?? 4;

@@ -1,0 +1,130 @@
+// Entry point of the browser viewer (client/index.html). Reads the URL parameters,
+// checks WebGL2, loads style, Draco decoder and tileset, and exposes
+// window.merianViewer = {whenIdle(), pick(x, y), camera, setCamera(c), style,
+// setStyle(s), status(), ready} for tests and embedding.
+import { parseViewerParams } from './core/params.js';
+import { Viewer } from './ui/viewer.js';
+import { createPanel } from './ui/panel.js';
+import { createInfoBox } from './ui/info.js';
+import { loadDracoDecoder } from './ui/draco.js';
+
+const canvas = document.getElementById('merian-canvas');
+const messageBox = document.getElementById('merian-message');
+const statusLine = document.getElementById('merian-status');
+const container = document.getElementById('merian-viewer');
+
+function showMessage(text) {
+  messageBox.textContent = text;
+  messageBox.hidden = false;
+}
+
+let viewer = null;
+let fatal = null;
+let resolveReady;
+let rejectReady;
+const ready = new Promise((res, rej) => { resolveReady = res; rejectReady = rej; });
+ready.catch(() => {}); // reported through the page message and whenIdle()
+
+const info = createInfoBox(container);
+
+function pickAt(x, y) {
+  if (!viewer) return null;
+  const hit = viewer.pick(x, y);
+  info.show(hit ? hit.properties : null);
+  return hit;
+}
+
+window.merianViewer = {
+  ready,
+  whenIdle: () => ready.then((v) => v.whenIdle()),
+  pick: (x, y) => pickAt(x, y),
+  get camera() { return viewer ? viewer.camera : null; },
+  set camera(c) { if (viewer) viewer.setGeodeticCamera(c); },
+  setCamera: (c) => viewer && viewer.setGeodeticCamera(c),
+  get style() { return viewer ? structuredClone(viewer.style) : null; },
+  setStyle: (s) => { if (viewer) { viewer.setStyle(s); panel && panel.setStyle(s); } },
+  roofPoints: (n) => (viewer ? viewer.roofPoints(n) : []),
+  project: (p) => (viewer ? viewer.projectToScreen(p) : null),
+  get frames() { return viewer ? viewer.frames : 0; },
+  status: () => (viewer ? viewer.summary() : { error: fatal }),
+  get error() { return fatal; },
+};
+let panel = null;
+
+function die(message) {
+  fatal = message;
+  showMessage(message);
+  console.error(`merian: ${message}`);
+  rejectReady(new Error(message));
+}
+
+async function fetchJson(url, what) {
+  let res;
+  try {
+    res = await fetch(url);
+  } catch (err) {
+    throw new Error(`${what} ${url}: request failed: ${err.message}`);
+  }
+  if (!res.ok) throw new Error(`${what} ${url}: HTTP ${res.status}`);
+  try {
+    return await res.json();
+  } catch (err) {
+    throw new Error(`${what} ${url}: not JSON: ${err.message}`);
+  }
+}
+
+async function main() {
+  const p = parseViewerParams(location.search);
+  if (!p.ok) return die(p.error);
+  for (const w of p.warnings) console.warn(`merian: ${w}`);
+  const params = p.value;
+
+  // Canvas size: exactly w × h with both given (tests), else the window at the device pixel ratio.
+  if (params.width) {
+    container.classList.add('fixed-size');
+    canvas.width = params.width;
+    canvas.height = params.height;
+    canvas.style.width = `${params.width}px`;
+    canvas.style.height = `${params.height}px`;
+  } else {
+    const fit = () => {
+      const dpr = window.devicePixelRatio || 1;
+      canvas.width = Math.max(1, Math.round(canvas.clientWidth * dpr));
+      canvas.height = Math.max(1, Math.round(canvas.clientHeight * dpr));
+      if (viewer) viewer.requestRender();
+    };
+    fit();
+    new ResizeObserver(fit).observe(canvas);
+  }
+
+  const gl = canvas.getContext('webgl2', { antialias: false, preserveDrawingBuffer: true, premultipliedAlpha: false });
+  if (!gl) return die('This viewer needs WebGL2, which this browser does not provide.');
+  if (!gl.getExtension('EXT_color_buffer_float')) return die('This viewer needs the WebGL2 extension EXT_color_buffer_float (float render targets), which this browser does not provide.');
+
+  let style, draco, renderer;
+  try {
+    const gpu = import('./gl/index.js');
+    [style, draco] = await Promise.all([
+      fetchJson(`/styles/${params.style}.json`, 'style'),
+      loadDracoDecoder('/vendor/draco3d/'),
+    ]);
+    const { createNprRenderer } = await gpu;
+    renderer = await createNprRenderer(gl, { style, shaderBase: '/shaders/' });
+  } catch (err) {
+    return die(err.message);
+  }
+
+  viewer = new Viewer({
+    canvas, renderer, draco, style, params,
+    onStatus: (s) => {
+      statusLine.textContent = `${s.drawn}/${s.selected} tiles${s.pending ? `, loading ${s.pending}` : ''}${s.failed ? `, ${s.failed} failed` : ''}`;
+    },
+    onPick: (hit) => info.show(hit ? hit.properties : null),
+  });
+  const opened = await viewer.open(`/tilesets/${params.tileset}/tileset.json`);
+  if (!opened.ok) return die(opened.error);
+  panel = createPanel(container, style, (s) => viewer.setStyle(s));
+  resolveReady(viewer);
+}
+
+main().catch((err) => die(`unexpected error: ${err && err.message ? err.message : err}`));
