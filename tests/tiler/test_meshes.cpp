@@ -69,3 +69,38 @@ std::size_t outline_pairs_not_triangle_edges(const std::vector<uint32_t>& tris,
 }
 
 }  // namespace merian::test
+
+#include <map>
+#include <tuple>
+
+namespace merian::test {
+
+ClosedCheck check_closed(const std::vector<float>& pos, const std::vector<uint32_t>& fids,
+                         const std::vector<uint32_t>& idx, long fid) {
+  ClosedCheck r;
+  std::map<std::tuple<float, float, float, uint32_t>, uint32_t> weld;
+  auto id = [&](uint32_t v) {
+    auto key = std::make_tuple(pos[3 * v], pos[3 * v + 1], pos[3 * v + 2], fids[v]);
+    return weld.emplace(key, static_cast<uint32_t>(weld.size())).first->second;
+  };
+  std::map<std::pair<uint32_t, uint32_t>, int> directed;
+  for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
+    if (fid >= 0 && fids[idx[t]] != static_cast<uint32_t>(fid)) continue;
+    ++r.triangles;
+    const float* a = &pos[3 * idx[t]];
+    const float* b = &pos[3 * idx[t + 1]];
+    const float* c = &pos[3 * idx[t + 2]];
+    r.volume += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+                 a[2] * (b[0] * c[1] - b[1] * c[0])) / 6.0;
+    for (int k = 0; k < 3; ++k) ++directed[{id(idx[t + k]), id(idx[t + (k + 1) % 3])}];
+  }
+  for (const auto& [e, n] : directed) {
+    const auto rev = directed.find({e.second, e.first});
+    const int back = rev == directed.end() ? 0 : rev->second;
+    if (n + back != 2) ++r.edges_not_twice;
+    if (n > 1) ++r.edges_same_direction;
+  }
+  return r;
+}
+
+}  // namespace merian::test

@@ -14,3 +14,19 @@ std::size_t outline_pairs_not_triangle_edges(const std::vector<uint32_t>& tris,
                                              const std::vector<uint32_t>& outline);
 
 }  // namespace merian::test
+
+namespace merian::test {
+
+struct ClosedCheck {
+  std::size_t triangles = 0;
+  std::size_t edges_not_twice = 0;       // undirected edges not used by exactly two triangles
+  std::size_t edges_same_direction = 0;  // used twice in the same direction: orientation flips
+  double volume = 0;                     // divergence theorem; > 0 for outward-facing triangles
+};
+
+// Welds vertices by exact position (per feature id) and checks the triangles
+// of feature `fid` (all if fid < 0) form closed, consistently oriented shells.
+ClosedCheck check_closed(const std::vector<float>& positions, const std::vector<uint32_t>& feature_ids,
+                         const std::vector<uint32_t>& indices, long fid = -1);
+
+}  // namespace merian::test

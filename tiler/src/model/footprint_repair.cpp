@@ -20,6 +20,26 @@ void note(std::vector<std::string>& fallbacks, const char* reason) {
   if (std::find(fallbacks.begin(), fallbacks.end(), reason) == fallbacks.end()) fallbacks.emplace_back(reason);
 }
 
+bool self_intersects(const Ring& r) {
+  const std::size_t n = r.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& a = r[i];
+    const Vec2& b = r[(i + 1) % n];
+    const double x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x), y0 = std::min(a.y, b.y), y1 = std::max(a.y, b.y);
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // neighbours share a vertex
+      const Vec2& c = r[j];
+      const Vec2& d = r[(j + 1) % n];
+      if (std::max(c.x, d.x) < x0 || std::min(c.x, d.x) > x1 || std::max(c.y, d.y) < y0 || std::min(c.y, d.y) > y1)
+        continue;
+      if (segments_intersect(a, b, c, d)) return true;
+    }
+    // adjacent segments overlapping (a turn of ~360°) is caught by the spike
+    // removal in clean_ring.
+  }
+  return false;
+}
+
 // Cleans one ring in place; returns false if nothing with area is left.
 bool clean_ring(Ring& r, const RepairOptions& opt, std::vector<std::string>& fallbacks) {
   r.erase(std::remove_if(r.begin(), r.end(), [](const Vec2& p) { return !std::isfinite(p.x) || !std::isfinite(p.y); }),
@@ -57,31 +77,14 @@ bool clean_ring(Ring& r, const RepairOptions& opt, std::vector<std::string>& fal
       }
     }
   }
-  if (r.size() < 3 || std::fabs(signed_area(r)) < opt.min_area) {
+  // A figure-eight can have zero signed area and still cover ground: the
+  // caller's self-intersection test turns it into its hull.
+  if (r.size() < 3 || (std::fabs(signed_area(r)) < opt.min_area &&
+                       !(self_intersects(r) && std::fabs(signed_area(convex_hull(r))) >= opt.min_area))) {
     note(fallbacks, "zero_area_ring");
     return false;
   }
   return true;
-}
-
-bool self_intersects(const Ring& r) {
-  const std::size_t n = r.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2& a = r[i];
-    const Vec2& b = r[(i + 1) % n];
-    const double x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x), y0 = std::min(a.y, b.y), y1 = std::max(a.y, b.y);
-    for (std::size_t j = i + 1; j < n; ++j) {
-      if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // neighbours share a vertex
-      const Vec2& c = r[j];
-      const Vec2& d = r[(j + 1) % n];
-      if (std::max(c.x, d.x) < x0 || std::min(c.x, d.x) > x1 || std::max(c.y, d.y) < y0 || std::min(c.y, d.y) > y1)
-        continue;
-      if (segments_intersect(a, b, c, d)) return true;
-    }
-    // adjacent segments overlapping (a turn of ~360°) is caught by the spike
-    // removal in clean_ring.
-  }
-  return false;
 }
 
 bool rings_touch(const Ring& p, const Ring& q) {
