@@ -5,6 +5,10 @@
 #include <iostream>
 #include <system_error>
 
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
+
 #include "http/http_util.h"
 #include "http/paths.h"
 #include "render/thumbnail.h"
@@ -138,9 +142,13 @@ void App::install_routes() {
   http_.set_payload_max_length(1 << 20);  // nothing here takes a body
   // The library's default adds SO_REUSEPORT, which lets a second server bind a port
   // that is in use and silently share its connections: keep SO_REUSEADDR only.
+  // TCP_NODELAY (inherited by accepted sockets): headers and body go out in two
+  // writes, and Nagle plus the peer's delayed ACK would add ~40 ms to each response.
+  http_.set_tcp_nodelay(true);
   http_.set_socket_options([](socket_t sock) {
     int yes = 1;
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, reinterpret_cast<const void*>(&yes), sizeof(yes));
+    setsockopt(sock, IPPROTO_TCP, TCP_NODELAY, reinterpret_cast<const void*>(&yes), sizeof(yes));
   });
   http_.set_default_headers({{"Access-Control-Allow-Origin", "*"},
                              {"Access-Control-Expose-Headers", "ETag, Content-Length, Content-Encoding"}});
