@@ -130,3 +130,27 @@ test('8 concurrent thumbnails all succeed with identical bytes', async (t) => {
   assert.deepEqual(mixed.map((r) => r.status), [200, 400, 200, 200]);
   assert.ok(mixed[3].body.equals(results[0].body));
 });
+
+test('a full render queue answers 503 with Retry-After, and recovers', async (t) => {
+  if (!haveHelsinki) {
+    if (requireHelsinki) assert.fail(`no tileset at ${helsinki}`);
+    return t.skip(`no Helsinki tileset at ${helsinki}`);
+  }
+  const busy = await startServer({ tilesets: { helsinki }, args: ['--thumbnail-concurrency', '1', '--thumbnail-queue', '0'] });
+  try {
+    const { lon, lat } = originOf(helsinki);
+    const url = busy.url + q({ tileset: 'helsinki', lon, lat, height: 900, pitch: -50, w: 1024, h: 1024 });
+    const results = await Promise.all(Array.from({ length: 6 }, () => get(url)));
+    const codes = results.map((r) => r.status);
+    assert.ok(codes.includes(200), `one render went through: ${codes}`);
+    assert.ok(codes.includes(503), `the others were turned away: ${codes}`);
+    for (const r of results.filter((x) => x.status === 503)) {
+      assert.equal(r.headers['retry-after'], '1');
+      assert.match(JSON.parse(r.body).reason, /queue full/);
+    }
+    assert.ok(codes.every((c) => c === 200 || c === 503), `${codes}`);
+    assert.equal((await get(url)).status, 200, 'serves again once idle');
+  } finally {
+    await busy.stop();
+  }
+});

@@ -178,6 +178,12 @@ const std::vector<Spec>& table() {
          return s.str();
        }},
 
+      {"thumbnail-concurrency", "N", "Thumbnails",
+       "renders at once; 0 = one per core (the rest wait, keeping HTTP threads for tiles)", false, true,
+       int_setter(&ServerOptions::thumbnail_concurrency, 0, 64), int_show(&ServerOptions::thumbnail_concurrency)},
+      {"thumbnail-queue", "N", "Thumbnails", "thumbnail requests allowed to wait; more get 503 + Retry-After",
+       false, true, int_setter(&ServerOptions::thumbnail_queue, 0, 4096), int_show(&ServerOptions::thumbnail_queue)},
+
       {"tiles-max-age", "S", "Caching", "Cache-Control max-age of tile content (.glb)", false, true,
        int_setter(&ServerOptions::tiles_max_age, 0, 31536000), int_show(&ServerOptions::tiles_max_age)},
       {"thumbnail-max-age", "S", "Caching", "Cache-Control max-age of thumbnails", false, true,

@@ -30,6 +30,8 @@ struct ServerOptions {
   int thumbnail_max_size = 2048;
   long long thumbnail_max_pixels = 2048LL * 1024;
   double thumbnail_max_sse = 16;
+  int thumbnail_concurrency = 0;  // renders at once; 0 = the number of cores
+  int thumbnail_queue = 32;       // requests waiting for a render slot before 503
   int tiles_max_age = 3600;
   int thumbnail_max_age = 60;
   bool access_log = false;

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iostream>
 #include <system_error>
+#include <thread>
 
 #include <netinet/in.h>
 #include <netinet/tcp.h>
@@ -112,6 +113,9 @@ Result<std::unique_ptr<App>> App::create(const ServerOptions& options, ExitCode*
     app->default_style_ = app->styles_.begin()->first;
   }
 
+  app->render_free_ = options.thumbnail_concurrency > 0
+                          ? options.thumbnail_concurrency
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   app->limits_ = ThumbnailLimits{options.thumbnail_default_size, options.thumbnail_min_size,
                                  options.thumbnail_max_size, options.thumbnail_max_pixels};
 #ifdef MERIAN_HAVE_RENDER
@@ -300,6 +304,27 @@ void App::handle_thumbnail(const httplib::Request& req, httplib::Response& res) 
   rq.height = q.height;
   rq.style = st->second;
   rq.max_sse = options_.thumbnail_max_sse;
+  {
+    std::unique_lock lock(render_mutex_);
+    if (render_free_ == 0 && render_waiting_ >= options_.thumbnail_queue) {
+      res.set_header("Retry-After", "1");
+      return send_error(res, 503, "thumbnail queue full (" + std::to_string(render_waiting_) + " waiting)");
+    }
+    ++render_waiting_;
+    render_cv_.wait(lock, [this] { return render_free_ > 0; });
+    --render_waiting_;
+    --render_free_;
+  }
+  struct Release {
+    App* app;
+    ~Release() {
+      {
+        std::lock_guard lock(app->render_mutex_);
+        ++app->render_free_;
+      }
+      app->render_cv_.notify_one();
+    }
+  } release{this};
   auto png = renderer_->render_png(rq);
   if (!png.ok()) return send_error(res, 500, "render failed: " + join(png.errors));
 

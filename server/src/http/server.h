@@ -1,7 +1,10 @@
 // The merian-server application: routes (URL layout in docs/server.md), served
 // roots, styles, and the one shared thumbnail renderer.
 #pragma once
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <map>
 #include <memory>
 #include <string>
@@ -54,6 +57,11 @@ class App {
   std::unique_ptr<render::Renderer> renderer_;
   std::string renderer_error_;
   ThumbnailLimits limits_;
+  // Render slots: a counting gate with a bounded queue (see --thumbnail-concurrency).
+  std::mutex render_mutex_;
+  std::condition_variable render_cv_;
+  int render_free_ = 1;
+  int render_waiting_ = 0;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 
