@@ -7,6 +7,13 @@ import { spawn } from 'node:child_process';
 import { existsSync } from 'node:fs';
 import { repoRoot, serverBin } from './paths.mjs';
 
+const live = new Set();
+process.on('exit', () => {
+  for (const c of live) {
+    try { c.kill('SIGKILL'); } catch { /* already gone */ }
+  }
+});
+
 const LISTEN_RE = /^merian-server listening on (http:\/\/[^\s:]+:(\d+))\s*$/m;
 
 export async function startServer({ tilesets = {}, mounts = {}, args = [], env = {}, timeoutMs = 20000 } = {}) {
@@ -52,6 +59,14 @@ export async function startServer({ tilesets = {}, mounts = {}, args = [], env =
       reject(new Error(`merian-server exited (code ${code}, signal ${signal}) before listening\n${stderr}`));
     });
   });
+
+  // A test that forgets stop() must not hang its process or leave a server behind:
+  // the child does not hold the event loop open, and is killed when node exits.
+  live.add(child);
+  exited.then(() => live.delete(child));
+  child.unref();
+  child.stdout.unref?.();
+  child.stderr.unref?.();
 
   let stopping = null;
   async function stop() {
