@@ -5,6 +5,7 @@
 // tags, so `height`, `building:levels`... mean the same as in OSM.
 #include <memory>
 
+#include <cpl_error.h>
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
@@ -33,6 +34,10 @@ void add_polygon(const OGRPolygon* p, SourceBuilding& b) {
 
 Result<SourceData> read_ogr(const std::string& path) {
   GDALAllRegister();
+  // GDAL's own warnings (e.g. "Non closed ring detected") are not errors of
+  // the run: repair names what it fixed, per building, in the report.
+  CPLPushErrorHandler(CPLQuietErrorHandler);
+  struct Pop { ~Pop() { CPLPopErrorHandler(); } } pop;
   std::unique_ptr<GDALDataset> ds(
       GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
   if (!ds) return Result<SourceData>::failure(path + ": cannot open as a vector data source");

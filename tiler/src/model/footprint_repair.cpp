@@ -87,10 +87,13 @@ bool clean_ring(Ring& r, const RepairOptions& opt, std::vector<std::string>& fal
   return true;
 }
 
-bool rings_touch(const Ring& p, const Ring& q) {
+// Rings closer than `tol` anywhere: a hole "touching" its shell through
+// lon/lat → ENU rounding is as bad as one sharing an edge exactly (the walls
+// between them would be non-manifold or millimetres thick).
+bool rings_touch(const Ring& p, const Ring& q, double tol) {
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::size_t j = 0; j < q.size(); ++j)
-      if (segments_intersect(p[i], p[(i + 1) % p.size()], q[j], q[(j + 1) % q.size()])) return true;
+      if (segments_near(p[i], p[(i + 1) % p.size()], q[j], q[(j + 1) % q.size()], tol)) return true;
   return false;
 }
 
@@ -116,9 +119,9 @@ std::vector<Polygon> repair_footprint(const std::vector<Ring>& outers_in, const 
     for (auto& p : polys)
       if (inside(p.outer, h[0])) { owner = &p; break; }
     if (!owner) { note(fallbacks, "hole_outside_shell_dropped"); continue; }
-    if (self_intersects(h) || rings_touch(owner->outer, h)) { note(fallbacks, "hole_touching_shell_dropped"); continue; }
+    if (self_intersects(h) || rings_touch(owner->outer, h, 2 * opt.snap)) { note(fallbacks, "hole_touching_shell_dropped"); continue; }
     bool clash = false;
-    for (const auto& o : owner->holes) clash = clash || rings_touch(o, h) || inside(o, h[0]) || inside(h, o[0]);
+    for (const auto& o : owner->holes) clash = clash || rings_touch(o, h, 2 * opt.snap) || inside(o, h[0]) || inside(h, o[0]);
     if (clash) { note(fallbacks, "hole_overlapping_hole_dropped"); continue; }
     owner->holes.push_back(std::move(h));
   }

@@ -67,6 +67,23 @@ inline bool segments_intersect(const Vec2& a, const Vec2& b, const Vec2& c, cons
   return false;
 }
 
+inline double point_segment_distance2(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const double vx = b.x - a.x, vy = b.y - a.y;
+  const double len2 = vx * vx + vy * vy;
+  double t = len2 > 0 ? ((p.x - a.x) * vx + (p.y - a.y) * vy) / len2 : 0;
+  t = std::clamp(t, 0.0, 1.0);
+  const double dx = a.x + t * vx - p.x, dy = a.y + t * vy - p.y;
+  return dx * dx + dy * dy;
+}
+
+// Segments ab and cd come closer than tol (or cross).
+inline bool segments_near(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d, double tol) {
+  if (segments_intersect(a, b, c, d)) return true;
+  const double t2 = tol * tol;
+  return point_segment_distance2(a, c, d) <= t2 || point_segment_distance2(b, c, d) <= t2 ||
+         point_segment_distance2(c, a, b) <= t2 || point_segment_distance2(d, a, b) <= t2;
+}
+
 // Andrew's monotone chain; counter-clockwise, no collinear points.
 inline Ring convex_hull(Ring pts) {
   std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });

@@ -1,0 +1,77 @@
+#include "run_helpers.h"
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "test_meshes.h"
+
+namespace fs = std::filesystem;
+
+namespace merian::test {
+
+std::string fresh_dir(const std::string& name) {
+  const fs::path base = fs::temp_directory_path() / ("merian-tiler-test-" + std::to_string(::getpid()));
+  fs::create_directories(base);
+  const fs::path p = base / name;
+  fs::remove_all(p);
+  return p.string();
+}
+
+std::map<std::string, std::string> files_of(const std::string& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    std::ifstream in(e.path(), std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    out[fs::relative(e.path(), dir).string()] = ss.str();
+  }
+  return out;
+}
+
+ReadBack read_back(const std::string& dir) {
+  ReadBack r;
+  std::ifstream ts(dir + "/tileset.json"), rep(dir + "/report.json");
+  if (ts) r.tileset = nlohmann::json::parse(ts);
+  if (rep) r.report = nlohmann::json::parse(rep);
+  if (!fs::exists(dir + "/tiles")) return r;
+  for (const auto& e : fs::recursive_directory_iterator(dir + "/tiles"))
+    if (e.path().extension() == ".glb") r.tiles.push_back(fs::relative(e.path(), dir).string());
+  std::sort(r.tiles.begin(), r.tiles.end());
+  for (const auto& rel : r.tiles) {
+    auto t = read_glb_file(dir + "/" + rel);
+    if (!t.ok()) {
+      r.errors.push_back(t.errors.front());
+      continue;
+    }
+    const auto& props = t.value->properties;
+    const std::size_t n = props["count"];
+    std::vector<std::string> ids(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      Feature f{rel, static_cast<uint32_t>(i), nlohmann::json::object()};
+      for (const auto& [k, v] : props["properties"].items()) f.row[k] = v[i];
+      const std::string id = f.row["source_id"];
+      ids[i] = id;
+      if (!r.features.emplace(id, f).second) ++r.duplicate_ids;
+    }
+    for (const auto& p : t.value->primitives) {
+      r.triangles += p.indices.size() / 3;
+      r.outline_pairs += p.outline.size() / 2;
+      r.outline_not_triangle_edges += outline_pairs_not_triangle_edges(p.indices, p.outline);
+      std::vector<bool> has(n, false);
+      for (uint32_t v : p.feature_ids)
+        if (v < n) has[v] = true;
+      for (uint32_t f = 0; f < n; ++f) {
+        if (!has[f]) continue;
+        r.features[ids[f]].geometry = true;
+        const auto c = check_closed(p.positions, p.feature_ids, p.indices, f);
+        if (c.edges_not_twice || c.edges_same_direction) ++r.features_not_closed;
+        if (c.volume <= 0) ++r.features_negative_volume;
+      }
+    }
+  }
+  return r;
+}
+
+}  // namespace merian::test

@@ -1,0 +1,40 @@
+// Helpers for end-to-end tests: run the tiler into a fresh directory, then
+// read everything back through the one tile reader.
+#pragma once
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "merian/tile_reader.h"
+#include "merian/tiler.h"
+
+namespace merian::test {
+
+std::string fresh_dir(const std::string& name);
+
+struct Feature {
+  std::string tile;
+  uint32_t id;
+  nlohmann::json row;  // property name → value
+  bool geometry = false;  // has triangles
+};
+
+struct ReadBack {
+  nlohmann::json tileset, report;
+  std::vector<std::string> tiles;           // relative paths of .glb files
+  std::map<std::string, Feature> features;  // by source_id
+  std::size_t duplicate_ids = 0;
+  std::size_t triangles = 0, outline_pairs = 0;
+  std::size_t outline_not_triangle_edges = 0;
+  std::size_t features_not_closed = 0;  // with geometry, but not a closed shell
+  std::size_t features_negative_volume = 0;
+  std::vector<std::string> errors;
+};
+
+ReadBack read_back(const std::string& dir);
+
+// Every file below dir, relative path → bytes.
+std::map<std::string, std::string> files_of(const std::string& dir);
+
+}  // namespace merian::test
