@@ -29,3 +29,9 @@ if(TARGET merian_tiles_io AND MERIAN_RENDER_TILES_IO)
 else()
   message(STATUS "merian_render: merian_tiles_io not defined yet; tiles cannot be decoded")
 endif()
+
+# Benchmark and picture dump (scripts/bench/render.mjs runs it).
+add_executable(merian-render-bench bench_main.cpp)
+target_link_libraries(merian-render-bench PRIVATE merian_render)
+target_compile_definitions(merian-render-bench PRIVATE MERIAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+merian_target(merian-render-bench)
