@@ -1,0 +1,80 @@
+// The merian-tiler binary: exit codes, --help from the option table,
+// inspect, atomic replacement of the output directory.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "run_helpers.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Ran {
+  int code;
+  std::string out;
+};
+
+Ran sh(const std::string& args) {
+  const std::string cmd = std::string(MERIAN_TILER_BIN) + " " + args + " 2>/dev/null";
+  Ran r{-1, {}};
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  for (std::size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) r.out.append(buf, n);
+  const int st = pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string fixture(const char* name) { return std::string(MERIAN_TEST_DATA) + "/tiler/" + name + ".geojson"; }
+
+}  // namespace
+
+TEST(Cli, HelpListsEveryOption) {
+  const auto r = sh("--help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* o : {"--output", "--max-features-per-tile", "--position-error", "--crease-angle", "--threads"})
+    EXPECT_NE(r.out.find(o), std::string::npos) << o;
+}
+
+TEST(Cli, ExitCodesAreNamed) {
+  EXPECT_EQ(sh("").code, 101);
+  EXPECT_EQ(sh("--no-such-option").code, 101);
+  EXPECT_EQ(sh("--max-depth banana x -o y").code, 101);
+  const std::string out = merian::test::fresh_dir("cli-missing");
+  EXPECT_EQ(sh("/nonexistent/input.geojson -o " + out).code, 102);
+  EXPECT_FALSE(fs::exists(out));  // nothing written on failure
+  EXPECT_EQ(sh("inspect /nonexistent.glb").code, 121);
+}
+
+TEST(Cli, RefusesToReplaceAForeignDirectory) {
+  const std::string out = merian::test::fresh_dir("cli-foreign");
+  fs::create_directories(out);
+  std::ofstream(out + "/precious.txt") << "keep me";
+  EXPECT_EQ(sh(fixture("unclosed_rings") + " -o " + out).code, 120);
+  EXPECT_TRUE(fs::exists(out + "/precious.txt"));
+}
+
+TEST(Cli, ReplacesAPreviousOutputAndInspects) {
+  const std::string out = merian::test::fresh_dir("cli-replace");
+  ASSERT_EQ(sh(fixture("holes_touching_shell") + " -o " + out).code, 0);
+  std::ofstream(out + "/tiles/stale.glb") << "old";
+  ASSERT_EQ(sh(fixture("unclosed_rings") + " -q -o " + out).code, 0);
+  EXPECT_FALSE(fs::exists(out + "/tiles/stale.glb"));  // a swap, not a merge
+  for (const auto& e : fs::directory_iterator(fs::path(out).parent_path()))
+    EXPECT_EQ(e.path().filename().string().find(".cli-replace.tmp"), std::string::npos) << "staging dir left behind";
+  std::string glb;
+  for (const auto& e : fs::recursive_directory_iterator(out + "/tiles"))
+    if (e.path().extension() == ".glb") glb = e.path().string();
+  const auto r = sh("inspect " + glb);
+  ASSERT_EQ(r.code, 0);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["properties"]["count"], 2);
+  EXPECT_EQ(j["properties"]["properties"]["source_id"][0], "closed");
+  EXPECT_FALSE(j["primitives"][0]["outline"].empty());
+  EXPECT_EQ(r.out, merian::canonical_json(j));  // canonical: sorted keys, fixed layout
+}
