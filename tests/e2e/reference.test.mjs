@@ -12,10 +12,9 @@ import pixelmatch from 'pixelmatch';
 import { startServer } from '../support/server.mjs';
 import { launchBrowser, collectPageErrors } from '../support/browser.mjs';
 import { buildDir, helsinkiTileset } from '../support/paths.mjs';
+import { REFERENCE_CAMERA, REFERENCE_SIZE } from './reference_view.mjs';
 
-const W = 512, H = 512;
-// South of the centre of the extract, looking north-north-east over the blocks.
-export const REFERENCE_CAMERA = { lon: 24.9443, lat: 60.1626, height: 600, heading: 10, pitch: -35, fov: 45 };
+const { width: W, height: H } = REFERENCE_SIZE;
 const MAX_DIFF = 0.01;
 
 const tilesetDir = helsinkiTileset();
