@@ -31,6 +31,27 @@ struct RunOutcome {
   nlohmann::json report;  // report.json as written
 };
 
+// The run up to the tiles: read, frame, repair, heights, parts, partition.
+struct Prepared {
+  SourceData source;  // buildings moved out; inputs and incomplete kept
+  std::size_t source_buildings = 0;
+  Frame frame;
+  std::vector<Building> buildings;  // sorted by source id
+  TileNode root;
+  Counters invalid_tags;
+  std::size_t parts = 0;
+  long represented_by_parts = 0;
+  double read_ms = 0, repair_ms = 0, partition_ms = 0;
+};
+Result<Prepared> prepare(const TilerOptions& opt);
+
+// One leaf's content: LoD1 prisms (convex hull if the caps fail), principal
+// edges, property rows. Sets the leaf's centre, bounds and max_height.
+// `extra` receives (building index, fallback) for fallbacks taken here.
+TileContent leaf_content(TileNode& leaf, const std::vector<Building>& buildings, const TilerOptions& opt,
+                         std::vector<std::pair<uint32_t, std::string>>& extra, double* model_ms = nullptr,
+                         double* derive_ms = nullptr);
+
 // Progress callback: (stage, done, total).
 using Progress = std::function<void(const char*, std::size_t, std::size_t)>;
 

@@ -42,10 +42,24 @@ struct LeafOut {
   std::vector<std::pair<uint32_t, std::string>> extra_fallbacks;  // building, reason
 };
 
-// Builds one leaf's content: extrusion (with the hull fallback), edges,
-// property rows, and its .glb.
 LeafOut build_leaf(TileNode& leaf, const std::vector<Building>& bs, const TilerOptions& opt) {
   LeafOut out;
+  TileContent c = leaf_content(leaf, bs, opt, out.extra_fallbacks, &out.model_ms, &out.derive_ms);
+  auto t2 = Clock::now();
+  auto glb = write_glb(c, opt.encode);
+  out.encode_ms = ms_since(t2);
+  if (!glb.ok()) out.error = tile_uri(leaf) + ": " + glb.errors.front();
+  else out.glb = std::move(*glb.value);
+  out.vertices = c.mesh.vertex_count();
+  out.triangles = c.mesh.indices.size() / 3;
+  out.edges = c.edges.lines.size() / 2;
+  return out;
+}
+
+}  // namespace
+
+TileContent leaf_content(TileNode& leaf, const std::vector<Building>& bs, const TilerOptions& opt,
+                         std::vector<std::pair<uint32_t, std::string>>& extras, double* model_ms, double* derive_ms) {
   TileContent c;
   std::vector<uint32_t> scratch;
   Box bounds;
@@ -55,6 +69,7 @@ LeafOut build_leaf(TileNode& leaf, const std::vector<Building>& bs, const TilerO
   if (bounds.empty()) bounds.add(Vec3{bs[leaf.buildings[0]].centroid.x, bs[leaf.buildings[0]].centroid.y, 0});
   leaf.centre = {(bounds.lo.x + bounds.hi.x) / 2, (bounds.lo.y + bounds.hi.y) / 2, 0};
   leaf.bounds = bounds;
+  double mms = 0, dms = 0;
   for (uint32_t fid = 0; fid < leaf.buildings.size(); ++fid) {
     const Building& b = bs[leaf.buildings[fid]];
     leaf.max_height = std::max(leaf.max_height, b.height);
@@ -69,12 +84,12 @@ LeafOut build_leaf(TileNode& leaf, const std::vector<Building>& bs, const TilerO
       hull.footprint = {{geo2::convex_hull(pts), {}}};
       extra = "triangulation_convex_hull";
       if (!extrude_lod1(hull, leaf.centre, fid, c.mesh, scratch)) extra = "no_geometry";
-      out.extra_fallbacks.emplace_back(leaf.buildings[fid], extra);
+      extras.emplace_back(leaf.buildings[fid], extra);
     }
     auto t1 = Clock::now();
-    out.model_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
+    mms += std::chrono::duration<double, std::milli>(t1 - t0).count();
     derive_edges(c.mesh, first, opt.edges, c.edges);
-    out.derive_ms += ms_since(t1);
+    dms += ms_since(t1);
     FeatureRow row;
     row.source_id = b.source_id;
     row.name = b.name;
@@ -88,18 +103,42 @@ LeafOut build_leaf(TileNode& leaf, const std::vector<Building>& bs, const TilerO
     row.levels = static_cast<int16_t>(b.levels);
     c.features.push_back(std::move(row));
   }
-  auto t2 = Clock::now();
-  auto glb = write_glb(c, opt.encode);
-  out.encode_ms = ms_since(t2);
-  if (!glb.ok()) out.error = tile_uri(leaf) + ": " + glb.errors.front();
-  else out.glb = std::move(*glb.value);
-  out.vertices = c.mesh.vertex_count();
-  out.triangles = c.mesh.indices.size() / 3;
-  out.edges = c.edges.lines.size() / 2;
-  return out;
+  if (model_ms) *model_ms += mms;
+  if (derive_ms) *derive_ms += dms;
+  return c;
 }
 
-}  // namespace
+Result<Prepared> prepare(const TilerOptions& opt) {
+  Prepared p;
+  const auto t_start = Clock::now();
+  SourceData& src = p.source;
+  for (const auto& path : opt.inputs) {
+    auto r = read_input(path);
+    if (!r.ok()) return Result<Prepared>::failure(r.errors.empty() ? path + ": read failed" : r.errors.front());
+    auto& d = *r.value;
+    std::move(d.buildings.begin(), d.buildings.end(), std::back_inserter(src.buildings));
+    std::move(d.incomplete.begin(), d.incomplete.end(), std::back_inserter(src.incomplete));
+    src.inputs.insert(src.inputs.end(), d.inputs.begin(), d.inputs.end());
+  }
+  std::stable_sort(src.buildings.begin(), src.buildings.end(),
+                   [](const SourceBuilding& a, const SourceBuilding& b) { return a.source_id < b.source_id; });
+  p.read_ms = ms_since(t_start);
+
+  auto t = Clock::now();
+  p.frame = make_frame(src);
+  p.buildings.reserve(src.buildings.size());
+  for (const auto& sb : src.buildings) p.buildings.push_back(build_building(sb, p.frame, opt.repair, opt.heights, p.invalid_tags));
+  p.source_buildings = src.buildings.size();
+  std::vector<SourceBuilding>().swap(src.buildings);
+  p.parts = std::count_if(p.buildings.begin(), p.buildings.end(), [](const Building& b) { return b.is_part; });
+  p.represented_by_parts = apply_building_parts(p.buildings);
+  p.repair_ms = ms_since(t);
+
+  t = Clock::now();
+  p.root = partition(p.buildings, opt.partition);
+  p.partition_ms = ms_since(t);
+  return Result<Prepared>::success(std::move(p));
+}
 
 Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) {
   Result<RunOutcome> res;
@@ -112,42 +151,22 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   const auto t_start = Clock::now();
   json timings;
 
-  // ---- read
-  SourceData src;
-  for (const auto& path : opt.inputs) {
-    auto r = read_input(path);
-    if (!r.ok()) return fail(RunError::read, r.errors.empty() ? path + ": read failed" : r.errors.front());
-    auto& d = *r.value;
-    std::move(d.buildings.begin(), d.buildings.end(), std::back_inserter(src.buildings));
-    std::move(d.incomplete.begin(), d.incomplete.end(), std::back_inserter(src.incomplete));
-    src.inputs.insert(src.inputs.end(), d.inputs.begin(), d.inputs.end());
-  }
-  std::stable_sort(src.buildings.begin(), src.buildings.end(),
-                   [](const SourceBuilding& a, const SourceBuilding& b) { return a.source_id < b.source_id; });
-  std::sort(src.incomplete.begin(), src.incomplete.end(),
-            [](const Incomplete& a, const Incomplete& b) { return a.id < b.id; });
-  timings["read"] = ms_since(t_start);
-
-  // ---- frame, repair, heights
-  auto t = Clock::now();
-  const Frame frame = make_frame(src);
-  Counters invalid_tags, fallbacks;
-  std::vector<Building> buildings;
-  buildings.reserve(src.buildings.size());
-  for (std::size_t i = 0; i < src.buildings.size(); ++i) {
-    buildings.push_back(build_building(src.buildings[i], frame, opt.repair, opt.heights, invalid_tags));
-    if (progress && i % 4096 == 0) progress("repair", i, src.buildings.size());
-  }
-  const std::size_t parts = std::count_if(buildings.begin(), buildings.end(), [](const Building& b) { return b.is_part; });
-  const long represented = apply_building_parts(buildings);
-  timings["repair"] = ms_since(t);
-
-  // ---- partition
-  t = Clock::now();
-  TileNode root = partition(buildings, opt.partition);
+  auto prep = prepare(opt);
+  if (!prep.ok()) return fail(RunError::read, prep.errors.front());
+  Prepared& P = *prep.value;
+  SourceData& src = P.source;
+  std::vector<Building>& buildings = P.buildings;
+  const Frame& frame = P.frame;
+  TileNode& root = P.root;
+  Counters& invalid_tags = P.invalid_tags;
+  Counters fallbacks;
+  const std::size_t parts = P.parts;
+  const long represented = P.represented_by_parts;
+  timings["read"] = P.read_ms;
+  timings["repair"] = P.repair_ms;
   std::vector<TileNode*> leaves;
   if (!buildings.empty()) collect_leaves(root, leaves);
-  double tile_ms = ms_since(t);
+  double tile_ms = P.partition_ms;
 
   // ---- per leaf: model, derive, encode (threads pick leaves in turn)
   std::vector<LeafOut> outs(leaves.size());
@@ -173,7 +192,7 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   const double leaves_wall = ms_since(t_leaves);
 
   // ---- write (staging dir, then swap)
-  t = Clock::now();
+  auto t = Clock::now();
   auto dir = OutputDir::begin(opt.output);
   if (!dir.ok()) return fail(RunError::write, dir.errors.front());
   double model_ms = 0, derive_ms = 0, encode_ms = 0;
@@ -211,7 +230,7 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   }
   tile_ms += ms_since(t);
 
-  json counts = {{"buildings_in", src.buildings.size() + src.incomplete.size()},
+  json counts = {{"buildings_in", P.source_buildings + src.incomplete.size()},
                  {"buildings_out", features_out},
                  {"parts", parts},
                  {"represented_by_parts", represented},

@@ -159,8 +159,8 @@ Result<SourceData> read_osm(const std::string& path) {
   try {
     RelationPass rp;
     {
-      osmium::io::Reader reader{path, osmium::osm_entity_bits::relation};
-      osmium::apply(reader, rp);
+      osmium::io::Reader reader{path, osmium::osm_entity_bits::relation, osmium::io::read_meta::no};
+      osmium::apply(reader, rp);  // (metadata — users, versions — is never needed)
       reader.close();
     }
     using Index = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
@@ -169,7 +169,8 @@ Result<SourceData> read_osm(const std::string& path) {
     locations.ignore_errors();  // missing nodes leave invalid locations; we check them
     WayPass wp{out, rp.member_ways};
     {
-      osmium::io::Reader reader{path, osmium::osm_entity_bits::node | osmium::osm_entity_bits::way};
+      osmium::io::Reader reader{path, osmium::osm_entity_bits::node | osmium::osm_entity_bits::way,
+                                osmium::io::read_meta::no};
       osmium::apply(reader, locations, wp);
       reader.close();
     }
