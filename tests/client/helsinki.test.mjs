@@ -22,6 +22,7 @@ test('every Helsinki tile parses and is consistent', { skip }, async () => {
   const ts = r.value;
   const content = ts.tiles.filter((t) => t.contentUrl);
   assert.ok(content.length > 0, 'tileset has content tiles');
+  let empty = 0;
   let features = 0, vertices = 0, triangles = 0, lines = 0, bytes = 0;
   const sources = new Set();
   const t0 = performance.now();
@@ -37,9 +38,16 @@ test('every Helsinki tile parses and is consistent', { skip }, async () => {
     let maxOutline = 0;
     for (const i of c.outlineIndices) if (i > maxOutline) maxOutline = i;
     assert.ok(maxOutline < c.vertexCount, `${tile.contentUri}: outline index ${maxOutline} ≥ ${c.vertexCount}`);
+    // Every feature has vertices, unless the tiler says why not (a building drawn by
+    // its building:part features, or one without a usable footprint).
     const seen = new Set();
     for (const f of c.featureIds) seen.add(f);
-    assert.equal(seen.size, c.featureCount, `${tile.contentUri}: every feature has vertices`);
+    for (let i = 0; i < c.featureCount; i++) {
+      if (seen.has(i)) continue;
+      const fb = c.propertyTable.properties.fallbacks[i];
+      assert.match(fb, /represented_by_parts|no_footprint/, `${tile.contentUri}: feature ${i} (${c.propertyTable.properties.source_id[i]}) has no vertices and no reason`);
+      empty += 1;
+    }
     for (const key of ['source_id', 'name', 'height', 'min_height', 'levels', 'building', 'roof_shape', 'fallbacks']) {
       assert.ok(key in c.propertyTable.properties, `${tile.contentUri}: property ${key}`);
     }
@@ -68,6 +76,6 @@ test('every Helsinki tile parses and is consistent', { skip }, async () => {
     if (rep.counts && Number.isInteger(rep.counts.buildings_out)) assert.equal(features, rep.counts.buildings_out, 'features = report buildings_out');
   }
   assert.equal(sources.size, features);
-  console.log(`# helsinki: ${content.length} tiles, ${features} features, ${vertices} vertices, ${triangles} triangles, ${lines} outline lines, ${(bytes / 1e6).toFixed(2)} MB, parsed in ${ms.toFixed(0)} ms`);
+  console.log(`# helsinki: ${content.length} tiles, ${features} features, ${vertices} vertices, ${triangles} triangles, ${lines} outline lines, ${empty} features without geometry, ${(bytes / 1e6).toFixed(2)} MB, parsed in ${ms.toFixed(0)} ms`);
   assert.ok(ts.tiles.every((t) => t.state === TileState.UNLOADED));
 });

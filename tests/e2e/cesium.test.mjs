@@ -39,6 +39,7 @@ after(async () => {
 const PAGE = `<!doctype html><html><head><meta charset="utf-8">
 <script>window.CESIUM_BASE_URL = '/cesium/';</script>
 <script src="/cesium/Cesium.js"></script>
+<link rel="stylesheet" href="/cesium/Widgets/widgets.css">
 <style>html,body,#c{margin:0;width:800px;height:600px;overflow:hidden}</style></head>
 <body><div id="c"></div><script>
 const viewer = new Cesium.Viewer('c', {
@@ -58,6 +59,9 @@ window.viewer = viewer;
 async function openCesium(name) {
   const page = await browser.newPage();
   const errors = collectPageErrors(page);
+  // No Ion, imagery or terrain: every request stays on our server.
+  const foreign = [];
+  page.on('request', (req) => { if (!req.url().startsWith(server.url) && !req.url().startsWith('data:') && !req.url().startsWith('blob:')) foreign.push(req.url()); });
   const pageUrl = `${server.url}/__cesium_check.html`;
   await page.route(pageUrl, (route) => route.fulfill({ status: 200, contentType: 'text/html', body: PAGE }));
   await page.goto(pageUrl);
@@ -78,7 +82,7 @@ async function openCesium(name) {
     });
     viewer.scene.primitives.add(ts);
     const bs = ts.boundingSphere;
-    viewer.camera.viewBoundingSphere(bs, new Cesium.HeadingPitchRange(0, Cesium.Math.toRadians(-45), bs.radius * 1.6));
+    viewer.camera.viewBoundingSphere(bs, new Cesium.HeadingPitchRange(0, Cesium.Math.toRadians(-45), bs.radius * 1.0));
     viewer.camera.lookAtTransform(Cesium.Matrix4.IDENTITY);
     const t0 = performance.now();
     let frames = 0;
@@ -92,7 +96,7 @@ async function openCesium(name) {
     window.ts = ts;
     return { tilesLoaded: ts.tilesLoaded, failures, loaded: [...new Set(loaded)], samples, frames, ms: performance.now() - t0 };
   }, `/tilesets/${name}/tileset.json`);
-  return { page, errors, result };
+  return { page, errors, result: { ...result, foreign } };
 }
 
 // Canvas pixels as RGBA bytes (drawing buffer preserved).
@@ -132,6 +136,9 @@ async function checkTileset(name, { expectTiles }) {
   const { page, errors, result } = await openCesium(name);
   try {
     assert.deepEqual(result.failures, [], 'no tile failures');
+    assert.deepEqual(result.foreign, [], 'no requests beyond merian-server (no Ion)');
+    const size = await page.evaluate(() => [viewer.scene.canvas.width, viewer.scene.canvas.height]);
+    assert.deepEqual(size, [800, 600], 'Cesium canvas fills the 800×600 container');
     assert.ok(result.tilesLoaded, `tiles loaded within the time limit (${result.frames} frames)`);
     assert.ok(result.loaded.length >= expectTiles, `${result.loaded.length} tiles loaded, expected ≥ ${expectTiles}`);
     assert.ok(result.samples.length > 0, 'some tile became visible');
@@ -148,6 +155,7 @@ async function checkTileset(name, { expectTiles }) {
 
     // Outlines: the same view with showOutline off must differ, and the pixels that
     // change must turn lighter (black lines removed), on a noticeable count.
+    if (process.env.MERIAN_VIEWER_SCREENSHOT_DIR) await page.screenshot({ path: path.join(process.env.MERIAN_VIEWER_SCREENSHOT_DIR, `cesium-${name}.png`) });
     const withOutline = await pixels(page);
     await page.evaluate(() => { window.ts.showOutline = false; });
     const without = await pixels(page);
