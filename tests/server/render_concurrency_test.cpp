@@ -82,6 +82,73 @@ TEST(RenderConcurrency, RendererRequestsFromThreadsAgree) {
   EXPECT_EQ(std::vector<uint8_t>(png.value->begin(), png.value->begin() + 4), (std::vector<uint8_t>{0x89, 'P', 'N', 'G'}));
 }
 
+// Mixed sizes, styles and cameras at once: each equals its own single-thread picture
+// (contexts change size between requests; styles are per request).
+TEST(RenderConcurrency, MixedRequestsFromThreadsMatchTheirReferences) {
+  const char* dir = std::getenv("MERIAN_HELSINKI_TILESET");
+  if (!dir || !std::filesystem::exists(std::filesystem::path(dir) / "tileset.json"))
+    GTEST_SKIP() << "MERIAN_HELSINKI_TILESET not set";
+  auto renderer = create_renderer(test::source_dir() + "/shaders");
+  ASSERT_TRUE(renderer.ok()) << renderer.errors[0];
+  std::vector<ThumbnailRequest> reqs(4);
+  for (size_t i = 0; i < reqs.size(); ++i) {
+    reqs[i].tileset_dir = dir;
+    reqs[i].camera = {24.9443, 60.1626, 500.0 + 100.0 * double(i), 30.0 * double(i), -40, 45};
+    reqs[i].width = 128 + 64 * int(i);
+    reqs[i].height = 96 + 32 * int(i);
+    reqs[i].style = test::style(i % 2 ? "two-tone" : "default");
+  }
+  reqs[3].use_bbox = true;  // the server-only bbox camera over the extract's middle
+  const double bbox[4] = {24.940, 60.168, 24.949, 60.175};
+  std::copy(bbox, bbox + 4, reqs[3].bbox);
+  std::vector<std::vector<uint8_t>> refs;
+  for (const auto& r : reqs) {
+    auto img = (*renderer.value)->render_rgba(r);
+    ASSERT_TRUE(img.ok()) << img.errors[0];
+    ASSERT_EQ(img.value->size(), size_t(r.width) * size_t(r.height) * 4);
+    refs.push_back(*img.value);
+  }
+  // The pictures differ from each other (sizes aside): two of the same size would be equal only by a bug.
+  EXPECT_NE(refs[0], refs[1]);
+  std::vector<std::vector<uint8_t>> got(reqs.size() * 2);
+  std::vector<std::thread> threads;
+  for (size_t t = 0; t < got.size(); ++t)
+    threads.emplace_back([&, t] {
+      auto img = (*renderer.value)->render_rgba(reqs[t % reqs.size()]);
+      if (img.ok()) got[t] = *img.value;
+    });
+  for (auto& th : threads) th.join();
+  for (size_t t = 0; t < got.size(); ++t) EXPECT_TRUE(got[t] == refs[t % reqs.size()]) << "request " << t % reqs.size();
+  // The bbox view shows buildings: dark edge pixels in it.
+  size_t dark = 0;
+  for (size_t i = 0; i < refs[3].size(); i += 4) dark += refs[3][i] + refs[3][i + 1] + refs[3][i + 2] < 3 * 90;
+  EXPECT_GT(double(dark) / double(refs[3].size() / 4), 0.01);
+}
+
+TEST(RenderConcurrency, TileCacheEvictsLeastRecentlyUsed) {
+  auto graph = load_pass_graph(test::source_dir() + "/shaders");
+  ASSERT_TRUE(graph.ok());
+  auto made = Offscreen::create(*graph.value);
+  ASSERT_TRUE(made.ok());
+  Offscreen& gl = **made.value;
+  ASSERT_TRUE(gl.bind(32, 32).ok());
+  int loads = 0;
+  auto load = [&] { ++loads; return Result<MeshData>::success(test::box({0, 0, 0}, {1, 1, 1}, 0)); };
+  for (const char* k : {"a", "b", "c"}) ASSERT_TRUE(gl.mesh(k, load).ok());
+  const size_t one = gl.cached_bytes() / 3;
+  gl.cache_capacity = 2 * one;
+  ASSERT_TRUE(gl.mesh("a", load).ok());  // a is now the most recent: b is the oldest
+  gl.trim(1);
+  EXPECT_EQ(gl.cached_bytes(), 2 * one);
+  EXPECT_EQ(loads, 3);
+  ASSERT_TRUE(gl.mesh("a", load).ok());
+  ASSERT_TRUE(gl.mesh("c", load).ok());
+  EXPECT_EQ(loads, 3) << "a and c stayed cached";
+  ASSERT_TRUE(gl.mesh("b", load).ok());
+  EXPECT_EQ(loads, 4) << "b was evicted and loaded again";
+  gl.unbind();
+}
+
 TEST(RenderConcurrency, BadRequestsAreErrorsNotCrashes) {
   auto renderer = create_renderer(test::source_dir() + "/shaders");
   ASSERT_TRUE(renderer.ok()) << renderer.errors[0];
