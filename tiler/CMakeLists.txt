@@ -52,3 +52,8 @@ merian_target(merian_tiler_core)
 add_executable(merian-tiler src/cli/main.cpp src/cli/options.cpp)
 target_link_libraries(merian-tiler PRIVATE merian_tiler_core)
 merian_target(merian-tiler)
+
+# Measurements for scripts/bench/tiler.sh (not installed, not a test).
+add_executable(merian-tiler-bench src/cli/bench_main.cpp)
+target_link_libraries(merian-tiler-bench PRIVATE merian_tiler_core)
+merian_target(merian-tiler-bench)

@@ -1,0 +1,157 @@
+// merian-tiler-bench INPUT... : measurements behind scripts/bench/tiler.sh,
+// printed as JSON on stdout.
+//  - end-to-end in-process runs (no process start): buildings/s, stage times;
+//  - Draco position quantisation sweep: bytes per building vs the largest and
+//    RMS distance of a decoded vertex from the exact (pre-Draco) vertex
+//    positions of its building;
+//  - Draco encoder speed sweep: bytes per building vs encode time.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <thread>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include "merian/tile_reader.h"
+#include "merian/tiler.h"
+
+using namespace merian;
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double cpu_ms() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) / 1e3;
+}
+
+void leaves_of(TileNode& n, std::vector<TileNode*>& out) {
+  if (n.leaf()) out.push_back(&n);
+  for (auto& k : n.children) leaves_of(k, out);
+}
+
+// Largest and RMS distance from each decoded vertex to the nearest exact
+// vertex of the same feature, in metres.
+void vertex_error(const TileContent& c, const DecodedPrimitive& d, double& max_err, double& sum2, std::size_t& n) {
+  std::map<uint32_t, std::vector<const float*>> by_feature;
+  for (std::size_t v = 0; v < c.mesh.vertex_count(); ++v) by_feature[c.mesh.feature_ids[v]].push_back(&c.mesh.positions[3 * v]);
+  for (std::size_t v = 0; v < d.feature_ids.size(); ++v) {
+    const float* p = &d.positions[3 * v];
+    double best = 1e300;
+    for (const float* q : by_feature[d.feature_ids[v]]) {
+      const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+      best = std::min(best, dx * dx + dy * dy + dz * dz);
+    }
+    max_err = std::max(max_err, std::sqrt(best));
+    sum2 += best;
+    ++n;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  TilerOptions opt;
+  int runs = 5;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a == "--runs" && i + 1 < argc) runs = std::atoi(argv[++i]);
+    else opt.inputs.push_back(a);
+  }
+  if (opt.inputs.empty()) {
+    std::cerr << "usage: merian-tiler-bench [--runs N] INPUT...\n";
+    return 101;
+  }
+  json out;
+
+  // ---- end to end, in process
+  const auto dir = std::filesystem::temp_directory_path() / ("merian-bench-" + std::to_string(getpid()));
+  opt.output = dir.string();
+  std::vector<json> reports;
+  std::vector<double> cpu;
+  for (int r = 0; r < runs; ++r) {
+    const double c0 = cpu_ms();
+    auto res = run_tiler(opt);
+    cpu.push_back(cpu_ms() - c0);
+    if (!res.errors.empty()) {
+      std::cerr << "merian-tiler-bench: " << res.errors.front() << "\n";
+      return 102;
+    }
+    reports.push_back(res.value->report);
+  }
+  std::filesystem::remove_all(dir);
+  std::sort(reports.begin(), reports.end(), [](const json& a, const json& b) {
+    return a["timings_ms"]["total"].get<double>() < b["timings_ms"]["total"].get<double>();
+  });
+  const json& median = reports[reports.size() / 2];
+  const double buildings = median["counts"]["buildings_out"];
+  std::sort(cpu.begin(), cpu.end());
+  out["end_to_end"] = {{"runs", runs},
+                       {"buildings_out", buildings},
+                       {"buildings_in", median["counts"]["buildings_in"]},
+                       {"threads", std::thread::hardware_concurrency()},
+                       {"median_total_ms", median["timings_ms"]["total"]},
+                       {"best_total_ms", reports.front()["timings_ms"]["total"]},
+                       {"buildings_per_s_median", buildings / median["timings_ms"]["total"].get<double>() * 1000},
+                       {"buildings_per_s_best", buildings / reports.front()["timings_ms"]["total"].get<double>() * 1000},
+                       {"median_timings_ms", median["timings_ms"]},
+                       // CPU time (all threads): stable when the machine is shared
+                       {"median_cpu_ms", cpu[cpu.size() / 2]},
+                       {"buildings_per_cpu_s", buildings / cpu[cpu.size() / 2] * 1000},
+                       {"glb_bytes", median["counts"]["glb_bytes"]},
+                       {"glb_bytes_per_building", median["counts"]["glb_bytes"].get<double>() / buildings}};
+
+  // ---- sweeps over the same tile contents
+  auto prep = prepare(opt);
+  if (!prep.ok()) return 102;
+  std::vector<TileNode*> leaves;
+  leaves_of(prep.value->root, leaves);
+  std::vector<TileContent> contents;
+  std::vector<std::pair<uint32_t, std::string>> extra;
+  for (TileNode* l : leaves) contents.push_back(leaf_content(*l, prep.value->buildings, opt, extra));
+
+  json sweep = json::array();
+  for (int bits = 10; bits <= 16; ++bits) {
+    EncodeOptions e = opt.encode;
+    e.position_bits = bits;
+    std::size_t bytes = 0, n = 0;
+    double max_err = 0, sum2 = 0;
+    for (const auto& c : contents) {
+      auto glb = write_glb(c, e);
+      if (!glb.ok()) return 110;
+      bytes += glb.value->size();
+      auto d = read_glb_bytes(*glb.value);
+      if (!d.ok()) return 110;
+      vertex_error(c, d.value->primitives[0], max_err, sum2, n);
+    }
+    sweep.push_back({{"position_bits", bits},
+                     {"bytes_per_building", bytes / buildings},
+                     {"max_vertex_error_mm", max_err * 1000},
+                     {"rms_vertex_error_mm", std::sqrt(sum2 / n) * 1000}});
+  }
+  out["quantisation_sweep"] = sweep;
+
+  json speeds = json::array();
+  for (int speed : {0, 3, 5, 7, 10}) {
+    EncodeOptions e = opt.encode;
+    e.speed = speed;
+    std::size_t bytes = 0;
+    double best = 1e300;
+    for (int r = 0; r < 3; ++r) {
+      bytes = 0;
+      const auto t = Clock::now();
+      for (const auto& c : contents) bytes += write_glb(c, e).value->size();
+      best = std::min(best, std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+    }
+    speeds.push_back({{"draco_speed", speed}, {"bytes_per_building", bytes / buildings}, {"encode_ms", best}});
+  }
+  out["draco_speed_sweep"] = speeds;
+  out["input"] = opt.inputs;
+  std::cout << out.dump(2) << "\n";
+  return 0;
+}
