@@ -42,9 +42,16 @@ window.merianViewer = {
   set camera(c) { if (viewer) viewer.setGeodeticCamera(c); },
   setCamera: (c) => viewer && viewer.setGeodeticCamera(c),
   get style() { return viewer ? structuredClone(viewer.style) : null; },
-  setStyle: (s) => { if (viewer) { viewer.setStyle(s); panel && panel.setStyle(s); } },
+  setStyle: (s) => {
+    if (!viewer) return { ok: false, error: fatal || 'viewer not ready' };
+    const r = viewer.setStyle(s);
+    if (r.ok && panel) panel.setStyle(s);
+    return r;
+  },
   roofPoints: (n) => (viewer ? viewer.roofPoints(n) : []),
   project: (p) => (viewer ? viewer.projectToScreen(p) : null),
+  measureFrames: (n) => (viewer ? viewer.measureFrames(n) : NaN),
+  tileStats: () => (viewer ? { ...viewer.tileset.stats, cacheBytes: viewer.tileset.cacheBytes } : null),
   get frames() { return viewer ? viewer.frames : 0; },
   status: () => (viewer ? viewer.summary() : { error: fatal }),
   get error() { return fatal; },
@@ -115,7 +122,7 @@ async function main() {
   }
 
   viewer = new Viewer({
-    canvas, renderer, draco, style, params,
+    canvas, gl, renderer, draco, style, params,
     onStatus: (s) => {
       statusLine.textContent = `${s.drawn}/${s.selected} tiles${s.pending ? `, loading ${s.pending}` : ''}${s.failed ? `, ${s.failed} failed` : ''}`;
     },
@@ -123,7 +130,10 @@ async function main() {
   });
   const opened = await viewer.open(`/tilesets/${params.tileset}/tileset.json`);
   if (!opened.ok) return die(opened.error);
-  panel = createPanel(container, style, (s) => viewer.setStyle(s));
+  panel = createPanel(container, style, (s) => {
+    const r = viewer.setStyle(s);
+    if (!r.ok) console.warn(`merian: style rejected: ${r.error}`);
+  });
   resolveReady(viewer);
 }
 

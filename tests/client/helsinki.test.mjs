@@ -12,10 +12,11 @@ import { makeFileFetch } from './helpers/file_fetch.mjs';
 import { dracoDecoder } from './helpers/glb_builder.mjs';
 
 const dir = process.env.MERIAN_HELSINKI_TILESET;
-const skip = !dir ? 'MERIAN_HELSINKI_TILESET is not set (tile Helsinki first)'
-  : !existsSync(path.join(dir, 'tileset.json')) ? `no tileset.json in ${dir}` : false;
+// Unset: skipped. Set but not there (tiling failed): the test fails, as it should.
+const skip = !dir ? 'MERIAN_HELSINKI_TILESET is not set (tile Helsinki first)' : false;
 
 test('every Helsinki tile parses and is consistent', { skip }, async () => {
+  assert.ok(existsSync(path.join(dir, 'tileset.json')), `no tileset.json in ${dir}`);
   const draco = await dracoDecoder();
   const r = await loadTileset(pathToFileURL(path.join(path.resolve(dir), 'tileset.json')).href, { fetch: makeFileFetch() });
   assert.ok(r.ok, r.error);

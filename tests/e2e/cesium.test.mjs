@@ -187,9 +187,10 @@ test('CesiumJS loads the fixture tileset with properties and outlines', { skip, 
 });
 
 test('CesiumJS loads the Helsinki tileset with properties and outlines', {
-  skip: skip || (!helsinki ? 'MERIAN_HELSINKI_TILESET is not set' : !existsSync(path.join(helsinki, 'tileset.json')) ? `no tileset.json in ${helsinki}` : false),
+  skip: skip || (!helsinki ? 'MERIAN_HELSINKI_TILESET is not set' : false),
   timeout: 300000,
 }, async () => {
+  assert.ok(existsSync(path.join(helsinki, 'tileset.json')), `no tileset.json in ${helsinki}`);
   const r = await checkTileset('helsinki', { expectTiles: 1 });
   console.log(`# cesium helsinki: ${r.loaded.length} tiles in ${r.ms.toFixed(0)} ms, ${r.frames} frames, ${r.outlinePixels} outline pixels, picked ${r.pick.props.source_id}`);
 });

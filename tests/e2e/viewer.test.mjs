@@ -17,7 +17,7 @@ import { STUB_RENDERER_SOURCE } from './viewer_stub_renderer.mjs';
 const here = path.dirname(fileURLToPath(import.meta.url));
 const fixtures = path.join(here, '..', 'client', 'fixtures', 'tilesets');
 const helsinki = process.env.MERIAN_HELSINKI_TILESET;
-const haveHelsinki = helsinki && existsSync(path.join(helsinki, 'tileset.json'));
+const haveHelsinki = Boolean(helsinki && existsSync(path.join(helsinki, 'tileset.json')));
 const skip = !existsSync(serverBin) ? `merian-server not built (${serverBin})` : false;
 const W = 800, H = 600;
 // Until RENDER's client/src/gl exists (or with MERIAN_VIEWER_STUB_GL=1) the page
@@ -144,8 +144,16 @@ async function checkViewer(name, query, { minDrawn }) {
     const lit = await canvasStats(page);
     assert.notEqual(lit.hash, after.hash, 'light azimuth change changes the picture');
 
+    // An invalid style is refused with the reasons, the picture stays.
+    const refused = await page.evaluate(() => { const s = window.merianViewer.style; s.tones.colors = []; return window.merianViewer.setStyle(s); });
+    assert.equal(refused.ok, false);
+    assert.match(refused.error, /tones/);
+    assert.equal(await page.evaluate(() => window.merianViewer.style.tones.colors.length), 2);
+
     assert.deepEqual(errors, [], 'no console errors');
-    return { summary, idleMs, colours: stats.colours, picked };
+    const frameMs = await page.evaluate(() => window.merianViewer.measureFrames(5));
+    const tiles = await page.evaluate(() => window.merianViewer.tileStats());
+    return { summary, idleMs, colours: stats.colours, picked, frameMs, tiles };
   } finally {
     await page.close();
   }
@@ -153,15 +161,16 @@ async function checkViewer(name, query, { minDrawn }) {
 
 test('viewer shows the fixture tileset, picks, attributes', { skip, timeout: 180000 }, async () => {
   const r = await checkViewer('fixture', `tileset=fixture&w=${W}&h=${H}`, { minDrawn: 2 });
-  console.log(`# viewer fixture: idle after ${r.idleMs} ms, ${r.summary.frames} frames, last frame ${r.summary.lastFrameMs.toFixed(1)} ms`);
+  console.log(`# viewer fixture: idle after ${r.idleMs} ms, ${r.summary.frames} frames, ${r.frameMs.toFixed(1)} ms per frame`);
 });
 
 test('viewer shows Helsinki, picks, attributes', {
-  skip: skip || (haveHelsinki ? false : 'MERIAN_HELSINKI_TILESET is not set'),
+  skip: skip || (helsinki ? false : 'MERIAN_HELSINKI_TILESET is not set'),
   timeout: 300000,
 }, async () => {
+  assert.ok(haveHelsinki, `no tileset.json in ${helsinki}`);
   const r = await checkViewer('helsinki', `tileset=helsinki&w=${W}&h=${H}`, { minDrawn: 1 });
-  console.log(`# viewer helsinki: ${r.summary.drawn} tiles, idle after ${r.idleMs} ms, last frame ${r.summary.lastFrameMs.toFixed(1)} ms, picked ${r.picked.hit.properties.source_id}`);
+  console.log(`# viewer helsinki ${W}x${H}: ${r.summary.drawn} tiles (${(r.tiles.bytes / 1e3).toFixed(0)} kB), idle after ${r.idleMs} ms, ${r.frameMs.toFixed(1)} ms per frame (SwiftShader), picked ${r.picked.hit.properties.source_id}`);
 });
 
 test('camera from URL parameters is the camera reported', { skip, timeout: 120000 }, async () => {

@@ -10,8 +10,9 @@ import { cameraAt } from '../core/camera.js';
 import { attachInput } from './input.js';
 
 export class Viewer {
-  constructor({ canvas, renderer, draco, style, params, onStatus = () => {}, onPick = () => {} }) {
+  constructor({ canvas, gl = null, renderer, draco, style, params, onStatus = () => {}, onPick = () => {} }) {
     this.canvas = canvas;
+    this.gl = gl;
     this.renderer = renderer;
     this.draco = draco;
     this.style = style;
@@ -99,10 +100,17 @@ export class Viewer {
     this.requestRender();
   }
 
+  // Returns {ok} or {ok: false, error} (the renderer validates styles and lists
+  // every broken rule); a rejected style leaves the current one in place.
   setStyle(style) {
+    try {
+      this.renderer.setStyle(style);
+    } catch (err) {
+      return { ok: false, error: err && err.message ? err.message : String(err) };
+    }
     this.style = style;
-    this.renderer.setStyle(style);
     this.requestRender();
+    return { ok: true };
   }
 
   requestRender() {
@@ -146,6 +154,18 @@ export class Viewer {
       this.idleWaiters = [];
       for (const w of waiters) w.resolve(this.summary());
     }
+  }
+
+  // Mean wall time of n synchronous frames (readPixels waits for the GPU), in ms.
+  measureFrames(n = 10) {
+    const gl = this.gl;
+    const px = new Uint8Array(4);
+    const t0 = performance.now();
+    for (let i = 0; i < n; i++) {
+      this.drawFrame();
+      if (gl) gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    }
+    return (performance.now() - t0) / n;
   }
 
   summary() {
