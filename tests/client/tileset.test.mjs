@@ -216,3 +216,26 @@ function synthetic(n) {
     root: { refine: 'ADD', geometricError: 1000, boundingVolume: { box: [0, 300, 10, n * 100, 0, 0, 0, 100, 0, 0, 0, 10] }, children },
   };
 }
+
+test('mutated tileset.json files never throw', () => {
+  const base = readJson('good');
+  let seed = 7;
+  const rand = () => ((seed = (seed * 1103515245 + 12345) & 0x7fffffff) / 0x7fffffff);
+  const junk = [null, -1, 'x', [], {}, NaN, 1e308, [1, 2, 3], true];
+  let failures = 0;
+  for (let i = 0; i < 300; i++) {
+    const json = structuredClone(base);
+    // Replace a random value somewhere in the tree with junk.
+    const nodes = [];
+    const walk = (o) => { for (const k of Object.keys(o)) { nodes.push([o, k]); if (o[k] && typeof o[k] === 'object') walk(o[k]); } };
+    walk(json);
+    const [o, k] = nodes[Math.floor(rand() * nodes.length)];
+    o[k] = junk[Math.floor(rand() * junk.length)];
+    let r;
+    assert.doesNotThrow(() => { r = createTileset(json, tilesetUrl('good')); });
+    assert.equal(typeof r.ok, 'boolean');
+    if (!r.ok) { failures += 1; assert.match(r.error, /^tileset /); continue; }
+    assert.doesNotThrow(() => r.value.update(view([0, -300, 200], [0, 0, 0])));
+  }
+  assert.ok(failures > 50, `${failures} mutations detected`);
+});

@@ -198,6 +198,16 @@ test('camera from URL parameters is the camera reported', { skip, timeout: 12000
     assert.ok(Math.abs(panned.height - zoomed.height) < 0.01);
     assert.ok(Math.abs(panned.lon - zoomed.lon) + Math.abs(panned.lat - zoomed.lat) > 1e-7);
     assert.equal(panned.pitch, zoomed.pitch);
+    // Right drag orbits: heading turns with a horizontal drag, pitch stays clamped.
+    await page.mouse.move(box.x + 400, box.y + 300);
+    await page.mouse.down({ button: 'right' });
+    await page.mouse.move(box.x + 560, box.y + 150, { steps: 4 });
+    await page.mouse.up({ button: 'right' });
+    await whenIdle(page);
+    const orbited = await page.evaluate(() => window.merianViewer.camera);
+    assert.ok(Math.abs(orbited.heading - panned.heading) > 5, `heading ${panned.heading} → ${orbited.heading}`);
+    assert.ok(orbited.pitch <= -3 && orbited.pitch >= -90, `pitch ${orbited.pitch}`);
+    assert.notEqual(orbited.pitch, panned.pitch);
     assert.deepEqual(errors, []);
   } finally {
     await page.close();
@@ -247,5 +257,24 @@ test('missing WebGL2 fails visibly', { skip, timeout: 60000 }, async () => {
     assert.match(await page.locator('#merian-message').textContent(), /WebGL2/);
   } finally {
     await page.close();
+  }
+});
+
+test('w/h fix the canvas size whatever the device pixel ratio', { skip, timeout: 60000 }, async () => {
+  const hiDpi = await launchBrowser({ deviceScaleFactor: 2, viewport: { width: 700, height: 500 } });
+  try {
+    const page = await hiDpi.newPage();
+    if (stubGl) await page.route('**/src/gl/index.js', (route) => route.fulfill({ status: 200, contentType: 'text/javascript', body: STUB_RENDERER_SOURCE }));
+    await page.goto(`${server.url}/?tileset=fixture&w=321&h=123`);
+    await whenIdle(page);
+    const size = await page.evaluate(() => { const c = document.getElementById('merian-canvas'); return [devicePixelRatio, c.width, c.height, c.clientWidth, c.clientHeight]; });
+    assert.deepEqual(size, [2, 321, 123, 321, 123]);
+    // Without w/h the canvas follows the window at the device pixel ratio.
+    await page.goto(`${server.url}/?tileset=fixture`);
+    await whenIdle(page);
+    const full = await page.evaluate(() => { const c = document.getElementById('merian-canvas'); return [c.width, c.height]; });
+    assert.deepEqual(full, [1400, 1000]);
+  } finally {
+    await hiDpi.close();
   }
 });
