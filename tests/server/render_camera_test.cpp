@@ -116,6 +116,13 @@ TEST(RenderTilesetErrors, MissingAndBroken) {
   auto r = load_tileset(dir.string());
   EXPECT_FALSE(r.ok());
   EXPECT_NE(r.errors.at(0).find("boundingVolume"), std::string::npos);
+  for (const char* uri : {"../secret.glb", "/etc/passwd", "tiles/../../x.glb", "http://example.invalid/a.glb", "sub/tileset.json"}) {
+    std::ofstream(dir / "tileset.json") << R"({"root": {"geometricError": 1, "boundingVolume": {"box": [0,0,0,1,0,0,0,1,0,0,0,1]},
+                                             "content": {"uri": ")" << uri << R"("}}})";
+    auto bad = load_tileset(dir.string());
+    ASSERT_FALSE(bad.ok()) << uri;
+    EXPECT_NE(bad.errors.at(0).find("content.uri"), std::string::npos) << bad.errors[0];
+  }
   std::filesystem::remove_all(dir);
 }
 

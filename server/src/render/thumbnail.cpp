@@ -81,7 +81,9 @@ class OsmesaRenderer final : public Renderer {
     const Tileset& tiles = **ts.value;
     FrameCamera cam = req.use_bbox ? make_bbox_camera(req.bbox, req.camera.fov, tiles.root_transform, req.width, req.height)
                                    : make_camera(req.camera, tiles.root_transform, req.width, req.height);
-    const std::vector<int> selected = select_tiles(tiles, cam, req.max_sse);
+    // The style's max_sse when it has one (the viewer's rule), else the request's.
+    const double max_sse = req.style.contains("max_sse") ? req.style["max_sse"].get<double>() : req.max_sse;
+    const std::vector<int> selected = select_tiles(tiles, cam, max_sse);
 
     Lease lease(*this);
     if (!lease.ctx) return R::failure(lease.error);

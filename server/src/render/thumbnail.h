@@ -25,7 +25,7 @@ struct ThumbnailRequest {
   Camera camera;
   int width = 512, height = 512;
   nlohmann::json style;          // a parsed, validated config/styles/*.json
-  double max_sse = 16;           // screen-space error threshold, pixels
+  double max_sse = 16;           // screen-space error threshold, pixels, if the style has no max_sse
 };
 
 // Owns the OSMesa contexts and a cache of decoded tiles. Safe to call from several

@@ -58,8 +58,20 @@ Result<Tileset> load_tileset(const std::string& dir) {
       n.half_axes[i] = rot * glm::dvec3(b[size_t(3 + 3 * i)].get<double>(), b[size_t(4 + 3 * i)].get<double>(),
                                         b[size_t(5 + 3 * i)].get<double>());
     n.geometric_error = tile.value("geometricError", 0.0);
-    if (tile.contains("content") && tile["content"].contains("uri"))
-      n.content = dir + "/" + tile["content"]["uri"].get<std::string>();
+    if (tile.contains("content") && tile["content"].contains("uri")) {
+      const std::string uri = tile["content"]["uri"].get<std::string>();
+      // Only relative paths inside the tileset directory: this is a server reading files.
+      if (uri.empty() || uri[0] == '/' || uri.find("://") != std::string::npos || uri.find('\\') != std::string::npos ||
+          ("/" + uri + "/").find("/../") != std::string::npos) {
+        error = where + ".content.uri '" + uri + "': must be a relative path inside the tileset directory";
+        return -1;
+      }
+      if (uri.size() >= 5 && uri.compare(uri.size() - 5, 5, ".json") == 0) {
+        error = where + ".content.uri '" + uri + "': external tilesets are not supported";
+        return -1;
+      }
+      n.content = dir + "/" + uri;
+    }
     const int index = int(ts.nodes.size());
     ts.nodes.push_back(n);
     if (tile.contains("children") && tile["children"].is_array()) {
