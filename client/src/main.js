@@ -80,6 +80,21 @@ async function fetchJson(url, what) {
   }
 }
 
+// The address bar follows the camera (debounced), so a view can be shared or reloaded.
+let urlTimer = null;
+function scheduleUrlUpdate() {
+  clearTimeout(urlTimer);
+  urlTimer = setTimeout(() => {
+    const c = viewer && viewer.camera;
+    if (!c) return;
+    const q = new URLSearchParams(location.search);
+    const put = (k, v, digits) => q.set(k, String(Number(v.toFixed(digits))));
+    put('lon', c.lon, 7); put('lat', c.lat, 7); put('height', c.height, 2);
+    put('heading', c.heading, 2); put('pitch', c.pitch, 2); put('fov', c.fov, 2);
+    history.replaceState(null, '', `${location.pathname}?${q}`);
+  }, 300);
+}
+
 async function main() {
   const p = parseViewerParams(location.search);
   if (!p.ok) return die(p.error);
@@ -127,6 +142,7 @@ async function main() {
       statusLine.textContent = `${s.drawn}/${s.selected} tiles${s.pending ? `, loading ${s.pending}` : ''}${s.failed ? `, ${s.failed} failed` : ''}`;
     },
     onPick: (hit) => info.show(hit ? hit.properties : null),
+    onCameraChange: () => scheduleUrlUpdate(),
   });
   const opened = await viewer.open(`/tilesets/${params.tileset}/tileset.json`);
   if (!opened.ok) return die(opened.error);

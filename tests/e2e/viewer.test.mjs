@@ -143,6 +143,13 @@ async function checkViewer(name, query, { minDrawn }) {
     await whenIdle(page);
     const lit = await canvasStats(page);
     assert.notEqual(lit.hash, after.hash, 'light azimuth change changes the picture');
+    await page.locator('.merian-panel input[name="edge-strength"]').fill('0');
+    await whenIdle(page);
+    assert.equal(await page.evaluate(() => window.merianViewer.style.edges.strength), 0);
+    if (!stubGl) assert.notEqual((await canvasStats(page)).hash, lit.hash, 'edge strength change changes the picture');
+    await page.locator('.merian-panel input[name="tone-0"]').fill('#ff0000');
+    await whenIdle(page);
+    assert.deepEqual(await page.evaluate(() => window.merianViewer.style.tones.colors[0]), [1, 0, 0]);
 
     // An invalid style is refused with the reasons, the picture stays.
     const refused = await page.evaluate(() => { const s = window.merianViewer.style; s.tones.colors = []; return window.merianViewer.setStyle(s); });
@@ -208,6 +215,14 @@ test('camera from URL parameters is the camera reported', { skip, timeout: 12000
     assert.ok(Math.abs(orbited.heading - panned.heading) > 5, `heading ${panned.heading} → ${orbited.heading}`);
     assert.ok(orbited.pitch <= -3 && orbited.pitch >= -90, `pitch ${orbited.pitch}`);
     assert.notEqual(orbited.pitch, panned.pitch);
+    // The address bar follows the camera; reloading it restores the view.
+    await page.waitForFunction((h) => new URLSearchParams(location.search).get('heading') === String(h), Number(orbited.heading.toFixed(2)), { timeout: 5000 });
+    await page.reload();
+    await whenIdle(page);
+    const reloaded = await page.evaluate(() => window.merianViewer.camera);
+    for (const k of ['lon', 'lat']) assert.ok(Math.abs(reloaded[k] - orbited[k]) < 1e-6, `${k} ${reloaded[k]} vs ${orbited[k]}`);
+    assert.ok(Math.abs(reloaded.height - orbited.height) < 0.01);
+    assert.ok(Math.abs(reloaded.heading - orbited.heading) < 0.01 && Math.abs(reloaded.pitch - orbited.pitch) < 0.01);
     assert.deepEqual(errors, []);
   } finally {
     await page.close();

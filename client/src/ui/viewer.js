@@ -10,7 +10,7 @@ import { cameraAt } from '../core/camera.js';
 import { attachInput } from './input.js';
 
 export class Viewer {
-  constructor({ canvas, gl = null, renderer, draco, style, params, onStatus = () => {}, onPick = () => {} }) {
+  constructor({ canvas, gl = null, renderer, draco, style, params, onStatus = () => {}, onPick = () => {}, onCameraChange = () => {} }) {
     this.canvas = canvas;
     this.gl = gl;
     this.renderer = renderer;
@@ -19,6 +19,7 @@ export class Viewer {
     this.params = params;
     this.onStatus = onStatus;
     this.onPick = onPick;
+    this.onCameraChange = onCameraChange;
     this.tileset = null;
     this.rootCamera = null; // {eye (root frame), heading, pitch, fov}
     this.drawables = new Map(); // tile id → drawable
@@ -50,7 +51,7 @@ export class Viewer {
     else this.rootCamera = frameBox(this.tileset.rootBounds(), { fov: this.params.fov ?? 45 });
     attachInput(this.canvas, {
       getCamera: () => this.rootCamera,
-      setCamera: (c) => { this.rootCamera = c; this.requestRender(); },
+      setCamera: (c) => { this.rootCamera = c; this.requestRender(); this.onCameraChange(); },
       onClick: (x, y) => this.onPick(this.pick(x, y)),
       viewport: () => this.viewportCss(),
     });

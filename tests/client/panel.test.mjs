@@ -1,0 +1,39 @@
+// Pure parts of client/src/ui/panel.js: light direction ↔ azimuth/elevation and
+// the 2/3-tone switch.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { lightToAngles, anglesToLight, setToneCount } from '../../client/src/ui/panel.js';
+
+const style = JSON.parse(readFileSync(new URL('../../config/styles/default.json', import.meta.url)));
+
+test('light azimuth (clockwise from north) and elevation round-trip', () => {
+  const east = lightToAngles([1, 0, 0]);
+  assert.ok(Math.abs(east.azimuth - 90) < 1e-9 && Math.abs(east.elevation) < 1e-9);
+  const north = lightToAngles([0, 1, 1]);
+  assert.ok(Math.abs(north.azimuth) < 1e-9 && Math.abs(north.elevation - 45) < 1e-9);
+  for (const [az, el] of [[0, 30], [135, 60], [300, 10], [359, 89]]) {
+    const a = lightToAngles(anglesToLight(az, el));
+    assert.ok(Math.abs(a.azimuth - az) < 1e-9 && Math.abs(a.elevation - el) < 1e-9, JSON.stringify(a));
+  }
+  const d = style.light.direction;
+  const back = anglesToLight(lightToAngles(d).azimuth, lightToAngles(d).elevation);
+  const n = Math.hypot(...d);
+  for (let i = 0; i < 3; i++) assert.ok(Math.abs(back[i] - d[i] / n) < 1e-12);
+});
+
+test('tone count 3 → 2 → 3 keeps the end colours and valid thresholds', () => {
+  const s3 = style.tones.colors.length === 3 ? style : setToneCount(style, 3);
+  const s2 = setToneCount(s3, 2);
+  assert.equal(s2.tones.colors.length, 2);
+  assert.equal(s2.tones.thresholds.length, 1);
+  assert.deepEqual(s2.tones.colors[0], s3.tones.colors[0]);
+  assert.deepEqual(s2.tones.colors[1], s3.tones.colors[2]);
+  const again = setToneCount(s2, 3);
+  assert.equal(again.tones.colors.length, 3);
+  assert.equal(again.tones.thresholds.length, 2);
+  assert.ok(again.tones.thresholds[0] < again.tones.thresholds[1]);
+  for (const t of [...s2.tones.thresholds, ...again.tones.thresholds]) assert.ok(t >= 0 && t <= 1);
+  assert.notEqual(s2, s3, 'a copy, the input is untouched');
+  assert.equal(s3.tones.colors.length, 3);
+});
