@@ -1,9 +1,12 @@
 // OSM reader (libosmium). Building objects are ways and type=multipolygon
 // relations tagged `building` or `building:part` (value not "no").
-// Pass 1 reads the building relations and notes their member ways; pass 2
-// stores every node location (an index that ignores missing nodes) and turns
-// building ways, and the member ways' node lists, into rings. Rings of a
-// relation are assembled from member ways by joining shared end nodes.
+// One pass (files sorted nodes → ways → relations, as PBFs are): every node
+// location goes into an index that tolerates missing nodes; building ways
+// become rings at once; every way's node list is kept (compactly) because a
+// relation read later may use it as a member; after the pass, building
+// relations assemble their rings from member ways by joining shared end
+// nodes. One pass instead of osmium's usual two halves the decoding time;
+// the price, node ids of all ways in memory, is small for city extracts.
 // Objects that reference nodes or ways missing from the extract (clipped at
 // its border) are reported `incomplete` — they never stop the run, and other
 // multipolygons (coastline, landuse) are never looked at.
@@ -57,55 +60,33 @@ struct Relation {
   std::vector<std::pair<osmium::object_id_type, bool>> members;  // way id, inner?
 };
 
-class RelationPass : public osmium::handler::Handler {
+using Index = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
+
+class Pass : public osmium::handler::Handler {
  public:
+  explicit Pass(SourceData& out) : out_(out) {}
   std::vector<Relation> relations;
-  std::unordered_map<osmium::object_id_type, MemberWay> member_ways;
-
-  void relation(const osmium::Relation& r) {
-    const char* type = r.tags().get_value_by_key("type");
-    bool part;
-    if (!type || std::strcmp(type, "multipolygon") != 0 || !is_building(r.tags(), part)) return;
-    Relation rel{r.id(), part, copy_tags(r.tags()), {}};
-    for (const auto& m : r.members()) {
-      if (m.type() != osmium::item_type::way) continue;
-      rel.members.emplace_back(m.ref(), std::strcmp(m.role(), "inner") == 0);
-      member_ways.emplace(m.ref(), MemberWay{});
-    }
-    relations.push_back(std::move(rel));
-  }
-};
-
-class WayPass : public osmium::handler::Handler {
- public:
-  WayPass(SourceData& out, std::unordered_map<osmium::object_id_type, MemberWay>& members)
-      : out_(out), members_(members) {}
+  // every way's node ids: way id → [begin, end) in refs
+  std::unordered_map<osmium::object_id_type, std::pair<uint32_t, uint32_t>> ways;
+  std::vector<osmium::object_id_type> refs;
 
   void way(const osmium::Way& w) {
-    auto mit = members_.find(w.id());
+    const auto begin = static_cast<uint32_t>(refs.size());
+    for (const auto& n : w.nodes()) refs.push_back(n.ref());
+    ways.emplace(w.id(), std::make_pair(begin, static_cast<uint32_t>(refs.size())));
     bool part;
-    const bool building = is_building(w.tags(), part);
-    if (!building && mit == members_.end()) return;
+    if (!is_building(w.tags(), part)) return;
+    const std::string id = "way/" + std::to_string(w.id());
+    SourceBuilding b;
     LonLatRing ring;
     ring.reserve(w.nodes().size());
-    bool missing = false;
     for (const auto& n : w.nodes()) {
-      if (!n.location().valid()) { missing = true; continue; }
+      if (!n.location().valid()) {
+        out_.incomplete.push_back({id, "nodes missing from the extract"});
+        return;
+      }
       ring.push_back({n.location().lon(), n.location().lat()});
     }
-    if (mit != members_.end()) {
-      auto& mw = mit->second;
-      mw.missing_location = missing;
-      mw.coords = ring;
-      for (const auto& n : w.nodes()) mw.nodes.push_back(n.ref());
-    }
-    if (!building) return;
-    const std::string id = "way/" + std::to_string(w.id());
-    if (missing) {
-      out_.incomplete.push_back({id, "nodes missing from the extract"});
-      return;
-    }
-    SourceBuilding b;
     b.source_id = id;
     b.is_part = part;
     b.tags = copy_tags(w.tags());
@@ -114,9 +95,32 @@ class WayPass : public osmium::handler::Handler {
     out_.buildings.push_back(std::move(b));
   }
 
+  void relation(const osmium::Relation& r) {
+    const char* type = r.tags().get_value_by_key("type");
+    bool part;
+    if (!type || std::strcmp(type, "multipolygon") != 0 || !is_building(r.tags(), part)) return;
+    Relation rel{r.id(), part, copy_tags(r.tags()), {}};
+    for (const auto& m : r.members())
+      if (m.type() == osmium::item_type::way) rel.members.emplace_back(m.ref(), std::strcmp(m.role(), "inner") == 0);
+    relations.push_back(std::move(rel));
+  }
+
+  // A member way with its coordinates, or nodes empty if not in the extract.
+  MemberWay member(osmium::object_id_type id, const Index& index) const {
+    MemberWay mw;
+    auto it = ways.find(id);
+    if (it == ways.end()) return mw;
+    mw.nodes.assign(refs.begin() + it->second.first, refs.begin() + it->second.second);
+    for (auto ref : mw.nodes) {
+      const osmium::Location loc = index.get_noexcept(static_cast<osmium::unsigned_object_id_type>(ref));
+      if (!loc.valid()) { mw.missing_location = true; continue; }
+      mw.coords.push_back({loc.lon(), loc.lat()});
+    }
+    return mw;
+  }
+
  private:
   SourceData& out_;
-  std::unordered_map<osmium::object_id_type, MemberWay>& members_;
 };
 
 // Joins member ways into closed rings by their end nodes. Returns false if
@@ -157,29 +161,26 @@ Result<SourceData> read_osm(const std::string& path) {
   SourceData out;
   out.inputs.push_back(path);
   try {
-    RelationPass rp;
-    {
-      osmium::io::Reader reader{path, osmium::osm_entity_bits::relation, osmium::io::read_meta::no};
-      osmium::apply(reader, rp);  // (metadata — users, versions — is never needed)
-      reader.close();
-    }
-    using Index = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
     Index index;
     osmium::handler::NodeLocationsForWays<Index> locations{index};
     locations.ignore_errors();  // missing nodes leave invalid locations; we check them
-    WayPass wp{out, rp.member_ways};
+    Pass pass{out};
     {
-      osmium::io::Reader reader{path, osmium::osm_entity_bits::node | osmium::osm_entity_bits::way,
-                                osmium::io::read_meta::no};
-      osmium::apply(reader, locations, wp);
+      // metadata (users, versions) is never needed
+      osmium::io::Reader reader{path, osmium::osm_entity_bits::nwr, osmium::io::read_meta::no};
+      osmium::apply(reader, locations, pass);
       reader.close();
     }
-    for (const auto& rel : rp.relations) {
+    for (const auto& rel : pass.relations) {
       const std::string id = "relation/" + std::to_string(rel.id);
+      std::vector<MemberWay> members;
+      members.reserve(rel.members.size());
+      for (const auto& m : rel.members) members.push_back(pass.member(m.first, index));
       std::vector<const MemberWay*> outer, inner;
       std::string reason;
-      for (const auto& [wid, is_inner] : rel.members) {
-        const auto& mw = rp.member_ways.at(wid);
+      for (std::size_t k = 0; k < members.size(); ++k) {
+        const bool is_inner = rel.members[k].second;
+        const auto& mw = members[k];
         if (mw.nodes.empty()) reason = "member ways missing from the extract";
         else if (mw.missing_location && reason.empty()) reason = "nodes missing from the extract";
         (is_inner ? inner : outer).push_back(&mw);
