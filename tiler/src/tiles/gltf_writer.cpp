@@ -9,8 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <unordered_map>
-#include <unordered_set>
 
 #include <draco/attributes/attribute_quantization_transform.h>
 #include <draco/compression/decode.h>
@@ -87,21 +85,26 @@ uint64_t edge_key(uint32_t a, uint32_t b) {
 // pairs that could not be matched to a decoded triangle edge.
 std::size_t remap_outline(const Mesh& mesh, const EdgeSet& edges, const Decoded& d,
                           const Grid& grid, std::vector<uint32_t>& out) {
-  std::unordered_multimap<uint64_t, uint32_t> by_key;
-  by_key.reserve(d.fid.size());
-  for (uint32_t p = 0; p < d.fid.size(); ++p) by_key.emplace(grid.key(&d.pos[3 * p], d.fid[p]), p);
-  std::unordered_set<uint64_t> tri_edges;
-  tri_edges.reserve(d.tri.size());
+  // sorted (key, point) and sorted triangle edges: flat arrays, binary search
+  thread_local std::vector<std::pair<uint64_t, uint32_t>> by_key;
+  thread_local std::vector<uint64_t> tri_edges;
+  by_key.clear();
+  tri_edges.clear();
+  for (uint32_t p = 0; p < d.fid.size(); ++p) by_key.emplace_back(grid.key(&d.pos[3 * p], d.fid[p]), p);
+  std::sort(by_key.begin(), by_key.end());
   for (std::size_t t = 0; t + 2 < d.tri.size(); t += 3)
-    for (int k = 0; k < 3; ++k) tri_edges.insert(edge_key(d.tri[t + k], d.tri[t + (k + 1) % 3]));
+    for (int k = 0; k < 3; ++k) tri_edges.push_back(edge_key(d.tri[t + k], d.tri[t + (k + 1) % 3]));
+  std::sort(tri_edges.begin(), tri_edges.end());
+  auto is_edge = [&](uint64_t e) { return std::binary_search(tri_edges.begin(), tri_edges.end(), e); };
 
   // Candidates for an original vertex, best normal first; ties (identical
   // tuples, e.g. vertices Draco split) are all kept.
   auto candidates = [&](uint32_t v, std::vector<std::pair<float, uint32_t>>& c) {
     c.clear();
     const float* n = &mesh.normals[3 * v];
-    auto [lo, hi] = by_key.equal_range(grid.key(&mesh.positions[3 * v], mesh.feature_ids[v]));
-    for (auto it = lo; it != hi; ++it) {
+    const uint64_t key = grid.key(&mesh.positions[3 * v], mesh.feature_ids[v]);
+    auto it = std::lower_bound(by_key.begin(), by_key.end(), std::make_pair(key, 0u));
+    for (; it != by_key.end() && it->first == key; ++it) {
       const uint32_t p = it->second;
       if (d.fid[p] != mesh.feature_ids[v]) continue;  // hash collision
       const float dot = n[0] * d.nrm[3 * p] + n[1] * d.nrm[3 * p + 1] + n[2] * d.nrm[3 * p + 2];
@@ -119,7 +122,7 @@ std::size_t remap_outline(const Mesh& mesh, const EdgeSet& edges, const Decoded&
     bool found = false;
     for (const auto& [da, pa] : ca) {
       for (const auto& [db, pb] : cb) {
-        if (tri_edges.count(edge_key(pa, pb))) {
+        if (is_edge(edge_key(pa, pb))) {
           out.push_back(pa);
           out.push_back(pb);
           found = true;
