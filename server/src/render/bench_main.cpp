@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "offscreen.h"
+#include "png.h"
 #include "thumbnail.h"
 
 namespace {
@@ -20,8 +22,52 @@ double median(std::vector<double> v) {
   return v.empty() ? 0 : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
+// The synthetic scene of tests/e2e/reference_box.test.mjs (same boxes, same camera
+// in tests/e2e/reference_page/box.js): parity of the two runners without any tiles.
+int render_boxes(const std::string& shaders, const nlohmann::json& style, int w, int h, const std::string& png_path) {
+  using namespace merian::render;
+  auto graph = load_pass_graph(shaders);
+  if (!graph.ok()) { std::cerr << graph.errors[0] << "\n"; return 1; }
+  auto gl = Offscreen::create(*graph.value);
+  if (!gl.ok() || !(*gl.value)->bind(w, h).ok()) { std::cerr << "OSMesa context failed\n"; return 1; }
+  std::vector<Drawable> drawables;
+  for (int i = 0; i < 5; ++i) {
+    auto mesh = (*gl.value)->mesh("box" + std::to_string(i), [i] {
+      MeshData m;
+      const float x0 = float(i) * 30.0f - 70.0f, x1 = x0 + 20.0f, y0 = float(i % 2) * 25.0f - 10.0f, y1 = y0 + 20.0f;
+      const float z1 = 10.0f + 12.0f * float(i);
+      // Faces: +x, -x, +y, -y, +z, -z; corners counter-clockwise seen from outside.
+      const float f[6][4][3] = {{{x1, y0, 0}, {x1, y1, 0}, {x1, y1, z1}, {x1, y0, z1}},
+                                {{x0, y1, 0}, {x0, y0, 0}, {x0, y0, z1}, {x0, y1, z1}},
+                                {{x1, y1, 0}, {x0, y1, 0}, {x0, y1, z1}, {x1, y1, z1}},
+                                {{x0, y0, 0}, {x1, y0, 0}, {x1, y0, z1}, {x0, y0, z1}},
+                                {{x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}},
+                                {{x0, y1, 0}, {x1, y1, 0}, {x1, y0, 0}, {x0, y0, 0}}};
+      const float n[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+      for (int k = 0; k < 6; ++k) {
+        const uint32_t b = uint32_t(m.positions.size() / 3);
+        for (int c = 0; c < 4; ++c) {
+          m.positions.insert(m.positions.end(), {f[k][c][0], f[k][c][1], f[k][c][2]});
+          m.normals.insert(m.normals.end(), {n[k][0], n[k][1], n[k][2]});
+          m.feature_ids.push_back(float(i));
+        }
+        m.indices.insert(m.indices.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
+      }
+      return merian::Result<MeshData>::success(std::move(m));
+    });
+    if (!mesh.ok()) return 1;
+    drawables.push_back({*mesh.value, glm::dmat4(1.0)});
+  }
+  auto img = (*gl.value)->render(drawables, camera_at({10, -160, 80}, 5, -25, 45, w, h), style);
+  if (!img.ok()) { std::cerr << img.errors[0] << "\n"; return 1; }
+  auto png = encode_png(*img.value, w, h);
+  std::ofstream(png_path, std::ios::binary).write(reinterpret_cast<const char*>(png.data()), long(png.size()));
+  (*gl.value)->unbind();
+  return 0;
+}
+
 int usage() {
-  std::cerr << "usage: merian-render-bench --tileset DIR [--shaders DIR] [--style FILE] [--lon L --lat L --height H\n"
+  std::cerr << "usage: merian-render-bench --tileset DIR | --boxes OUT.png [--shaders DIR] [--style FILE] [--lon L --lat L --height H\n"
                "       --heading H --pitch P --fov F] [--size WxH]... [--frames N] [--png FILE] [--json FILE]\n";
   return 2;
 }
@@ -36,11 +82,13 @@ int main(int argc, char** argv) {
   req.camera = {24.9443, 60.1626, 600, 0, -35, 45};
   std::vector<std::pair<int, int>> sizes;
   int frames = 10;
+  bool boxes = false;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (i + 1 >= argc) return usage();
     std::string v = argv[++i];
-    if (a == "--tileset") req.tileset_dir = v;
+    if (a == "--boxes") { boxes = true; png_path = v; }
+    else if (a == "--tileset") req.tileset_dir = v;
     else if (a == "--shaders") shaders = v;
     else if (a == "--style") style_path = v;
     else if (a == "--lon") req.camera.lon = std::stod(v);
@@ -58,10 +106,11 @@ int main(int argc, char** argv) {
       sizes.emplace_back(w, h);
     } else return usage();
   }
-  if (req.tileset_dir.empty()) return usage();
-  if (sizes.empty()) sizes = {{512, 512}, {1280, 720}};
   std::ifstream in(style_path);
   req.style = nlohmann::json::parse(in, nullptr, false);
+  if (boxes) return render_boxes(shaders, req.style, sizes.empty() ? 320 : sizes[0].first, sizes.empty() ? 240 : sizes[0].second, png_path);
+  if (req.tileset_dir.empty()) return usage();
+  if (sizes.empty()) sizes = {{512, 512}, {1280, 720}};
   auto renderer = create_renderer(shaders);
   if (!renderer.ok()) {
     std::cerr << "merian-render-bench: " << renderer.errors[0] << "\n";

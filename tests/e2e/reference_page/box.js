@@ -1,0 +1,37 @@
+// Same boxes and camera as render_boxes() in server/src/render/bench_main.cpp.
+import { createNprRenderer } from '/src/gl/index.js';
+import { cameraAt } from '/src/core/camera.js';
+
+function box(i) {
+  const x0 = i * 30 - 70, x1 = x0 + 20, y0 = (i % 2) * 25 - 10, y1 = y0 + 20, z1 = 10 + 12 * i;
+  const faces = [
+    [[x1, y0, 0], [x1, y1, 0], [x1, y1, z1], [x1, y0, z1]],
+    [[x0, y1, 0], [x0, y0, 0], [x0, y0, z1], [x0, y1, z1]],
+    [[x1, y1, 0], [x0, y1, 0], [x0, y1, z1], [x1, y1, z1]],
+    [[x0, y0, 0], [x1, y0, 0], [x1, y0, z1], [x0, y0, z1]],
+    [[x0, y0, z1], [x1, y0, z1], [x1, y1, z1], [x0, y1, z1]],
+    [[x0, y1, 0], [x1, y1, 0], [x1, y0, 0], [x0, y0, 0]],
+  ];
+  const normals = [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]];
+  const positions = [], norms = [], featureIds = [], indices = [];
+  faces.forEach((f, k) => {
+    const b = positions.length / 3;
+    for (const c of f) { positions.push(...c); norms.push(...normals[k]); featureIds.push(i); }
+    indices.push(b, b + 1, b + 2, b, b + 2, b + 3);
+  });
+  return { positions: Float32Array.from(positions), normals: Float32Array.from(norms), featureIds: Float32Array.from(featureIds), indices: Uint32Array.from(indices) };
+}
+
+async function main() {
+  const canvas = document.getElementById('c');
+  const gl = canvas.getContext('webgl2', { antialias: false, preserveDrawingBuffer: true, premultipliedAlpha: false });
+  const style = await (await fetch('/styles/default.json')).json();
+  const renderer = await createNprRenderer(gl, { style, shaderBase: '/shaders/' });
+  const drawables = [0, 1, 2, 3, 4].map((i) => renderer.createDrawable({ id: i, content: box(i) }));
+  const camera = cameraAt({ eye: [10, -160, 80], heading: 5, pitch: -25, fov: 45 }, canvas.width, canvas.height);
+  renderer.render({ drawables, camera });
+  window.boxPick = (x, y) => renderer.readFeatureId(x, y);
+  window.boxDone = true;
+}
+
+main().catch((err) => { window.boxError = String(err && err.message ? err.message : err); });
