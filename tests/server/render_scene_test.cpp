@@ -22,7 +22,6 @@ struct Scene {
   FrameCamera cam;
   nlohmann::json style = test::style();
   std::vector<uint8_t> rgba;
-  std::vector<float> alpha_edges;  // not used directly
 
   void render(int w = 256, int h = 256) {
     auto graph = load_pass_graph(test::source_dir() + "/shaders");

@@ -1,6 +1,7 @@
 #include "pass_runner.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 
 #include <glm/gtc/type_ptr.hpp>
@@ -24,6 +25,12 @@ Format format_of(const std::string& f) {
   if (f == "RG32UI") return {GL_RG32UI, GL_RG_INTEGER, GL_UNSIGNED_INT, true, false};
   if (f == "R32UI") return {GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, true, false};
   return {GL_DEPTH24_STENCIL8, GL_DEPTH_STENCIL, GL_UNSIGNED_INT_24_8, false, true};
+}
+
+std::string hex(unsigned v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "0x%04x", v);
+  return buf;
 }
 
 std::string shader_log(GLuint s, bool program) {
@@ -189,8 +196,7 @@ Result<bool> PassRunner::resize(int width, int height) {
     GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
       glBindFramebuffer(GL_FRAMEBUFFER, 0);
-      return Result<bool>::failure("pass " + p.desc.name + ": framebuffer incomplete (0x" +
-                                   std::to_string(status) + ")");
+      return Result<bool>::failure("pass " + p.desc.name + ": framebuffer incomplete (" + hex(status) + ")");
     }
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -320,7 +326,7 @@ Result<bool> PassRunner::render(const std::vector<Drawable>& drawables, const Fr
   glActiveTexture(GL_TEXTURE0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   GLenum err = glGetError();
-  if (err != GL_NO_ERROR) return Result<bool>::failure("GL error 0x" + std::to_string(err) + " while rendering");
+  if (err != GL_NO_ERROR) return Result<bool>::failure("GL error " + hex(err) + " while rendering");
   return Result<bool>::success(true);
 }
 
