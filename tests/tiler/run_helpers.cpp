@@ -68,6 +68,7 @@ ReadBack read_back(const std::string& dir) {
         const auto c = check_closed(p.positions, p.feature_ids, p.indices, f);
         if (c.edges_not_twice || c.edges_same_direction) ++r.features_not_closed;
         if (c.volume <= 0) ++r.features_negative_volume;
+        r.features[ids[f]].volume = c.volume;
       }
     }
   }

@@ -18,6 +18,7 @@ struct Feature {
   uint32_t id;
   nlohmann::json row;  // property name → value
   bool geometry = false;  // has triangles
+  double volume = 0;      // of its closed shell(s), m³
 };
 
 struct ReadBack {

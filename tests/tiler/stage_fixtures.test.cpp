@@ -131,3 +131,33 @@ TEST(FixtureDetails, PartsCarryTheGeometry) {
   // (the outline has a row but no triangles)
   EXPECT_EQ(back.features.size(), 4u);
 }
+
+TEST(FixtureDetails, OsmRelationsWaysAndClippedObjects) {
+  TilerOptions opt;
+  opt.inputs = {std::string(MERIAN_TEST_DATA) + "/tiler/osm_relations.osm"};
+  opt.output = test::fresh_dir("osm_relations");
+  auto run = run_tiler(opt);
+  ASSERT_TRUE(run.errors.empty()) << run.errors.front();
+  const auto back = test::read_back(opt.output);
+  ASSERT_TRUE(back.errors.empty());
+  std::map<std::string, std::string> incomplete;
+  for (const auto& i : back.report["incomplete"]) incomplete[i["id"]] = i["reason"];
+  // clipped: a way with a node outside the file, a relation with a missing way
+  EXPECT_EQ(incomplete.size(), 2u);
+  EXPECT_NE(incomplete["way/105"].find("nodes missing"), std::string::npos);
+  EXPECT_NE(incomplete["relation/202"].find("member ways missing"), std::string::npos);
+  // not buildings (coastline, building=no, a footway) are not objects at all
+  for (const char* id : {"relation/203", "relation/204", "way/111", "way/101", "way/106"}) EXPECT_FALSE(back.features.count(id)) << id;
+  EXPECT_EQ(back.report["counts"]["buildings_in"], 8);
+  // courtyard assembled from a split, partly reversed outer and an inner way:
+  // (30×30 − 10×10) m² × 5 levels × 3 m
+  const auto& court = back.features.at("relation/201");
+  EXPECT_EQ(court.row["building"], "apartments");
+  EXPECT_FLOAT_EQ(court.row["height"].get<float>(), 15.0f);
+  EXPECT_NEAR(court.volume, 800.0 * 15.0, 0.03 * 800 * 15);
+  EXPECT_NE(back.features.at("way/107").row["fallbacks"].get<std::string>().find("unclosed_ring"), std::string::npos);
+  EXPECT_FALSE(back.features.at("way/108").geometry);  // represented by its parts
+  EXPECT_TRUE(back.features.at("way/109").geometry);
+  EXPECT_EQ(back.features_not_closed, 0u);
+  EXPECT_EQ(back.outline_not_triangle_edges, 0u);
+}
