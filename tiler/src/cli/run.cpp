@@ -174,8 +174,16 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   unsigned nthreads = opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
   nthreads = std::min<unsigned>(nthreads, std::max<std::size_t>(1, leaves.size()));
   std::mutex progress_mutex;
+  // largest leaves first, so no thread is left with a big one at the end;
+  // results land by leaf index, so the order of work never shows in the output
+  std::vector<std::size_t> order(leaves.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return leaves[a]->buildings.size() > leaves[b]->buildings.size();
+  });
   auto worker = [&] {
-    for (std::size_t i; (i = next++) < leaves.size();) {
+    for (std::size_t k; (k = next++) < leaves.size();) {
+      const std::size_t i = order[k];
       outs[i] = build_leaf(*leaves[i], buildings, opt);
       const std::size_t d = ++done;
       if (progress) {
