@@ -7,6 +7,7 @@
 // are interchangeable, and every remapped pair is checked to be an edge of a
 // decoded triangle (CESIUM_primitive_outline requires triangle edges).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -27,12 +28,36 @@ int draco_attribute(draco::Mesh& dm, draco::GeometryAttribute::Type type, int co
   draco::GeometryAttribute ga;
   const int size = static_cast<int>(draco::DataTypeLength(dt)) * comps;
   ga.Init(type, nullptr, static_cast<int8_t>(comps), dt, false, size, 0);
-  const int id = dm.AddAttribute(ga, true, static_cast<uint32_t>(n));
+  const int id = dm.AddAttribute(ga, false, static_cast<uint32_t>(n));
   auto* att = dm.attribute(id);
   const auto* bytes = static_cast<const uint8_t*>(data);
   for (std::size_t i = 0; i < n; ++i)
     att->SetAttributeValue(draco::AttributeValueIndex(static_cast<uint32_t>(i)), bytes + i * size);
   return id;
+}
+
+// Distinct xyz triples (by bit pattern, in sorted order) and, per vertex,
+// the index of its triple.
+std::vector<float> unique_values(const std::vector<float>& xyz, std::size_t n, std::vector<uint32_t>& index_of) {
+  struct Key {
+    uint32_t b[3];
+    uint32_t v;
+  };
+  std::vector<Key> keys(n);
+  for (uint32_t i = 0; i < n; ++i) {
+    std::memcpy(keys[i].b, &xyz[3 * i], 12);
+    keys[i].v = i;
+  }
+  std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+    return std::lexicographical_compare(a.b, a.b + 3, b.b, b.b + 3);
+  });
+  std::vector<float> out;
+  index_of.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k == 0 || !std::equal(keys[k].b, keys[k].b + 3, keys[k - 1].b)) out.insert(out.end(), &xyz[3 * keys[k].v], &xyz[3 * keys[k].v] + 3);
+    index_of[keys[k].v] = static_cast<uint32_t>(out.size() / 3 - 1);
+  }
+  return out;
 }
 
 struct Decoded {
@@ -205,20 +230,43 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   if (nv == 0 || m.indices.empty()) return Result<std::vector<uint8_t>>::failure("tile has no triangles");
   if (c.features.size() > 65535) return Result<std::vector<uint8_t>>::failure("more than 65535 features in a tile");
 
-  // --- Draco mesh: positions deduplicated so edgebreaker sees the connectivity.
+  // --- Draco mesh. Attribute values are deduplicated here (sorting bit
+  // patterns is cheaper than Draco's hashing): positions shared by walls and
+  // caps become one value, so edgebreaker sees the connectivity; points are
+  // unique (position, normal, feature id) tuples.
   draco::Mesh dm;
-  dm.set_num_points(static_cast<uint32_t>(nv));
-  const int pos_id = draco_attribute(dm, draco::GeometryAttribute::POSITION, 3, draco::DT_FLOAT32, nv, m.positions.data());
-  const int nrm_id = draco_attribute(dm, draco::GeometryAttribute::NORMAL, 3, draco::DT_FLOAT32, nv, m.normals.data());
-  std::vector<uint16_t> fid16(m.feature_ids.begin(), m.feature_ids.end());
-  const int fid_id = draco_attribute(dm, draco::GeometryAttribute::GENERIC, 1, draco::DT_UINT16, nv, fid16.data());
+  std::vector<uint32_t> pos_of, nrm_of;
+  const std::vector<float> pos_values = unique_values(m.positions, nv, pos_of);
+  const std::vector<float> nrm_values = unique_values(m.normals, nv, nrm_of);
+  std::vector<uint32_t> point_of(nv);
+  std::vector<std::array<uint32_t, 3>> points;
+  {
+    std::vector<uint32_t> order(nv);
+    for (uint32_t i = 0; i < nv; ++i) order[i] = i;
+    auto tuple = [&](uint32_t i) { return std::array<uint32_t, 3>{pos_of[i], nrm_of[i], m.feature_ids[i]}; };
+    std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return tuple(x) < tuple(y); });
+    for (std::size_t k = 0; k < nv; ++k) {
+      if (k == 0 || tuple(order[k]) != points.back()) points.push_back(tuple(order[k]));
+      point_of[order[k]] = static_cast<uint32_t>(points.size() - 1);
+    }
+  }
+  dm.set_num_points(static_cast<uint32_t>(points.size()));
+  const int pos_id = draco_attribute(dm, draco::GeometryAttribute::POSITION, 3, draco::DT_FLOAT32, pos_values.size() / 3, pos_values.data());
+  const int nrm_id = draco_attribute(dm, draco::GeometryAttribute::NORMAL, 3, draco::DT_FLOAT32, nrm_values.size() / 3, nrm_values.data());
+  std::vector<uint16_t> fid16(c.features.size());
+  for (std::size_t i = 0; i < fid16.size(); ++i) fid16[i] = static_cast<uint16_t>(i);
+  const int fid_id = draco_attribute(dm, draco::GeometryAttribute::GENERIC, 1, draco::DT_UINT16, fid16.size(), fid16.data());
+  for (int id : {pos_id, nrm_id, fid_id}) dm.attribute(id)->SetExplicitMapping(points.size());
+  for (uint32_t p = 0; p < points.size(); ++p) {
+    dm.attribute(pos_id)->SetPointMapEntry(draco::PointIndex(p), draco::AttributeValueIndex(points[p][0]));
+    dm.attribute(nrm_id)->SetPointMapEntry(draco::PointIndex(p), draco::AttributeValueIndex(points[p][1]));
+    dm.attribute(fid_id)->SetPointMapEntry(draco::PointIndex(p), draco::AttributeValueIndex(points[p][2]));
+  }
   dm.SetNumFaces(m.indices.size() / 3);
   for (std::size_t t = 0; t < m.indices.size() / 3; ++t)
     dm.SetFace(draco::FaceIndex(static_cast<uint32_t>(t)),
-               {draco::PointIndex(m.indices[3 * t]), draco::PointIndex(m.indices[3 * t + 1]),
-                draco::PointIndex(m.indices[3 * t + 2])});
-  dm.DeduplicateAttributeValues();
-  dm.DeduplicatePointIds();
+               {draco::PointIndex(point_of[m.indices[3 * t]]), draco::PointIndex(point_of[m.indices[3 * t + 1]]),
+                draco::PointIndex(point_of[m.indices[3 * t + 2]])});
 
   float lo[3] = {1e30f, 1e30f, 1e30f}, hi[3] = {-1e30f, -1e30f, -1e30f};
   for (std::size_t i = 0; i < nv; ++i)
