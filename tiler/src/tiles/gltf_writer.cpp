@@ -101,26 +101,44 @@ struct Grid {
   }
 };
 
-uint64_t edge_key(uint32_t a, uint32_t b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<uint64_t>(a) << 32) | b;
-}
-
 // Remaps original line pairs onto decoded vertices. Returns the number of
 // pairs that could not be matched to a decoded triangle edge.
 std::size_t remap_outline(const Mesh& mesh, const EdgeSet& edges, const Decoded& d,
                           const Grid& grid, std::vector<uint32_t>& out) {
-  // sorted (key, point) and sorted triangle edges: flat arrays, binary search
-  thread_local std::vector<std::pair<uint64_t, uint32_t>> by_key;
-  thread_local std::vector<uint64_t> tri_edges;
-  by_key.clear();
-  tri_edges.clear();
-  for (uint32_t p = 0; p < d.fid.size(); ++p) by_key.emplace_back(grid.key(&d.pos[3 * p], d.fid[p]), p);
-  std::sort(by_key.begin(), by_key.end());
-  for (std::size_t t = 0; t + 2 < d.tri.size(); t += 3)
-    for (int k = 0; k < 3; ++k) tri_edges.push_back(edge_key(d.tri[t + k], d.tri[t + (k + 1) % 3]));
-  std::sort(tri_edges.begin(), tri_edges.end());
-  auto is_edge = [&](uint64_t e) { return std::binary_search(tri_edges.begin(), tri_edges.end(), e); };
+  // Decoded points by key: open-addressing hash (linear probing) whose slots
+  // start chains through `next`; triangles by point as a CSR adjacency. Both
+  // O(n) to build, no sorting.
+  const uint32_t np = static_cast<uint32_t>(d.fid.size());
+  std::size_t cap = 16;
+  while (cap < 2 * static_cast<std::size_t>(np)) cap <<= 1;
+  std::vector<uint64_t> slot_key(cap);
+  std::vector<uint32_t> slot_head(cap, UINT32_MAX), next(np, UINT32_MAX);
+  auto find_slot = [&](uint64_t key) {
+    std::size_t h = (key * 0x9E3779B97F4A7C15ull) >> 20 & (cap - 1);
+    while (slot_head[h] != UINT32_MAX && slot_key[h] != key) h = (h + 1) & (cap - 1);
+    return h;
+  };
+  for (uint32_t p = 0; p < np; ++p) {
+    const uint64_t key = grid.key(&d.pos[3 * p], d.fid[p]);
+    const std::size_t h = find_slot(key);
+    slot_key[h] = key;
+    next[p] = slot_head[h];
+    slot_head[h] = p;
+  }
+  std::vector<uint32_t> tri_start(np + 1, 0), tri_of(d.tri.size());
+  for (uint32_t v : d.tri) ++tri_start[v + 1];
+  for (uint32_t p = 0; p < np; ++p) tri_start[p + 1] += tri_start[p];
+  {
+    std::vector<uint32_t> fill(tri_start.begin(), tri_start.end() - 1);
+    for (uint32_t c = 0; c < d.tri.size(); ++c) tri_of[fill[d.tri[c]]++] = c / 3;
+  }
+  auto is_edge = [&](uint32_t a, uint32_t b) {
+    for (uint32_t k = tri_start[a]; k < tri_start[a + 1]; ++k) {
+      const uint32_t* t = &d.tri[3 * tri_of[k]];
+      if (t[0] == b || t[1] == b || t[2] == b) return true;
+    }
+    return false;
+  };
 
   // Candidates for an original vertex, best normal first; ties (identical
   // tuples, e.g. vertices Draco split) are all kept.
@@ -128,14 +146,13 @@ std::size_t remap_outline(const Mesh& mesh, const EdgeSet& edges, const Decoded&
     c.clear();
     const float* n = &mesh.normals[3 * v];
     const uint64_t key = grid.key(&mesh.positions[3 * v], mesh.feature_ids[v]);
-    auto it = std::lower_bound(by_key.begin(), by_key.end(), std::make_pair(key, 0u));
-    for (; it != by_key.end() && it->first == key; ++it) {
-      const uint32_t p = it->second;
-      if (d.fid[p] != mesh.feature_ids[v]) continue;  // hash collision
+    const std::size_t h = find_slot(key);
+    for (uint32_t p = slot_head[h]; p != UINT32_MAX; p = next[p]) {
+      if (d.fid[p] != mesh.feature_ids[v]) continue;  // key collision
       const float dot = n[0] * d.nrm[3 * p] + n[1] * d.nrm[3 * p + 1] + n[2] * d.nrm[3 * p + 2];
       c.emplace_back(-dot, p);
     }
-    std::sort(c.begin(), c.end());
+    if (c.size() > 1) std::sort(c.begin(), c.end());
   };
   std::vector<std::pair<float, uint32_t>> ca, cb;
   std::size_t failed = 0;
@@ -147,7 +164,7 @@ std::size_t remap_outline(const Mesh& mesh, const EdgeSet& edges, const Decoded&
     bool found = false;
     for (const auto& [da, pa] : ca) {
       for (const auto& [db, pb] : cb) {
-        if (is_edge(edge_key(pa, pb))) {
+        if (is_edge(pa, pb)) {
           out.push_back(pa);
           out.push_back(pb);
           found = true;
