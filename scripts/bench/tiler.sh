@@ -25,6 +25,8 @@ trap 'rm -rf "$TMP"' EXIT
 RSS_KB=$(sed -n 's/.*Maximum resident set size (kbytes): //p' "$TMP/time.txt")
 DIR_BYTES=$(du -sb "$TMP/tileset" | cut -f1)
 
+# the machine may be shared: record its load next to the figures
+LOAD=$(cut -d' ' -f1 /proc/loadavg)
 "$BENCH" --runs "${RUNS:-5}" "$INPUT" > "$TMP/bench.json"
 node scripts/bench/tiler_chart.mjs "$TMP/bench.json" "$OUT/tiler.json" "$OUT/tiler-quantisation.svg" \
-  --rss-kb "$RSS_KB" --dir-bytes "$DIR_BYTES" --report "$TMP/tileset/report.json"
+  --rss-kb "$RSS_KB" --load "$LOAD" --dir-bytes "$DIR_BYTES" --report "$TMP/tileset/report.json"

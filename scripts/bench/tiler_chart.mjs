@@ -20,6 +20,8 @@ const result = {
   buildings_per_cpu_s: e2e.buildings_per_cpu_s,
   median_total_ms: e2e.median_total_ms,
   median_timings_ms: e2e.median_timings_ms,
+  load_average_1min: opt.load ? Number(opt.load) : null,
+  cpus: e2e.threads,
   peak_rss_kb: opt['rss-kb'] ? Number(opt['rss-kb']) : null,
   glb_bytes_per_building: e2e.glb_bytes_per_building,
   output_bytes_per_building: opt['dir-bytes'] ? Number(opt['dir-bytes']) / e2e.buildings_out : null,
@@ -63,7 +65,7 @@ const f = (v, d = 0) => (v == null ? 'n/a' : Number(v).toFixed(d));
 console.log(`merian-tiler bench on ${bench.input.join(' ')}`);
 console.log(`  buildings out/in        ${result.buildings_out}/${result.buildings_in}`);
 console.log(`  buildings/s (wall, med) ${f(result.buildings_per_s)}  best ${f(result.buildings_per_s_best)}  per CPU-s ${f(result.buildings_per_cpu_s)}  (target ≥ 10000)`);
-console.log(`  end to end (median)     ${f(result.median_total_ms, 1)} ms`);
+console.log(`  end to end (median)     ${f(result.median_total_ms, 1)} ms  (load average ${result.load_average_1min ?? 'n/a'} on ${result.cpus} CPUs)`);
 console.log(`  peak RSS                ${f(result.peak_rss_kb)} kB`);
 console.log(`  bytes/building          glb ${f(result.glb_bytes_per_building)}  whole output ${f(result.output_bytes_per_building)}  (target ≤ 1024)`);
 for (const p of pts) console.log(`  ${p.position_bits} bits: ${f(p.bytes_per_building)} B/building, max error ${f(p.max_vertex_error_mm, 2)} mm`);
