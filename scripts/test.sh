@@ -50,7 +50,12 @@ t_ctest=$(date +%s)
 mapfile -t js_tests < <(find tests -name '*.test.mjs' -not -path '*/node_modules/*' | sort)
 if [ ${#js_tests[@]} -gt 0 ]; then
   tap=$MERIAN_BUILD_DIR/test-logs/node.tap
-  node --test --test-timeout=600000 \
+  node_flags=()
+  # --test-timeout exists from node 20.11; Debian 12's own node is 18.
+  if node -e 'const [a,b]=process.versions.node.split(".").map(Number);process.exit(a>20||(a==20&&b>=11)?0:1)'; then
+    node_flags+=(--test-timeout=600000)
+  fi
+  node --test "${node_flags[@]}" \
     --test-reporter=spec --test-reporter-destination=stdout \
     --test-reporter=tap --test-reporter-destination="$tap" \
     "${js_tests[@]}"
