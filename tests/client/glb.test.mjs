@@ -31,7 +31,7 @@ function checkGood(r, label) {
     assert.equal(row.height, b.h);
     assert.equal(row.min_height, b.minHeight ?? 0);
     assert.equal(row.name, b.props.name ?? '');
-    assert.equal(row.levels, b.props.levels ?? -1);
+    assert.equal(row.levels, b.props.levels ?? null, 'levels noData -1 reads as null');
     assert.equal(row.source_id, b.props.source_id ?? `way/${1000 + i}`);
     assert.equal(row.building, b.props.building ?? 'yes');
     assert.equal(row.fallbacks, b.props.fallbacks ?? '');

@@ -88,8 +88,12 @@ function decodeProperty(json, bin, schema, def, prop, count, what) {
     if (o[totalElems] > bytes.byteLength) return fail(`${what}: string offsets reach byte ${o[totalElems]} past the ${bytes.byteLength}-byte values`);
     const decoder = new TextDecoder('utf-8', { fatal: true });
     elems = new Array(totalElems);
+    const noData = def.noData !== undefined && !def.array ? def.noData : undefined;
     try {
-      for (let i = 0; i < totalElems; i++) elems[i] = decoder.decode(bytes.subarray(o[i], o[i + 1]));
+      for (let i = 0; i < totalElems; i++) {
+        const v = decoder.decode(bytes.subarray(o[i], o[i + 1]));
+        elems[i] = noData !== undefined && v === noData ? def.default ?? null : v;
+      }
     } catch (err) {
       return fail(`${what}: invalid UTF-8 (${err.message})`);
     }
@@ -116,9 +120,14 @@ function decodeProperty(json, bin, schema, def, prop, count, what) {
     const scale = def.scale ?? prop.scale;
     const offset = def.offset ?? prop.offset;
     const flat = new Array(n);
+    // noData (3D Metadata spec) is compared with the raw value, before offset/scale;
+    // such values read as the class default, or null (as CesiumJS reads them).
+    const noData = comps === 1 && def.noData !== undefined && !def.array ? def.noData : undefined;
     for (let i = 0; i < n; i++) {
       let v = dv[comp[1]](i * size, true);
       if (typeof v === 'bigint' && v <= BigInt(Number.MAX_SAFE_INTEGER) && v >= BigInt(-Number.MAX_SAFE_INTEGER)) v = Number(v);
+      const raw = enumNames && enumNames.has(v) ? enumNames.get(v) : v;
+      if (noData !== undefined && (raw === noData || v === noData)) { flat[i] = def.default ?? null; continue; }
       if (typeof v === 'number' && (scale !== undefined || offset !== undefined)) {
         // Transforms apply only to normalized or float properties (3D Metadata spec).
         v = v * (scale ?? 1) + (offset ?? 0);
@@ -126,7 +135,7 @@ function decodeProperty(json, bin, schema, def, prop, count, what) {
       flat[i] = v;
     }
     if (enumNames) {
-      elems = flat.map((v) => (enumNames.has(v) ? enumNames.get(v) : v));
+      elems = flat.map((v) => (v !== null && enumNames.has(v) ? enumNames.get(v) : v));
     } else if (comps === 1) {
       elems = flat;
     } else {

@@ -20,7 +20,7 @@ export function createInfoBox(container) {
         dt.textContent = k;
         const dd = document.createElement('dd');
         const v = properties[k];
-        dd.textContent = typeof v === 'number' && !Number.isInteger(v) ? v.toFixed(2) : String(v);
+        dd.textContent = v === null || v === undefined ? '—' : typeof v === 'number' && !Number.isInteger(v) ? v.toFixed(2) : String(v);
         if (k in properties) dd.dataset.property = k;
         dl.append(dt, dd);
       }

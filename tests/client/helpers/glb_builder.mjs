@@ -130,7 +130,7 @@ export const BUILDING_CLASS = {
   name: { type: 'STRING' },
   height: { type: 'SCALAR', componentType: 'FLOAT32' },
   min_height: { type: 'SCALAR', componentType: 'FLOAT32' },
-  levels: { type: 'SCALAR', componentType: 'INT16' },
+  levels: { type: 'SCALAR', componentType: 'INT16', noData: -1 },
   building: { type: 'STRING' },
   roof_shape: { type: 'STRING' },
   fallbacks: { type: 'STRING' },
