@@ -2,6 +2,7 @@
 # (docs/rendering.md). Linked by the server and by tests/server/render.cmake.
 find_package(GeographicLib REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(ZLIB REQUIRED)
 
 add_library(merian_render STATIC
   camera.cpp
@@ -21,7 +22,7 @@ target_compile_definitions(merian_render PUBLIC GL_GLEXT_PROTOTYPES=1 GLM_FORCE_
 # libOSMesa exports every gl* function: never link libGL as well.
 target_link_libraries(merian_render
   PUBLIC nlohmann_json::nlohmann_json PkgConfig::OSMESA Threads::Threads
-  PRIVATE ${GeographicLib_LIBRARIES})
+  PRIVATE ${GeographicLib_LIBRARIES} ZLIB::ZLIB)
 option(MERIAN_RENDER_TILES_IO "merian_render decodes tiles with merian_tiles_io" ON)
 if(TARGET merian_tiles_io AND MERIAN_RENDER_TILES_IO)
   target_link_libraries(merian_render PRIVATE merian_tiles_io)
