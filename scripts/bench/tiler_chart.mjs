@@ -27,13 +27,14 @@ const result = {
   output_bytes_per_building: opt['dir-bytes'] ? Number(opt['dir-bytes']) / e2e.buildings_out : null,
   cli_report_timings_ms: report ? report.timings_ms : null,
   targets: { buildings_per_s: 10000, bytes_per_building: 1024 },
+  bytes_per_building_by_part: bench.bytes_per_building_by_part,
   quantisation_sweep: bench.quantisation_sweep,
   draco_speed_sweep: bench.draco_speed_sweep,
 };
 writeFileSync(outJson, JSON.stringify(result, null, 2) + '\n');
 
 // ---- SVG: x = max vertex error (mm, log scale), y = bytes per building
-const W = 640, H = 400, L = 70, R = 20, T = 40, B = 60;
+const W = 640, H = 400, L = 70, R = 40, T = 40, B = 60;
 const pts = bench.quantisation_sweep;
 const xs = pts.map((p) => Math.log10(p.max_vertex_error_mm));
 const ys = pts.map((p) => p.bytes_per_building);
@@ -68,5 +69,6 @@ console.log(`  buildings/s (wall, med) ${f(result.buildings_per_s)}  best ${f(re
 console.log(`  end to end (median)     ${f(result.median_total_ms, 1)} ms  (load average ${result.load_average_1min ?? 'n/a'} on ${result.cpus} CPUs)`);
 console.log(`  peak RSS                ${f(result.peak_rss_kb)} kB`);
 console.log(`  bytes/building          glb ${f(result.glb_bytes_per_building)}  whole output ${f(result.output_bytes_per_building)}  (target ≤ 1024)`);
+console.log(`  bytes/building by part  ${Object.entries(bench.bytes_per_building_by_part).map(([k, v]) => `${k} ${f(v)}`).join(', ')}`);
 for (const p of pts) console.log(`  ${p.position_bits} bits: ${f(p.bytes_per_building)} B/building, max error ${f(p.max_vertex_error_mm, 2)} mm`);
 console.log(`wrote ${outJson} and ${outSvg}`);

@@ -115,6 +115,27 @@ int main(int argc, char** argv) {
   std::vector<std::pair<uint32_t, std::string>> extra;
   for (TileNode* l : leaves) contents.push_back(leaf_content(*l, prep.value->buildings, opt, extra));
 
+  // where the bytes go, at the default options: JSON chunk, Draco geometry,
+  // outline indices, property table (views after the first two)
+  {
+    double json_b = 0, draco_b = 0, outline_b = 0, props_b = 0;
+    for (const auto& c : contents) {
+      auto glb = write_glb(c, opt.encode);
+      auto d = read_glb_bytes(*glb.value);
+      const auto& views = d.value->gltf["bufferViews"];
+      json_b += glb.value->size() - 28.0;  // minus headers; the BIN part is subtracted below
+      for (std::size_t v = 0; v < views.size(); ++v) {
+        const double n = views[v]["byteLength"].get<double>();
+        json_b -= n;
+        (v == 0 ? draco_b : v == 1 ? outline_b : props_b) += n;
+      }
+    }
+    out["bytes_per_building_by_part"] = {{"json_and_padding", json_b / buildings},
+                                         {"draco_geometry", draco_b / buildings},
+                                         {"outline_indices", outline_b / buildings},
+                                         {"property_table", props_b / buildings}};
+  }
+
   json sweep = json::array();
   for (int bits = 10; bits <= 16; ++bits) {
     EncodeOptions e = opt.encode;
