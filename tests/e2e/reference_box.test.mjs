@@ -48,6 +48,10 @@ test('WebGL2 runner and OSMesa runner draw the same boxes', { skip: !existsSync(
       if (Math.abs(osmesa.data[i] - corner[0]) + Math.abs(osmesa.data[i + 1] - corner[1]) + Math.abs(osmesa.data[i + 2] - corner[2]) > 30) other++;
     }
     assert.ok(other / (W * H) > 0.08, `only ${other} box pixels`);
+    const bad = await page.evaluate(() => window.boxErrors);
+    assert.match(bad.style ?? '', /style\.tones\.thresholds/);
+    assert.match(bad.target ?? '', /unknown target 'no_such_target'/);
+    assert.match(bad.shader ?? '', /shader compose\.frag/);
     assert.deepEqual(errors, []);
     assert.ok(differing / (W * H) <= 0.01, `${differing} pixels differ`);
   } finally {

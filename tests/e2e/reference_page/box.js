@@ -1,5 +1,5 @@
 // Same boxes and camera as render_boxes() in server/src/render/bench_main.cpp.
-import { createNprRenderer } from '/src/gl/index.js';
+import { createNprRenderer, loadPassGraph } from '/src/gl/index.js';
 import { cameraAt } from '/src/core/camera.js';
 
 function box(i) {
@@ -31,6 +31,17 @@ async function main() {
   const camera = cameraAt({ eye: [10, -160, 80], heading: 5, pitch: -25, fov: 45 }, canvas.width, canvas.height);
   renderer.render({ drawables, camera });
   window.boxPick = (x, y) => renderer.readFeatureId(x, y);
+  // Bad input is a clear error, not a broken picture.
+  const { passGraph, shaderSources } = await loadPassGraph('/shaders/');
+  const errorOf = (f) => { try { f(); return null; } catch (err) { return err.message; } };
+  const badGraph = JSON.parse(JSON.stringify(passGraph));
+  badGraph.passes[1].inputs.u_depth = 'no_such_target';
+  const badShader = { ...shaderSources, 'compose.frag': shaderSources['compose.frag'].replace('void main', 'void broken main') };
+  window.boxErrors = {
+    style: errorOf(() => createNprRenderer(gl, { passGraph, shaderSources, style: { ...style, tones: { colors: style.tones.colors, thresholds: [0.5] } } })),
+    target: errorOf(() => createNprRenderer(gl, { passGraph: badGraph, shaderSources, style })),
+    shader: errorOf(() => createNprRenderer(gl, { passGraph, shaderSources: badShader, style })),
+  };
   window.boxDone = true;
 }
 
