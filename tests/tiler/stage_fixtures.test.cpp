@@ -161,3 +161,17 @@ TEST(FixtureDetails, OsmRelationsWaysAndClippedObjects) {
   EXPECT_EQ(back.features_not_closed, 0u);
   EXPECT_EQ(back.outline_not_triangle_edges, 0u);
 }
+
+TEST(FixtureDetails, EmptyInputGivesAnEmptyValidTileset) {
+  TilerOptions opt;
+  opt.inputs = {fixture("empty")};
+  opt.output = test::fresh_dir("empty");
+  auto run = run_tiler(opt);
+  ASSERT_TRUE(run.errors.empty()) << run.errors.front();
+  const auto back = test::read_back(opt.output);
+  EXPECT_EQ(back.report["counts"]["buildings_in"], 0);
+  EXPECT_EQ(back.tileset["asset"]["version"], "1.1");
+  EXPECT_EQ(back.tileset["root"]["boundingVolume"]["box"].size(), 12u);
+  EXPECT_FALSE(back.tileset["root"].contains("content"));
+  EXPECT_TRUE(back.tiles.empty());
+}

@@ -229,12 +229,22 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
     if (auto it = extra.find(i); it != extra.end()) fallbacks.add(it->second);
   }
   std::sort(incomplete.begin(), incomplete.end(), [](const Incomplete& a, const Incomplete& b) { return a.id < b.id; });
-  if (!leaves.empty()) {
+  if (leaves.empty()) {
+    // nothing to draw: still a valid tileset (a root without content), so
+    // that consumers need no special case
+    res.warnings.push_back("no buildings with geometry: the tileset is empty");
+    root = TileNode{};
+    root.bounds.add(Vec3{-0.5, -0.5, 0});
+    root.bounds.add(Vec3{0.5, 0.5, 1});
+    nlohmann::json ts = make_tileset(root, frame, "merian-tiler " MERIAN_VERSION);
+    ts["root"].erase("content");
+    ts["root"]["transform"] = frame.enu_to_ecef;
+    ts["root"]["boundingVolume"] = {{"box", {0.0, 0.0, 0.5, 0.5, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.5}}};
+    if (auto w = dir.value->write("tileset.json", canonical_json(ts)); !w.ok()) return fail(RunError::write, w.errors.front());
+  } else {
     finish_bounds(root);
     const json tileset = make_tileset(root, frame, "merian-tiler " MERIAN_VERSION);
     if (auto w = dir.value->write("tileset.json", canonical_json(tileset)); !w.ok()) return fail(RunError::write, w.errors.front());
-  } else {
-    res.warnings.push_back("no buildings: tileset.json not written");
   }
   tile_ms += ms_since(t);
 

@@ -26,7 +26,9 @@ json tile(const TileNode& n) {
                                   n.centre.x, n.centre.y, n.centre.z, 1.0});
     t["boundingVolume"] = {{"box", box(n.bounds, n.centre)}};
     t["geometricError"] = 0.0;
-    t["content"] = {{"uri", tile_uri(n)}};
+    // a leaf whose tile could not be written (its buildings are reported
+    // incomplete) keeps its place but has no content
+    if (!n.buildings.empty()) t["content"] = {{"uri", tile_uri(n)}};
   } else {
     t["boundingVolume"] = {{"box", box(n.bounds, {})}};
     t["geometricError"] = n.max_height;
