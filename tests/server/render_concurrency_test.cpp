@@ -164,5 +164,42 @@ TEST(RenderConcurrency, BadRequestsAreErrorsNotCrashes) {
   EXPECT_FALSE(create_renderer("/nonexistent").ok());
 }
 
+// A broken pass graph or shader fails at start-up, naming what is broken.
+TEST(RenderConcurrency, BrokenShadersAndGraphsFailAtStartup) {
+  namespace fs = std::filesystem;
+  const fs::path src = test::source_dir() + "/shaders";
+  const fs::path dir = fs::temp_directory_path() / ("merian_render_shaders_" + std::to_string(::getpid()));
+  auto copy = [&] {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    for (const auto& e : fs::directory_iterator(src)) fs::copy_file(e.path(), dir / e.path().filename());
+  };
+  copy();
+  {
+    std::ifstream in(dir / "compose.frag");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text.replace(text.find("void main"), 9, "void broken main");
+    std::ofstream(dir / "compose.frag") << text;
+  }
+  auto r = create_renderer(dir.string());
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.errors[0].find("compose.frag"), std::string::npos) << r.errors[0];
+
+  copy();
+  auto graph = test::read_json((dir / "passes.json").string());
+  graph["passes"][1]["inputs"]["u_depth"] = "no_such_target";
+  std::ofstream(dir / "passes.json") << graph.dump();
+  r = create_renderer(dir.string());
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.errors[0].find("unknown target 'no_such_target'"), std::string::npos) << r.errors[0];
+
+  copy();
+  fs::remove(dir / "edge_map.frag");
+  r = create_renderer(dir.string());
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.errors[0].find("edge_map.frag"), std::string::npos) << r.errors[0];
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace merian::render
