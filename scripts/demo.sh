@@ -11,7 +11,7 @@ PORT=${PORT:-8080}
 ./scripts/tile-helsinki.sh "$MERIAN_BUILD_DIR/data/helsinki"
 echo
 echo "Viewer:    http://$HOST:$PORT/?tileset=helsinki"
-echo "Thumbnail: http://$HOST:$PORT/thumbnail.png?tileset=helsinki&lon=24.9384&lat=60.1699&height=900&pitch=-45"
+echo "Thumbnail: http://$HOST:$PORT/thumbnail.png?tileset=helsinki&lon=24.9445&lat=60.1605&height=700&heading=10&pitch=-35&w=1024&h=640"
 echo "(Ctrl-C stops the server)"
 exec "$MERIAN_BUILD_DIR/server/merian-server" --host "$HOST" --port "$PORT" \
   --tileset "helsinki=$MERIAN_BUILD_DIR/data/helsinki"

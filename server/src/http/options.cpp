@@ -168,7 +168,7 @@ const std::vector<Spec>& table() {
          return err;
        },
        [](const ServerOptions& o) { return std::to_string(o.thumbnail_max_pixels); }},
-      {"thumbnail-max-sse", "PX", "Thumbnails", "screen-space error threshold for tile selection", false, true,
+      {"thumbnail-max-sse", "PX", "Thumbnails", "screen-space error threshold for tile selection, when the style sets none", false, true,
        [](ServerOptions& o, const std::string& v, const fs::path&) {
          return parse_double(v, 0.5, 1024, o.thumbnail_max_sse);
        },
