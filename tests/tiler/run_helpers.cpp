@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <unistd.h>
 
 #include "test_meshes.h"
 
@@ -10,9 +11,23 @@ namespace fs = std::filesystem;
 
 namespace merian::test {
 
+namespace {
+fs::path test_base() {
+  static const fs::path base = [] {
+    fs::path b = fs::temp_directory_path() / ("merian-tiler-test-" + std::to_string(::getpid()));
+    fs::create_directories(b);
+    std::atexit([] {
+      std::error_code ec;
+      fs::remove_all(fs::temp_directory_path() / ("merian-tiler-test-" + std::to_string(::getpid())), ec);
+    });
+    return b;
+  }();
+  return base;
+}
+}  // namespace
+
 std::string fresh_dir(const std::string& name) {
-  const fs::path base = fs::temp_directory_path() / ("merian-tiler-test-" + std::to_string(::getpid()));
-  fs::create_directories(base);
+  const fs::path base = test_base();
   const fs::path p = base / name;
   fs::remove_all(p);
   return p.string();
