@@ -14,6 +14,7 @@
 #include "offscreen.h"
 #include "png.h"
 #include "thumbnail.h"
+#include "tileset.h"
 
 namespace {
 
@@ -67,7 +68,7 @@ int render_boxes(const std::string& shaders, const nlohmann::json& style, int w,
 }
 
 int usage() {
-  std::cerr << "usage: merian-render-bench --tileset DIR | --boxes OUT.png [--shaders DIR] [--style FILE] [--lon L --lat L --height H\n"
+  std::cerr << "usage: merian-render-bench --tileset DIR [--select] | --boxes OUT.png [--shaders DIR] [--style FILE] [--lon L --lat L --height H\n"
                "       --heading H --pitch P --fov F] [--size WxH]... [--frames N] [--png FILE] [--json FILE]\n";
   return 2;
 }
@@ -82,9 +83,10 @@ int main(int argc, char** argv) {
   req.camera = {24.9443, 60.1626, 600, 0, -35, 45};
   std::vector<std::pair<int, int>> sizes;
   int frames = 10;
-  bool boxes = false;
+  bool boxes = false, select = false;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
+    if (a == "--select") { select = true; continue; }
     if (i + 1 >= argc) return usage();
     std::string v = argv[++i];
     if (a == "--boxes") { boxes = true; png_path = v; }
@@ -111,6 +113,16 @@ int main(int argc, char** argv) {
   if (boxes) return render_boxes(shaders, req.style, sizes.empty() ? 320 : sizes[0].first, sizes.empty() ? 240 : sizes[0].second, png_path);
   if (req.tileset_dir.empty()) return usage();
   if (sizes.empty()) sizes = {{512, 512}, {1280, 720}};
+  if (select) {  // the tiles the thumbnail would draw, for tests/e2e/reference_selection.test.mjs
+    auto ts = load_tileset(req.tileset_dir);
+    if (!ts.ok()) { std::cerr << ts.errors[0] << "\n"; return 1; }
+    const FrameCamera cam = make_camera(req.camera, ts.value->root_transform, sizes[0].first, sizes[0].second);
+    nlohmann::json list = nlohmann::json::array();
+    for (int i : select_tiles(*ts.value, cam, req.style.value("max_sse", req.max_sse)))
+      list.push_back(ts.value->nodes[size_t(i)].content.substr(req.tileset_dir.size() + 1));
+    std::cout << nlohmann::json{{"selected", list}}.dump() << "\n";
+    return 0;
+  }
   auto renderer = create_renderer(shaders);
   if (!renderer.ok()) {
     std::cerr << "merian-render-bench: " << renderer.errors[0] << "\n";
