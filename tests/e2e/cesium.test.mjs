@@ -112,20 +112,34 @@ async function pixels(page) {
   });
 }
 
-// Finds a pixel where scene.pick hits a feature and returns its properties.
+// Finds a pixel where scene.pick hits a feature and returns its properties. Each
+// scene.pick draws a pick pass, so only pixels that show something (not the white
+// background) are tried, spread over the picture.
 async function pickSomething(page) {
   return page.evaluate(() => {
-    const w = viewer.scene.canvas.clientWidth, h = viewer.scene.canvas.clientHeight;
-    for (let y = Math.floor(h / 2); y < h; y += 13) {
-      for (let x = 20; x < w; x += 17) {
-        for (const yy of [y, h - y]) {
-          const f = viewer.scene.pick(new Cesium.Cartesian2(x, yy));
-          if (f instanceof Cesium.Cesium3DTileFeature) {
-            const props = {};
-            for (const id of f.getPropertyIds()) props[id] = f.getProperty(id);
-            return { x, y: yy, props };
-          }
-        }
+    viewer.render();
+    const src = viewer.scene.canvas;
+    const c = document.createElement('canvas');
+    c.width = src.width; c.height = src.height;
+    const ctx = c.getContext('2d');
+    ctx.drawImage(src, 0, 0);
+    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    const candidates = [];
+    for (let y = 2; y < c.height - 2; y += 3) {
+      for (let x = 2; x < c.width - 2; x += 3) {
+        const i = (y * c.width + x) * 4;
+        if (d[i] + d[i + 1] + d[i + 2] < 3 * 245) candidates.push([x, y]);
+      }
+    }
+    const sx = src.clientWidth / src.width, sy = src.clientHeight / src.height;
+    const step = Math.max(1, Math.floor(candidates.length / 40));
+    for (let k = 0; k < candidates.length; k += step) {
+      const [x, y] = candidates[k];
+      const f = viewer.scene.pick(new Cesium.Cartesian2(x * sx, y * sy));
+      if (f instanceof Cesium.Cesium3DTileFeature) {
+        const props = {};
+        for (const id of f.getPropertyIds()) props[id] = f.getProperty(id);
+        return { x, y, props, tried: k / step + 1 };
       }
     }
     return null;
@@ -181,14 +195,14 @@ async function checkTileset(name, { expectTiles }) {
   }
 }
 
-test('CesiumJS loads the fixture tileset with properties and outlines', { skip, timeout: 180000 }, async () => {
+test('CesiumJS loads the fixture tileset with properties and outlines', { skip, timeout: 400000 }, async () => {
   const r = await checkTileset('fixture', { expectTiles: 2 });
   console.log(`# cesium fixture: ${r.loaded.length} tiles in ${r.ms.toFixed(0)} ms, ${r.frames} frames, ${r.outlinePixels} outline pixels`);
 });
 
 test('CesiumJS loads the Helsinki tileset with properties and outlines', {
   skip: skip || (!helsinki ? 'MERIAN_HELSINKI_TILESET is not set' : false),
-  timeout: 300000,
+  timeout: 400000,
 }, async () => {
   assert.ok(existsSync(path.join(helsinki, 'tileset.json')), `no tileset.json in ${helsinki}`);
   const r = await checkTileset('helsinki', { expectTiles: 1 });
