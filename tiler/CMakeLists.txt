@@ -14,6 +14,15 @@ merian_target(merian_tiles_io)
 # tinygltf and stb are third-party code: don't drown our warnings in theirs.
 set_source_files_properties(src/tiles/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")
 
+# merian_sun: solar position (NREL SPA), for the tiler, the server and tests.
+add_library(merian_sun STATIC src/geo/sun.cpp)
+target_include_directories(merian_sun PUBLIC include)
+set_target_properties(merian_sun PROPERTIES POSITION_INDEPENDENT_CODE ON)
+merian_target(merian_sun)
+add_executable(merian-sun src/cli/sun_main.cpp)
+target_link_libraries(merian-sun PRIVATE merian_sun nlohmann_json::nlohmann_json)
+merian_target(merian-sun)
+
 find_package(CGAL REQUIRED)
 find_package(GeographicLib REQUIRED)
 find_package(GDAL REQUIRED)
@@ -45,7 +54,7 @@ add_library(merian_tiler_core STATIC
 target_include_directories(merian_tiler_core PUBLIC include)
 target_include_directories(merian_tiler_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_compile_definitions(merian_tiler_core PUBLIC MERIAN_VERSION="${PROJECT_VERSION}")
-target_link_libraries(merian_tiler_core PUBLIC merian_tiles_io merian_triangulate
+target_link_libraries(merian_tiler_core PUBLIC merian_tiles_io merian_triangulate merian_sun
   ${GeographicLib_LIBRARIES} GDAL::GDAL ZLIB::ZLIB BZip2::BZip2 EXPAT::EXPAT Threads::Threads)
 merian_target(merian_tiler_core)
 

@@ -4,6 +4,11 @@ target_link_libraries(merian_tiles_io_test PRIVATE merian_tiles_io GTest::gtest_
 merian_target(merian_tiles_io_test)
 gtest_discover_tests(merian_tiles_io_test)
 
+add_executable(merian_sun_test sun.test.cpp)
+target_link_libraries(merian_sun_test PRIVATE merian_sun GTest::gtest_main)
+merian_target(merian_sun_test)
+gtest_discover_tests(merian_sun_test)
+
 # Unit tests per stage and end-to-end runs on fixtures (tests/data) and on
 # the Helsinki extract.
 file(GLOB MERIAN_TILER_STAGE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stage_*.test.cpp)
