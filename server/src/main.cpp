@@ -1,8 +1,12 @@
 // merian-server: serves tilesets, the web client, styles and OSMesa thumbnails.
 // Options and exit codes: server/src/http/options.cpp, exit_codes.h; URLs: docs/server.md.
+#include <chrono>
+#include <condition_variable>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
 #include <thread>
 
 #include <pthread.h>
@@ -59,14 +63,34 @@ int main(int argc, char** argv) {
     std::cerr << "merian-server: cannot listen on " << options.host << ":" << options.port << "\n";
     return kExitListen;
   }
+  // After a stop signal the library waits for idle keep-alive connections to time
+  // out (up to 5 s) before listen() returns: let the requests in flight finish (at
+  // most 10 s), then leave without that wait.
+  std::mutex done_mutex;
+  std::condition_variable done_cv;
+  bool done = false;
   std::thread signal_thread([&] {
     int sig = 0;
     sigwait(&stop_signals, &sig);
     app.stop();
+    auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    std::unique_lock lock(done_mutex);
+    while (!done) {
+      if (app.in_flight() == 0 || std::chrono::steady_clock::now() > deadline) {
+        std::cout.flush();
+        std::_Exit(kExitOk);
+      }
+      done_cv.wait_for(lock, std::chrono::milliseconds(20));
+    }
   });
   // Tests and scripts wait for exactly this line.
   std::cout << "merian-server listening on http://" << options.host << ":" << port << std::endl;
   bool ok = app.listen();
+  {
+    std::lock_guard lock(done_mutex);
+    done = true;
+  }
+  done_cv.notify_all();
   // listen() returned without a signal (an error): wake the signal thread.
   pthread_kill(signal_thread.native_handle(), SIGTERM);
   signal_thread.join();

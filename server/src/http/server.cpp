@@ -191,11 +191,26 @@ void App::install_routes() {
     }
     send_error(res, 500, what);
   });
-  if (options_.access_log) {
-    http_.set_logger([](const httplib::Request& req, const httplib::Response& res) {
+  // In-flight count: routing starts a request, the logger (called once the response
+  // is written) ends it. Requests the library rejects before routing reach only the
+  // logger; a per-thread flag (one thread serves a request start to end) keeps the
+  // count balanced.
+  static thread_local bool counted = false;
+  http_.set_pre_routing_handler([this](const httplib::Request&, httplib::Response&) {
+    if (!counted) {
+      counted = true;
+      ++in_flight_;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  http_.set_logger([this](const httplib::Request& req, const httplib::Response& res) {
+    if (counted) {
+      counted = false;
+      --in_flight_;
+    }
+    if (options_.access_log)
       std::cerr << req.remote_addr << " " << req.method << " " << req.target << " " << res.status << "\n";
-    });
-  }
+  });
 }
 
 void App::handle_get(const httplib::Request& req, httplib::Response& res) {

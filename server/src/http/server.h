@@ -38,6 +38,8 @@ class App {
   // Serves until stop(); returns false if the server could not run.
   bool listen();
   void stop();
+  // Requests being handled right now (idle keep-alive connections don't count).
+  int in_flight() const { return in_flight_.load(); }
 
  private:
   App() = default;
@@ -57,6 +59,7 @@ class App {
   std::unique_ptr<render::Renderer> renderer_;
   std::string renderer_error_;
   ThumbnailLimits limits_;
+  std::atomic<int> in_flight_{0};
   // Render slots: a counting gate with a bounded queue (see --thumbnail-concurrency).
   std::mutex render_mutex_;
   std::condition_variable render_cv_;
