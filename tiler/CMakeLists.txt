@@ -35,6 +35,10 @@ add_library(merian_triangulate STATIC src/model/triangulate.cpp)
 target_include_directories(merian_triangulate PUBLIC include)
 target_link_libraries(merian_triangulate PUBLIC CGAL::CGAL nlohmann_json::nlohmann_json)
 merian_target(merian_triangulate)
+add_library(merian_skeleton STATIC src/model/skeleton_cgal.cpp)
+target_include_directories(merian_skeleton PUBLIC include)
+target_link_libraries(merian_skeleton PUBLIC CGAL::CGAL)
+merian_target(merian_skeleton)
 
 # merian_tiler_core: every stage of pipeline.h plus the run; the CLI and the
 # tests link it.
@@ -46,6 +50,11 @@ add_library(merian_tiler_core STATIC
   src/model/heights.cpp
   src/model/building.cpp
   src/model/extrude.cpp
+  src/model/roofs.cpp
+  src/model/roofs_shapes.cpp
+  src/model/roofs_skeleton.cpp
+  src/model/roofs_mesh.cpp
+  src/model/skeleton_pool.cpp
   src/derive/edges.cpp
   src/tiles/partition.cpp
   src/tiles/tileset_writer.cpp
@@ -54,7 +63,7 @@ add_library(merian_tiler_core STATIC
 target_include_directories(merian_tiler_core PUBLIC include)
 target_include_directories(merian_tiler_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_compile_definitions(merian_tiler_core PUBLIC MERIAN_VERSION="${PROJECT_VERSION}")
-target_link_libraries(merian_tiler_core PUBLIC merian_tiles_io merian_triangulate merian_sun
+target_link_libraries(merian_tiler_core PUBLIC merian_tiles_io merian_triangulate merian_skeleton merian_sun
   ${GeographicLib_LIBRARIES} GDAL::GDAL ZLIB::ZLIB BZip2::BZip2 EXPAT::EXPAT Threads::Threads)
 merian_target(merian_tiler_core)
 

@@ -78,11 +78,16 @@ struct Frame {
 
 // ---------------------------------------------------------------- model ---
 
-// Roof description. LoD1 only uses `height` (the roof is part of the prism);
-// LoD2 roof builders (later) read `shape` and `height` and replace the flat cap.
+// Roof description (OSM Simple 3D Buildings roof:* tags). LoD1 only uses
+// `height` (the roof is part of the prism); the LoD2 builder (src/model/roofs*)
+// reads all of it.
 struct Roof {
-  std::string shape;    // roof:shape as given, "" if none
-  double height = 0;    // roof:height (m), 0 if unknown
+  std::string shape;         // roof:shape as given, "" if none
+  double height = 0;         // roof:height (or roof:levels × level height), m; 0 if unknown
+  double angle = -1;         // roof:angle, degrees; -1 if unknown
+  double direction = -1;     // roof:direction, degrees clockwise from north; -1 if unknown
+  std::string orientation;   // roof:orientation: "along", "across" or ""
+  std::string colour;        // roof:colour as given
 };
 
 struct Building {
@@ -116,8 +121,13 @@ struct Mesh {
   std::vector<float> normals;         // xyz
   std::vector<uint32_t> feature_ids;  // per vertex
   std::vector<uint32_t> indices;      // triangles, counter-clockwise seen from outside
+  // Per vertex Surface, or empty when unknown (docs/tile-format.md _FEATURE_ID_1).
+  std::vector<uint8_t> surfaces;
   std::size_t vertex_count() const { return feature_ids.size(); }
 };
+
+// Which part of a building a face belongs to.
+enum class Surface : uint8_t { ground = 0, wall = 1, roof = 2 };
 
 enum class EdgeClass : uint8_t { crease = 0, border = 1 };
 

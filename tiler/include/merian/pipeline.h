@@ -80,10 +80,38 @@ bool triangulate_polygon(const Polygon& poly, std::vector<uint32_t>& triangles);
 bool extrude_lod1(const Building& b, const Vec3& origin, uint32_t feature_id,
                   Mesh& mesh, std::vector<uint32_t>& scratch);
 
+struct RoofOptions {
+  bool lod2 = true;                        // false: every building is an LoD1 prism
+  std::string default_shape = "flat";      // no roof:shape tag: "flat" or "plausible" (from the footprint)
+  double default_angle = 30;               // degrees, when neither roof:height nor roof:angle is tagged
+  double max_roof_fraction = 0.8;          // roof height at most this part of the building's height
+  double half_hip_fraction = 0.5;          // half-hipped: gable wall up to this part of the roof height
+  double roof_height_scale = 1;            // panoramic maps: roofs lower...
+  double body_height_scale = 1;            // ...and bodies higher (Merian-style views)
+  double simplify_tolerance = 0.5;         // m, footprint simplification of the second skeleton try
+  double skeleton_timeout_ms = 2000;       // per call in a worker process; then the next fallback
+  int skeleton_workers = 2;                // forked skeleton processes; 0: call CGAL in-process (unsafe)
+  void lod1_only() { lod2 = false; }
+};
+// How a building's geometry was made, for the report and the metadata.
+struct RoofOutcome {
+  std::string method;                   // "lod1", "flat", "skeleton", "skeleton_simplified", "skillion", "pyramid", "gable"
+  std::vector<std::string> fallbacks;   // reasons taken on the way (docs/tile-format.md)
+};
+// The building's top after panoramic scaling (what the mesh reaches).
+double scaled_top(const Building& b, const RoofOptions& opt);
+// LoD2: walls, roof (by roof:shape, straight skeleton where needed) and
+// ground as one closed 2-manifold solid per footprint polygon, surfaces
+// tagged. Falls back skeleton → simplified skeleton → flat; returns false
+// (nothing appended) only if even the flat solid failed.
+bool build_lod2(const Building& b, const Vec3& origin, uint32_t feature_id, const RoofOptions& opt,
+                Mesh& mesh, RoofOutcome& outcome);
+
 // ---- derive (src/derive) ---------------------------------------------------
 
 struct EdgeOptions {
   double crease_degrees = 30.0;  // dihedral angle above which an edge is drawn
+  double roof_crease_degrees = 5.0;  // lower threshold where a roof face meets anything (ridges, hips, eaves of flat pitches)
 };
 // Principal edges of the triangles [first_index, indices.size()) of `mesh`:
 // creases (dihedral angle above the threshold) and borders (one triangle).

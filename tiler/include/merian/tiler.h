@@ -16,6 +16,7 @@ struct TilerOptions {
   std::string output;  // directory; replaced atomically at the end
   RepairOptions repair;
   HeightOptions heights;
+  RoofOptions roofs;
   EdgeOptions edges;
   PartitionOptions partition;
   EncodeOptions encode;
@@ -45,7 +46,8 @@ struct Prepared {
 };
 Result<Prepared> prepare(const TilerOptions& opt);
 
-// One leaf's content: LoD1 prisms (convex hull if the caps fail), principal
+// One leaf's content: LoD2 solids (roofs.cpp; LoD1 prisms with --lod1, or
+// the convex hull's prism if everything else fails), principal
 // edges, property rows. Sets the leaf's centre, bounds and max_height.
 // `extra` receives (building index, fallback) for fallbacks taken here.
 TileContent leaf_content(TileNode& leaf, const std::vector<Building>& buildings, const TilerOptions& opt,

@@ -46,6 +46,29 @@ const std::vector<Option>& table() {
       {"Model", "default-height", 0, "M", "height when nothing is tagged (default 9)",
        MERIAN_NUM(heights.default_height, 0.5, 500, double)},
       {"Model", "max-height", 0, "M", "higher is absurd and clamped (default 1000)", MERIAN_NUM(heights.max_height, 1, 10000, double)},
+      {"Roofs", "lod1", 0, nullptr, "flat LoD1 prisms only (no roofs)", [](CliArgs& a, const char*) { a.tiler.roofs.lod1_only(); return true; }},
+      {"Roofs", "default-roof", 0, "SHAPE", "roof where roof:shape is missing: flat or plausible (default flat)",
+       [](CliArgs& a, const char* s) {
+         const std::string v = s;
+         if (v != "flat" && v != "plausible") return false;
+         a.tiler.roofs.default_shape = v;
+         return true;
+       }},
+      {"Roofs", "roof-angle", 0, "DEG", "pitch when neither roof:height nor roof:angle is tagged (default 30)",
+       MERIAN_NUM(roofs.default_angle, 1, 80, double)},
+      {"Roofs", "roof-height-scale", 0, "F", "panoramic maps: scale roof heights (default 1)", MERIAN_NUM(roofs.roof_height_scale, 0, 10, double)},
+      {"Roofs", "body-height-scale", 0, "F", "panoramic maps: scale bodies below the eaves (default 1)",
+       MERIAN_NUM(roofs.body_height_scale, 0.1, 10, double)},
+      {"Roofs", "half-hip", 0, "F", "half-hipped: gable wall height as a part of the roof height (default 0.5)",
+       MERIAN_NUM(roofs.half_hip_fraction, 0.05, 0.95, double)},
+      {"Roofs", "simplify-tolerance", 0, "M", "footprint simplification before the second skeleton try (default 0.5)",
+       MERIAN_NUM(roofs.simplify_tolerance, 0, 100, double)},
+      {"Roofs", "skeleton-timeout", 0, "MS", "time bound per straight-skeleton call (default 2000)",
+       MERIAN_NUM(roofs.skeleton_timeout_ms, 10, 600000, double)},
+      {"Roofs", "skeleton-workers", 0, "N", "skeleton worker processes; 0 runs CGAL in the tiler's process (default 2)",
+       MERIAN_NUM(roofs.skeleton_workers, 0, 64, int)},
+      {"Edges", "roof-crease-angle", 0, "DEG", "crease threshold where a roof face takes part (default 5)",
+       MERIAN_NUM(edges.roof_crease_degrees, 0, 180, double)},
       {"Edges", "crease-angle", 0, "DEG", "dihedral angle above which an edge is drawn (default 30)",
        MERIAN_NUM(edges.crease_degrees, 0, 180, double)},
       {"Run", "threads", 'j', "N", "worker threads (default: one per CPU)", MERIAN_NUM(threads, 1, 256, int)},

@@ -65,18 +65,26 @@ TileContent leaf_content(TileNode& leaf, const std::vector<Building>& bs, const 
   Box bounds;
   for (uint32_t i : leaf.buildings)
     for (const auto& p : bs[i].footprint)
-      for (const auto& v : p.outer) bounds.add(Vec3{v.x, v.y, bs[i].min_height}), bounds.add(Vec3{v.x, v.y, bs[i].height});
+      for (const auto& v : p.outer)
+        bounds.add(Vec3{v.x, v.y, bs[i].min_height * opt.roofs.body_height_scale}),
+            bounds.add(Vec3{v.x, v.y, scaled_top(bs[i], opt.roofs)});
   if (bounds.empty()) bounds.add(Vec3{bs[leaf.buildings[0]].centroid.x, bs[leaf.buildings[0]].centroid.y, 0});
   leaf.centre = {(bounds.lo.x + bounds.hi.x) / 2, (bounds.lo.y + bounds.hi.y) / 2, 0};
   leaf.bounds = bounds;
   double mms = 0, dms = 0;
   for (uint32_t fid = 0; fid < leaf.buildings.size(); ++fid) {
     const Building& b = bs[leaf.buildings[fid]];
-    leaf.max_height = std::max(leaf.max_height, b.height);
+    leaf.max_height = std::max(leaf.max_height, scaled_top(b, opt.roofs));
     auto t0 = Clock::now();
     const std::size_t first = c.mesh.indices.size();
     std::string extra;
-    if (!b.footprint.empty() && !extrude_lod1(b, leaf.centre, fid, c.mesh, scratch)) {
+    RoofOutcome roof;
+    bool made = b.footprint.empty();
+    if (!made && opt.roofs.lod2) {
+      made = build_lod2(b, leaf.centre, fid, opt.roofs, c.mesh, roof);
+      for (const auto& f : roof.fallbacks) extras.emplace_back(leaf.buildings[fid], f);
+    }
+    if (!made && !extrude_lod1(b, leaf.centre, fid, c.mesh, scratch)) {
       // CGAL had to add vertices or lost triangles: the hull always works
       Building hull = b;
       Ring pts;
@@ -96,6 +104,7 @@ TileContent leaf_content(TileNode& leaf, const std::vector<Building>& bs, const 
     row.building = b.building;
     row.roof_shape = b.roof.shape;
     std::vector<std::string> fb = b.fallbacks;
+    fb.insert(fb.end(), roof.fallbacks.begin(), roof.fallbacks.end());
     if (!extra.empty()) fb.push_back(extra);
     row.fallbacks = join(fb);
     row.height = static_cast<float>(b.height);
@@ -206,11 +215,11 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   double model_ms = 0, derive_ms = 0, encode_ms = 0;
   std::size_t vertices = 0, triangles = 0, edges = 0, glb_bytes = 0, features_out = 0;
   std::vector<Incomplete> incomplete = src.incomplete;
-  std::map<uint32_t, std::string> extra;
+  std::map<uint32_t, std::vector<std::string>> extra;
   for (std::size_t i = 0; i < leaves.size(); ++i) {
     LeafOut& o = outs[i];
     model_ms += o.model_ms, derive_ms += o.derive_ms, encode_ms += o.encode_ms;
-    for (auto& [b, why] : o.extra_fallbacks) extra[b] = why;
+    for (auto& [b, why] : o.extra_fallbacks) extra[b].push_back(why);
     if (!o.error.empty()) {
       // a tile that cannot be encoded: its buildings are reported, not lost
       for (uint32_t b : leaves[i]->buildings) incomplete.push_back({buildings[b].source_id, "tile encoding failed: " + o.error});
@@ -226,7 +235,8 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   }
   for (uint32_t i = 0; i < buildings.size(); ++i) {
     for (const auto& f : buildings[i].fallbacks) fallbacks.add(f);
-    if (auto it = extra.find(i); it != extra.end()) fallbacks.add(it->second);
+    if (auto it = extra.find(i); it != extra.end())
+      for (const auto& why : it->second) fallbacks.add(why);
   }
   std::sort(incomplete.begin(), incomplete.end(), [](const Incomplete& a, const Incomplete& b) { return a.id < b.id; });
   if (leaves.empty()) {

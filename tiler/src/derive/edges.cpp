@@ -1,7 +1,9 @@
 // Principal edges (Döllner & Walther 2003, "Real-Time Expressive Rendering of
 // City Models": edges of the model drawn as first-class objects). An edge of
 // the triangle mesh is principal when it is a border (one triangle) or a
-// crease: the dihedral angle between its two faces exceeds the threshold (so
+// crease: the dihedral angle between its two faces exceeds the threshold —
+// a lower one where a roof face takes part, so ridges, hips, valleys and
+// eaves of low-pitched roofs are drawn too — (so
 // the diagonals of wall quads and cap triangulations, and the seams between
 // nearly coplanar walls, are not drawn). Vertices are welded by exact
 // position (the extruder emits bit-identical corners); each edge is reported
@@ -65,6 +67,9 @@ void derive_edges(const Mesh& m, std::size_t first, const EdgeOptions& opt, Edge
     return x.wa != y.wa ? x.wa < y.wa : x.wb != y.wb ? x.wb < y.wb : x.tri < y.tri;
   });
   const double cos_max = std::cos(opt.crease_degrees * M_PI / 180.0);
+  const double cos_roof = std::cos(opt.roof_crease_degrees * M_PI / 180.0);
+  const bool tagged = m.surfaces.size() == m.vertex_count();
+  auto roof = [&](uint32_t tri) { return tagged && m.surfaces[m.indices[tri]] == static_cast<uint8_t>(Surface::roof); };
   for (std::size_t i = 0; i < hes.size();) {
     std::size_t j = i + 1;
     while (j < hes.size() && hes[j].wa == hes[i].wa && hes[j].wb == hes[i].wb) ++j;
@@ -76,7 +81,8 @@ void derive_edges(const Mesh& m, std::size_t first, const EdgeOptions& opt, Edge
     } else if (j - i == 2) {
       const float* n1 = &m.normals[3 * m.indices[hes[i].tri]];
       const float* n2 = &m.normals[3 * m.indices[hes[i + 1].tri]];
-      draw = n1[0] * n2[0] + n1[1] * n2[1] + n1[2] * n2[2] < cos_max;
+      const bool r = roof(hes[i].tri) || roof(hes[i + 1].tri);
+      draw = n1[0] * n2[0] + n1[1] * n2[1] + n1[2] * n2[2] < (r ? cos_roof : cos_max);
     } else {
       draw = true;  // non-manifold: always worth a stroke
     }

@@ -29,7 +29,8 @@ namespace {
 // Tags a later stage reads; anything else stays behind.
 constexpr const char* kKeys[] = {"building", "building:part", "name", "height", "min_height",
                                  "building:levels", "building:min_level", "roof:height",
-                                 "roof:levels", "roof:shape"};
+                                 "roof:levels", "roof:shape", "roof:angle", "roof:direction",
+                                 "roof:orientation", "roof:colour"};
 
 bool is_building(const osmium::TagList& tags, bool& part) {
   const char* b = tags.get_value_by_key("building");

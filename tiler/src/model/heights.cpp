@@ -3,7 +3,9 @@
 //            else default_height (fallback "default_height");
 //   bottom = `min_height`, else `building:min_level` × level_height, else 0;
 //   roof height = `roof:height`, else `roof:levels` × level_height, else 0
-//            (LoD1 keeps the roof inside the prism; LoD2 will cut it out).
+//            (LoD1 keeps the roof inside the prism; LoD2 cuts it out);
+//   roof:angle (degrees), roof:direction (degrees or N/NNE/...), roof:orientation
+//            (along/across), roof:colour are kept for the roof builder.
 // Lengths may carry a unit ("12 m", "12m", "40 ft", "10'6\""); a list
 // "3;4" takes the first value; a decimal comma "12,5" is read as 12.5 — the
 // last two are counted as invalid tags, as is anything else unparseable
@@ -125,6 +127,23 @@ void resolve_heights(const Tags& tags, const HeightOptions& opt, Building& b, Co
   b.height = h;
   b.min_height = min_h;
   b.roof.height = std::min(roof_h, h - min_h);
+  double angle = 0;
+  if (length("roof:angle", angle) && angle > 0 && angle < 90) b.roof.angle = angle;
+  if (const std::string* d = tags.find("roof:direction")) {
+    // degrees clockwise from north, or a compass point (N, NNE, ..., NW)
+    static constexpr std::array<std::string_view, 16> points = {"N", "NNE", "NE", "ENE", "E", "ESE", "SE", "SSE",
+                                                                "S", "SSW", "SW", "WSW", "W", "WNW", "NW", "NNW"};
+    double v = 0;
+    bool sus = false;
+    if (auto it = std::find(points.begin(), points.end(), trim(*d)); it != points.end()) b.roof.direction = 22.5 * (it - points.begin());
+    else if (parse_length(*d, v, sus) && !sus) b.roof.direction = std::fmod(v, 360.0);
+    else invalid.add("roof:direction");
+  }
+  if (const std::string* o = tags.find("roof:orientation")) {
+    if (*o == "along" || *o == "across") b.roof.orientation = *o;
+    else invalid.add("roof:orientation");
+  }
+  if (const std::string* c = tags.find("roof:colour")) b.roof.colour = *c;
   if (const std::string* shape = tags.find("roof:shape")) {
     b.roof.shape = *shape;
     if (std::find(kRoofShapes.begin(), kRoofShapes.end(), *shape) == kRoofShapes.end()) invalid.add("roof:shape");
