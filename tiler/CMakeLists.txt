@@ -5,7 +5,8 @@
 add_library(merian_tiles_io STATIC
   src/tiles/tinygltf_impl.cpp
   src/tiles/tile_reader.cpp
-  src/tiles/gltf_writer.cpp)
+  src/tiles/gltf_writer.cpp
+  src/tiles/edge_extension.cpp)
 target_include_directories(merian_tiles_io PUBLIC include)
 target_include_directories(merian_tiles_io SYSTEM PRIVATE /usr/include/stb)
 target_link_libraries(merian_tiles_io PUBLIC draco::draco nlohmann_json::nlohmann_json)

@@ -8,6 +8,7 @@
 import { ok, fail } from './result.js';
 import { decodePropertyTable } from './metadata.js';
 import { bufferViewBytes } from './buffers.js';
+import { decodeNprEdges } from './npr_edges.js';
 
 export { bufferViewBytes };
 
@@ -168,7 +169,7 @@ const ATTRIBUTE_COMPONENTS = { POSITION: 3, NORMAL: 3, _FEATURE_ID_0: 1 };
 // Parses a merian tile .glb. Returns Result<{
 //   json, vertexCount, positions (Float32Array xyz, glTF y-up, tile-local metres),
 //   normals (Float32Array|null), featureIds (Float32Array|null), indices (Uint32Array),
-//   outlineIndices (Uint32Array|null, line pairs), featureCount,
+//   outlineIndices (Uint32Array|null, line pairs), nprEdges (npr_edges.js|null), featureCount,
 //   propertyTable ({class, count, properties: {name: array}}|null), bounds {min, max}
 // }>.
 // options: {draco (decoder module), name (for messages), requireDraco (default false)}.
@@ -268,6 +269,15 @@ function parseGlbUnsafe(buffer, options, name) {
     }
   }
 
+  // MERIAN_npr_edges: what stylized strokes need per principal edge.
+  let nprEdges = null;
+  const npr = prim.extensions && prim.extensions.MERIAN_npr_edges;
+  if (npr) {
+    const e = decodeNprEdges(json, bin, npr, data.NORMAL || null, vertexCount, what);
+    if (!e.ok) return e;
+    nprEdges = e.value;
+  }
+
   // EXT_mesh_features: feature count and the property table it points to.
   let featureCount = 0;
   let tableIndex = null;
@@ -307,6 +317,7 @@ function parseGlbUnsafe(buffer, options, name) {
     featureIds: data._FEATURE_ID_0 || null,
     indices,
     outlineIndices,
+    nprEdges,
     featureCount,
     propertyTable,
     bounds: computeBounds(data.POSITION),

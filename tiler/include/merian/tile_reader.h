@@ -18,6 +18,10 @@ struct DecodedPrimitive {
   std::vector<uint32_t> feature_ids;  // one per vertex (EXT_mesh_features, _FEATURE_ID_0)
   std::vector<uint32_t> indices;      // triangles
   std::vector<uint32_t> outline;      // CESIUM_primitive_outline line pairs, into the decoded vertices
+  // MERIAN_npr_edges (docs/tile-format.md), per edge: outline edges first, then smooth seams.
+  std::vector<uint32_t> edge_lines;   // pairs into the decoded vertices
+  std::vector<float> edge_normals;    // 6 per edge: face A (= the first vertex's normal), face B
+  std::vector<uint16_t> edge_info;    // class (bits 0-2) | smooth (bit 3) | seed (bits 4-15)
 };
 
 struct DecodedTile {

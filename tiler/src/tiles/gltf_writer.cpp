@@ -16,6 +16,7 @@
 #include <draco/compression/encode.h>
 #include <draco/mesh/mesh.h>
 
+#include "edge_extension.h"
 #include "merian/pipeline.h"
 
 namespace merian {
@@ -319,6 +320,14 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   std::vector<uint32_t> outline;
   const std::size_t failed = remap_outline(m, c.edges, d, grid, outline);
   if (failed) return Result<std::vector<uint8_t>>::failure(std::to_string(failed) + " outline edges not found after Draco");
+  // MERIAN_npr_edges: outline edges, then the smooth seams, remapped the same way.
+  const EdgeRecords records = derive_edge_records(c);
+  std::vector<uint32_t> smooth;
+  if (const std::size_t sf = remap_outline(m, records.smooth, d, grid, smooth))
+    return Result<std::vector<uint8_t>>::failure(std::to_string(sf) + " smooth edges not found after Draco");
+  std::vector<uint32_t> all_pairs = outline;
+  all_pairs.insert(all_pairs.end(), smooth.begin(), smooth.end());
+  const std::vector<int8_t> other_normals = encode_other_normals(records, all_pairs, d.nrm);
 
   const std::size_t np = d.fid.size();
   float dlo[3] = {1e30f, 1e30f, 1e30f}, dhi[3] = {-1e30f, -1e30f, -1e30f};
@@ -342,6 +351,12 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
     outline_view = add_view(views, bin, outline.data(), outline.size() * 4);
   }
   views[outline_view]["target"] = 34963;
+  const int smooth_view = smooth.empty() ? -1
+                          : short_idx ? [&] { std::vector<uint16_t> s16(smooth.begin(), smooth.end());
+                                              return add_view(views, bin, s16.data(), s16.size() * 2); }()
+                                      : add_view(views, bin, smooth.data(), smooth.size() * 4);
+  const int npr_normals_view = add_view(views, bin, other_normals.data(), other_normals.size());
+  const int npr_info_view = add_view(views, bin, records.info.data(), records.info.size() * 2);
 
   json props;
   props["source_id"] = string_property(views, bin, c.features, &FeatureRow::source_id);
@@ -361,7 +376,14 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
       {{"componentType", 5126}, {"count", np}, {"type", "SCALAR"}},
       {{"componentType", idx_type}, {"count", d.tri.size()}, {"type", "SCALAR"}},
       {{"bufferView", outline_view}, {"componentType", idx_type}, {"count", outline.size()}, {"type", "SCALAR"}},
+      {{"bufferView", npr_normals_view}, {"componentType", 5120}, {"normalized", true}, {"count", records.info.size()}, {"type", "VEC2"}},
+      {{"bufferView", npr_info_view}, {"componentType", 5123}, {"count", records.info.size()}, {"type", "SCALAR"}},
   });
+  json npr = {{"indices", 4}, {"normals", 5}, {"info", 6}};
+  if (smooth_view >= 0) {
+    accessors.push_back({{"bufferView", smooth_view}, {"componentType", idx_type}, {"count", smooth.size()}, {"type", "SCALAR"}});
+    npr["smoothIndices"] = 7;
+  }
   json primitive = {
       {"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"_FEATURE_ID_0", 2}}},
       {"indices", 3},
@@ -375,6 +397,7 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
             {"NORMAL", dm.attribute(nrm_id)->unique_id()},
             {"_FEATURE_ID_0", dm.attribute(fid_id)->unique_id()}}}}},
         {"CESIUM_primitive_outline", {{"indices", 4}}},
+        {"MERIAN_npr_edges", npr},
         {"EXT_mesh_features",
          {{"featureIds", json::array({{{"featureCount", c.features.size()}, {"attribute", 0}, {"propertyTable", 0}}})}}}}}};
   json gltf = {
@@ -392,7 +415,7 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
       {"bufferViews", views},
       {"buffers", json::array({{{"byteLength", bin.size()}}})},
       {"extensionsUsed", json::array({"CESIUM_primitive_outline", "EXT_mesh_features",
-                                      "EXT_structural_metadata", "KHR_draco_mesh_compression"})},
+                                      "EXT_structural_metadata", "KHR_draco_mesh_compression", "MERIAN_npr_edges"})},
       {"extensionsRequired", json::array({"KHR_draco_mesh_compression"})},
       {"extensions",
        {{"EXT_structural_metadata",

@@ -3,11 +3,14 @@
 // EXT_structural_metadata JSON and buffer views directly.
 #include "merian/tile_reader.h"
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <iterator>
 
 #include <tiny_gltf.h>
+
+#include "edge_extension.h"
 
 namespace merian {
 namespace {
@@ -55,6 +58,7 @@ bool read_accessor(const tinygltf::Model& m, int index, std::size_t original_vie
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t u; std::memcpy(&u, p, 4); o = static_cast<Out>(u); break; }
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t u; std::memcpy(&u, p, 2); o = static_cast<Out>(u); break; }
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: o = static_cast<Out>(*p); break;
+        case TINYGLTF_COMPONENT_TYPE_BYTE: { int8_t i; std::memcpy(&i, p, 1); o = static_cast<Out>(i); break; }
         default: err = "accessor " + std::to_string(index) + ": unsupported component type"; return false;
       }
     }
@@ -130,6 +134,39 @@ Result<json> read_properties(const tinygltf::Model& m, const json& gltf) {
   return Result<json>::success({{"class", cls}, {"count", count}, {"properties", props}});
 }
 
+// MERIAN_npr_edges: pairs (outline accessor, then smoothIndices), face A's
+// normal from the decoded first vertex, face B's from the octahedral pairs.
+// Returns an error message, empty on success. Needs positions/normals read.
+std::string read_npr_edges(const tinygltf::Model& m, const tinygltf::Value& ext, std::size_t views,
+                           DecodedPrimitive& out) {
+  std::string e;
+  auto index = [&](const char* key) { return ext.Has(key) ? ext.Get(key).GetNumberAsInt() : -1; };
+  if (!read_accessor(m, index("indices"), views, out.edge_lines, e)) return e;
+  if (index("smoothIndices") >= 0) {
+    std::vector<uint32_t> s;
+    if (!read_accessor(m, index("smoothIndices"), views, s, e)) return e;
+    out.edge_lines.insert(out.edge_lines.end(), s.begin(), s.end());
+  }
+  std::vector<int> oct;
+  std::vector<uint32_t> info;
+  if (!read_accessor(m, index("normals"), views, oct, e) || !read_accessor(m, index("info"), views, info, e)) return e;
+  const std::size_t n = out.edge_lines.size() / 2;
+  if (out.edge_lines.size() % 2 || oct.size() != 2 * n || info.size() != n)
+    return std::to_string(n) + " edges but " + std::to_string(oct.size() / 2) + " normals, " + std::to_string(info.size()) + " infos";
+  const std::size_t nv = out.normals.size() / 3;
+  out.edge_normals.resize(6 * n);
+  out.edge_info.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const uint32_t a = out.edge_lines[2 * i];
+    if (a >= nv) return "index out of range";
+    std::copy_n(&out.normals[3 * a], 3, &out.edge_normals[6 * i]);
+    const int8_t q[2] = {static_cast<int8_t>(oct[2 * i]), static_cast<int8_t>(oct[2 * i + 1])};
+    oct_decode8(q, &out.edge_normals[6 * i + 3]);
+    out.edge_info[i] = static_cast<uint16_t>(info[i]);
+  }
+  return {};
+}
+
 }  // namespace
 
 Result<DecodedTile> read_glb_bytes(const std::vector<uint8_t>& bytes) {
@@ -175,11 +212,16 @@ Result<DecodedTile> read_glb_bytes(const std::vector<uint8_t>& bytes) {
         if (!read_accessor(model, ext->second.Get("indices").GetNumberAsInt(), original_views, out.outline, e))
           return R::failure("outline: " + e);
       }
+      if (auto npr = prim.extensions.find("MERIAN_npr_edges"); npr != prim.extensions.end()) {
+        if (auto r = read_npr_edges(model, npr->second, original_views, out); !r.empty()) return R::failure("MERIAN_npr_edges: " + r);
+      }
       const std::size_t nv = out.positions.size() / 3;
       for (uint32_t i : out.indices)
         if (i >= nv) return R::failure("triangle index out of range");
       for (uint32_t i : out.outline)
         if (i >= nv) return R::failure("outline index out of range");
+      for (uint32_t i : out.edge_lines)
+        if (i >= nv) return R::failure("MERIAN_npr_edges: index out of range");
       tile.primitives.push_back(std::move(out));
     }
   }
