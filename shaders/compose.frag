@@ -1,6 +1,6 @@
 #version 300 es
 // Compose: 2-/3-tone shading by N·L bands (Döllner & Walther 2003), edge-map
-// darkening, linear distance fog, and a background of ground plane (z = 0 in the
+// darkening, stylized strokes (premultiplied, weighted), linear distance fog, and a background of ground plane (z = 0 in the
 // root frame) and sky.
 precision highp float;
 precision highp int;
@@ -10,6 +10,7 @@ uniform sampler2D u_color;
 uniform sampler2D u_normal;
 uniform sampler2D u_depth;
 uniform sampler2D u_edges;
+uniform sampler2D u_strokes;     // premultiplied RGBA from the strokes pass
 
 uniform mat4 u_view;
 uniform mat4 u_inv_projection;
@@ -23,6 +24,7 @@ uniform vec3 u_tone_colors[3];   // dark → light, multiplied with the base col
 
 uniform vec3 u_edge_color;
 uniform float u_edge_strength;
+uniform float u_stroke_weight;   // 0 off .. 1 full
 
 uniform vec3 u_fog_color;
 uniform float u_fog_start;
@@ -68,5 +70,7 @@ void main() {
     color = mix(color, u_fog_color, fogAmount(dist));
   }
   color = mix(color, u_edge_color, clamp(edge, 0.0, 1.0));
+  vec4 stroke = texelFetch(u_strokes, p, 0) * clamp(u_stroke_weight, 0.0, 1.0);
+  color = color * (1.0 - stroke.a) + stroke.rgb;
   o_color = vec4(color, 1.0);
 }

@@ -15,17 +15,17 @@ import { buildDir, repoRoot } from '../support/paths.mjs';
 
 const bench = path.join(buildDir, 'server', 'src', 'render', 'merian-render-bench');
 
-test('WebGL2 runner and OSMesa runner draw the same boxes', { skip: !existsSync(bench) && `not built: ${bench}`, timeout: 120000 }, async () => {
-  const outDir = path.join(buildDir, 'test-output', 'reference', 'boxes');
+for (const style of ['default', 'strokes']) test(`WebGL2 runner and OSMesa runner draw the same boxes (${style})`, { skip: !existsSync(bench) && `not built: ${bench}`, timeout: 120000 }, async () => {
+  const outDir = path.join(buildDir, 'test-output', 'reference', style === 'default' ? 'boxes' : `boxes-${style}`);
   mkdirSync(outDir, { recursive: true });
-  execFileSync(bench, ['--boxes', path.join(outDir, 'osmesa.png'), '--size', '320x240']);
+  execFileSync(bench, ['--boxes', path.join(outDir, 'osmesa.png'), '--size', '320x240', '--style', path.join(repoRoot, 'config', 'styles', `${style}.json`)]);
   const osmesa = PNG.sync.read(readFileSync(path.join(outDir, 'osmesa.png')));
   const server = await startServer({ mounts: { '/reference': path.join(repoRoot, 'tests', 'e2e', 'reference_page') } });
   const context = await launchBrowser({ viewport: { width: 400, height: 300 }, deviceScaleFactor: 1 });
   try {
     const page = await context.newPage();
     const errors = collectPageErrors(page);
-    await page.goto(`${server.url}/reference/index.html`);
+    await page.goto(`${server.url}/reference/index.html?style=${style}`);
     await page.waitForFunction(() => window.boxDone || window.boxError, null, { timeout: 60000 });
     assert.equal(await page.evaluate(() => window.boxError ?? null), null);
     const dataUrl = await page.evaluate(() => document.getElementById('c').toDataURL('image/png'));

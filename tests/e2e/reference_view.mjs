@@ -5,5 +5,6 @@ export const REFERENCE_CAMERA = { lon: 24.9443, lat: 60.1626, height: 600, headi
 export const REFERENCE_SIZE = { width: 512, height: 512 };
 export const REFERENCE_VIEWS = [
   { name: 'default-north', style: 'default', camera: REFERENCE_CAMERA, ...REFERENCE_SIZE },
+  { name: 'strokes-north', style: 'strokes', camera: REFERENCE_CAMERA, ...REFERENCE_SIZE },
   { name: 'two-tone-south', style: 'two-tone', camera: { lon: 24.9455, lat: 60.1775, height: 600, heading: 185, pitch: -50, fov: 50 }, width: 480, height: 360 },
 ];

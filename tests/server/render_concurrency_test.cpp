@@ -172,7 +172,7 @@ TEST(RenderConcurrency, BrokenShadersAndGraphsFailAtStartup) {
   auto copy = [&] {
     fs::remove_all(dir);
     fs::create_directories(dir);
-    for (const auto& e : fs::directory_iterator(src)) fs::copy_file(e.path(), dir / e.path().filename());
+    fs::copy(src, dir, fs::copy_options::recursive);  // with shaders/strokes/
   };
   copy();
   {

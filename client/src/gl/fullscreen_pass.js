@@ -4,7 +4,7 @@ import { drawFullscreenTriangle } from './fullscreen_triangle.js';
 
 export class FullscreenPass extends Pass {
   render(frame) {
-    this.begin(frame);
+    if (!this.begin(frame)) return;
     drawFullscreenTriangle(this.gl);
   }
 }

@@ -16,5 +16,38 @@ export async function loadPassGraph(base = '/shaders/', doFetch = (...a) => glob
   for (const p of passGraph.passes || []) { files.add(p.vertex); files.add(p.fragment); }
   const shaderSources = {};
   await Promise.all([...files].map(async (f) => { shaderSources[f] = await get(f); }));
-  return { passGraph, shaderSources };
+  // passes.json "textures": PNGs decoded to exact RGBA bytes (no premultiplication,
+  // no colour-space conversion), as stb_image gives the OSMesa runner.
+  const images = {};
+  const textures = new Set((passGraph.passes || []).flatMap((p) => Object.values(p.textures || {})));
+  await Promise.all([...textures].map(async (f) => {
+    const res = await doFetch(`${root}${f}`);
+    if (!res.ok) throw new Error(`${root}${f}: HTTP ${res.status}`);
+    images[f] = await decodeImage(await res.blob(), `${root}${f}`);
+  }));
+  return { passGraph, shaderSources, images };
+}
+
+async function decodeImage(blob, name) {
+  let bmp;
+  try {
+    bmp = await createImageBitmap(blob, { premultiplyAlpha: 'none', colorSpaceConversion: 'none' });
+  } catch (err) {
+    throw new Error(`${name}: cannot decode image: ${err.message}`);
+  }
+  const canvas = new OffscreenCanvas(bmp.width, bmp.height);
+  const gl = canvas.getContext('webgl2');
+  // Read the bitmap through a texture: a 2D canvas would premultiply alpha.
+  const tex = gl.createTexture();
+  gl.bindTexture(gl.TEXTURE_2D, tex);
+  gl.pixelStorei(gl.UNPACK_PREMULTIPLY_ALPHA_WEBGL, false);
+  gl.pixelStorei(gl.UNPACK_COLORSPACE_CONVERSION_WEBGL, gl.NONE);
+  gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA8, gl.RGBA, gl.UNSIGNED_BYTE, bmp);
+  const fb = gl.createFramebuffer();
+  gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
+  gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, tex, 0);
+  const data = new Uint8Array(bmp.width * bmp.height * 4);
+  gl.readPixels(0, 0, bmp.width, bmp.height, gl.RGBA, gl.UNSIGNED_BYTE, data);
+  gl.getExtension('WEBGL_lose_context')?.loseContext();
+  return { width: bmp.width, height: bmp.height, data };
 }

@@ -4,11 +4,12 @@
 import { Targets } from './targets.js';
 import { ScenePass } from './scene_pass.js';
 import { FullscreenPass } from './fullscreen_pass.js';
+import { EdgesPass } from './edges_pass.js';
 import { validateStyle } from './style.js';
 import { uploadPrimitive, disposeDrawable } from './upload.js';
 import { loadPassGraph } from './load.js';
 
-const PASS_TYPES = { scene: ScenePass, fullscreen: FullscreenPass };
+const PASS_TYPES = { scene: ScenePass, fullscreen: FullscreenPass, edges: EdgesPass };
 
 function checkedStyle(style) {
   const errors = validateStyle(style);
@@ -17,7 +18,7 @@ function checkedStyle(style) {
 }
 
 class NprRenderer {
-  constructor(gl, passGraph, shaderSources, style) {
+  constructor(gl, passGraph, shaderSources, style, images) {
     if (!(typeof WebGL2RenderingContext !== 'undefined' && gl instanceof WebGL2RenderingContext) && !gl.texStorage2D) {
       throw new Error('createNprRenderer: needs a WebGL2 context');
     }
@@ -33,11 +34,11 @@ class NprRenderer {
     this.targets = new Targets(gl, passGraph.targets);
     this.passes = passGraph.passes.map((desc, i) => {
       const Type = PASS_TYPES[desc.type];
-      if (!Type) throw new Error(`passes.json: passes[${i}].type: scene or fullscreen, got ${desc.type}`);
+      if (!Type) throw new Error(`passes.json: passes[${i}].type: scene, fullscreen or edges, got ${desc.type}`);
       for (const t of [...Object.values(desc.inputs || {}), ...desc.outputs, ...(desc.depth_stencil ? [desc.depth_stencil] : [])]) {
         if (t !== 'screen' && !(t in passGraph.targets)) throw new Error(`passes.json: passes[${i}]: unknown target '${t}'`);
       }
-      return new Type(gl, desc, shaderSources, this.targets);
+      return new Type(gl, desc, shaderSources, this.targets, images);
     });
   }
 
@@ -94,7 +95,8 @@ class NprRenderer {
 
 // With {passGraph, shaderSources}: the renderer. With {shaderBase} instead: a Promise of
 // it, after fetching passes.json and the shaders from there.
-export function createNprRenderer(gl, { passGraph, shaderSources, style, shaderBase = '/shaders/' } = {}) {
-  if (passGraph && shaderSources) return new NprRenderer(gl, passGraph, shaderSources, style);
-  return loadPassGraph(shaderBase).then((g) => new NprRenderer(gl, g.passGraph, g.shaderSources, style));
+// images: file → {width, height, data: Uint8Array RGBA} for passes.json "textures".
+export function createNprRenderer(gl, { passGraph, shaderSources, images = {}, style, shaderBase = '/shaders/' } = {}) {
+  if (passGraph && shaderSources) return new NprRenderer(gl, passGraph, shaderSources, style, images);
+  return loadPassGraph(shaderBase).then((g) => new NprRenderer(gl, g.passGraph, g.shaderSources, style, g.images));
 }

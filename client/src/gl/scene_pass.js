@@ -5,7 +5,7 @@ import { setUniform } from './program.js';
 export class ScenePass extends Pass {
   render(frame) {
     const gl = this.gl;
-    this.begin(frame);
+    if (!this.begin(frame)) return;
     const perDrawable = this.program.uniforms.filter((u) => 'drawable' in u.source);
     frame.drawables.forEach((d, index) => {
       if (!d || !d.vao || !d.count) return;

@@ -33,7 +33,7 @@ export function validateStyle(s) {
     v.forEach((c, i) => color(c, `${path}[${i}]`));
   };
 
-  if (!object(s, '', ['tones', 'base_colors', 'edges', 'light', 'background', 'fog'], ['name', 'description', 'max_sse'])) {
+  if (!object(s, '', ['tones', 'base_colors', 'edges', 'light', 'background', 'fog', 'strokes'], ['name', 'description', 'max_sse'])) {
     return ['style: expected a JSON object'];
   }
   if ('name' in s && typeof s.name !== 'string') fail('name', 'expected a string');
@@ -86,6 +86,35 @@ export function validateStyle(s) {
     const a = 'start' in f && number(f.start, 'fog.start', 0, Infinity);
     const b = 'end' in f && number(f.end, 'fog.end', 0, Infinity);
     if (a && b && f.end <= f.start) fail('fog.end', 'must be greater than fog.start');
+  }
+  if ('strokes' in s && object(s.strokes, 'strokes', ['weight', 'color', 'brightness', 'alpha', 'width', 'count', 'length_jitter',
+    'tilt', 'wobble', 'depth_offset', 'creases', 'min_length', 'cull_length', 'fade_start', 'fade_end', 'class_texture', 'class_width'])) {
+    const k = s.strokes;
+    const num = (key, lo, hi, loOpen = false) => key in k && number(k[key], `strokes.${key}`, lo, hi, loOpen);
+    num('weight', 0, 1);
+    if ('color' in k) color(k.color, 'strokes.color');
+    num('brightness', 0, 4);
+    num('alpha', 0, 1);
+    num('width', 0, 64, true);
+    if (num('count', 1, 3) && !Number.isInteger(k.count)) fail('strokes.count', 'expected an integer');
+    num('length_jitter', 0, 100);
+    num('tilt', 0, 50);
+    num('wobble', 0, 20);
+    num('depth_offset', 0, 16);
+    num('creases', 0, 1);
+    num('min_length', 0, Infinity);
+    num('cull_length', 0, Infinity);
+    const a = num('fade_start', 0, Infinity), b = num('fade_end', 0, Infinity);
+    if (a && b && k.fade_end <= k.fade_start) fail('strokes.fade_end', 'must be greater than strokes.fade_start');
+    for (const key of ['class_texture', 'class_width']) {
+      if (!(key in k)) continue;
+      const v = k[key];
+      if (!Array.isArray(v) || v.length !== 8) { fail(`strokes.${key}`, 'expected 8 numbers, one per edge class'); continue; }
+      const tex = key === 'class_texture';
+      v.forEach((x, i) => {
+        if (number(x, `strokes.${key}[${i}]`, 0, tex ? 3 : 4) && tex && !Number.isInteger(x)) fail(`strokes.${key}[${i}]`, 'expected an integer (atlas row)');
+      });
+    }
   }
   return errors;
 }

@@ -28,6 +28,8 @@ export function uploadPrimitive(gl, prim, { id = 0, matrix = null } = {}) {
   buffers.push(ibo);
   gl.bindVertexArray(null);
   gl.bindBuffer(gl.ARRAY_BUFFER, null);
+  const edges = prim.nprEdges ? uploadEdges(gl, prim.positions, prim.nprEdges) : null;
+  if (edges) buffers.push(edges.buffer);
   const identity = Float64Array.from([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
   return {
     id,
@@ -36,13 +38,50 @@ export function uploadPrimitive(gl, prim, { id = 0, matrix = null } = {}) {
     indexType: gl.UNSIGNED_INT,
     modelMatrix: matrix ? Float64Array.from(matrix) : identity,
     buffers,
-    byteLength: n * 28 + prim.indices.length * 4,
+    edgeVao: edges ? edges.vao : null,
+    edgeCount: edges ? edges.count : 0,
+    byteLength: n * 28 + prim.indices.length * 4 + (edges ? edges.count * 52 : 0),
   };
+}
+
+// MERIAN_npr_edges (core/npr_edges.js, or {endpoints} for synthetic scenes) as one
+// instance per edge: locations 3 p0, 4 p1, 5 normal A, 6 normal B, 7 info — the
+// layout of MeshData::edges in server/src/render/pass_runner.h.
+function uploadEdges(gl, positions, e) {
+  if (!e.count) return null;
+  const data = new Float32Array(13 * e.count);
+  for (let i = 0; i < e.count; i++) {
+    const o = 13 * i;
+    for (let k = 0; k < 2; k++) {
+      for (let c = 0; c < 3; c++) {
+        data[o + 3 * k + c] = e.endpoints ? e.endpoints[6 * i + 3 * k + c] : positions[3 * e.lines[2 * i + k] + c];
+      }
+    }
+    for (let c = 0; c < 6; c++) data[o + 6 + c] = e.normals[6 * i + c];
+    data[o + 12] = e.info[i];
+  }
+  const vao = gl.createVertexArray();
+  gl.bindVertexArray(vao);
+  const buffer = gl.createBuffer();
+  gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
+  gl.bufferData(gl.ARRAY_BUFFER, data, gl.STATIC_DRAW);
+  [3, 3, 3, 3, 1].reduce((off, size, k) => {
+    gl.enableVertexAttribArray(3 + k);
+    gl.vertexAttribPointer(3 + k, size, gl.FLOAT, false, 52, off * 4);
+    gl.vertexAttribDivisor(3 + k, 1);
+    return off + size;
+  }, 0);
+  gl.bindVertexArray(null);
+  gl.bindBuffer(gl.ARRAY_BUFFER, null);
+  return { vao, buffer, count: e.count };
 }
 
 export function disposeDrawable(gl, d) {
   if (!d) return;
   if (d.vao) gl.deleteVertexArray(d.vao);
+  if (d.edgeVao) gl.deleteVertexArray(d.edgeVao);
+  d.edgeVao = null;
+  d.edgeCount = 0;
   for (const b of d.buffers || []) gl.deleteBuffer(b);
   d.vao = null;
   d.buffers = [];

@@ -1,7 +1,10 @@
 // The style panel: tone count (2/3), tone colours, edge strength, light azimuth /
-// elevation. Edits a copy of the style and calls onChange(style) with it.
+// elevation, stylized strokes (stroke_controls.js). Edits a copy of the style and
+// calls onChange(style) with it.
 // Light direction convention: the style's light.direction is a root-frame vector
 // (x east, y north, z up) pointing toward the light; azimuth is clockwise from north.
+
+import { addStrokeControls } from './stroke_controls.js';
 
 const DEG = Math.PI / 180;
 
@@ -66,6 +69,7 @@ export function createPanel(container, initialStyle, onChange) {
   const edge = row('Edges', input('range', { name: 'edge-strength', min: 0, max: 1, step: 0.05 }));
   const az = row('Light azimuth', input('range', { name: 'light-azimuth', min: 0, max: 360, step: 1 }));
   const el = row('Light elevation', input('range', { name: 'light-elevation', min: 5, max: 90, step: 1 }));
+  const strokes = addStrokeControls(row, input, () => style, () => emit());
 
   const emit = () => onChange(structuredClone(style));
   const renderColors = () => {
@@ -83,6 +87,7 @@ export function createPanel(container, initialStyle, onChange) {
     az.value = String(Math.round(a.azimuth));
     el.value = String(Math.round(a.elevation));
     renderColors();
+    if (style.strokes) strokes.sync();
   };
   toneCount.addEventListener('change', () => { style = setToneCount(style, Number(toneCount.value)); sync(); emit(); });
   edge.addEventListener('input', () => { style.edges.strength = Number(edge.value); emit(); });

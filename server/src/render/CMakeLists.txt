@@ -32,7 +32,7 @@ else()
 endif()
 
 # Benchmark and picture dump (scripts/bench/render.mjs runs it).
-add_executable(merian-render-bench bench_main.cpp)
+add_executable(merian-render-bench bench_main.cpp bench_scenes.cpp)
 target_link_libraries(merian-render-bench PRIVATE merian_render)
 target_compile_definitions(merian-render-bench PRIVATE MERIAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 merian_target(merian-render-bench)

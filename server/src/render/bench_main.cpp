@@ -1,8 +1,10 @@
 // merian-render-bench: renders a tileset view with the OSMesa renderer, prints
 // ms/frame medians per size as JSON (scripts/bench/render.mjs runs it), and can
 // write the PNG (for looking at it, and for the reference test's debugging).
+#include <array>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -11,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_scenes.h"
 #include "offscreen.h"
 #include "png.h"
 #include "thumbnail.h"
@@ -25,14 +28,32 @@ double median(std::vector<double> v) {
 
 // The synthetic scene of tests/e2e/reference_box.test.mjs (same boxes, same camera
 // in tests/e2e/reference_page/box.js): parity of the two runners without any tiles.
-int render_boxes(const std::string& shaders, const nlohmann::json& style, int w, int h, const std::string& png_path) {
+// scene: boxes | cube | cylinder; eye/heading/pitch/fov override the boxes' camera
+// when `camera` is set; strokes_alpha: also write the strokes target's alpha (grey PNG).
+struct SceneOptions {
+  std::string scene = "boxes", strokes_alpha, edges_mask;
+  bool camera = false;
+  glm::dvec3 eye{0, 0, 0};
+  double heading = 0, pitch = 0, fov = 45;
+};
+
+int render_boxes(const std::string& shaders, const nlohmann::json& style, int w, int h, const std::string& png_path,
+                 const SceneOptions& so) {
   using namespace merian::render;
   auto graph = load_pass_graph(shaders);
   if (!graph.ok()) { std::cerr << graph.errors[0] << "\n"; return 1; }
   auto gl = Offscreen::create(*graph.value);
   if (!gl.ok() || !(*gl.value)->bind(w, h).ok()) { std::cerr << "OSMesa context failed\n"; return 1; }
   std::vector<Drawable> drawables;
-  for (int i = 0; i < 5; ++i) {
+  if (so.scene == "cube" || so.scene == "cylinder") {
+    auto mesh = (*gl.value)->mesh(so.scene, [&] {
+      return merian::Result<MeshData>::success(so.scene == "cube" ? prism(ngon(4, 10 * std::sqrt(2.0f)), 20, 0)
+                                                                  : prism(ngon(16, 10), 20, 0));
+    });
+    if (!mesh.ok()) return 1;
+    drawables.push_back({*mesh.value, glm::dmat4(1.0)});
+  }
+  for (int i = 0; i < 5 && so.scene == "boxes"; ++i) {
     auto mesh = (*gl.value)->mesh("box" + std::to_string(i), [i] {
       MeshData m;
       const float x0 = float(i) * 30.0f - 70.0f, x1 = x0 + 20.0f, y0 = float(i % 2) * 25.0f - 10.0f, y1 = y0 + 20.0f;
@@ -54,13 +75,42 @@ int render_boxes(const std::string& shaders, const nlohmann::json& style, int w,
         }
         m.indices.insert(m.indices.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
       }
+      // The 12 edges as MERIAN_npr_edges records (same order as box.js boxEdges):
+      // along x, along y (4 each: first coordinate low/high × z 0/top), then the verticals.
+      int k = 0;
+      auto edge = [&](std::array<float, 3> p0, std::array<float, 3> p1, std::array<float, 3> na, std::array<float, 3> nb, unsigned cls) {
+        m.edges.insert(m.edges.end(), p0.begin(), p0.end());
+        m.edges.insert(m.edges.end(), p1.begin(), p1.end());
+        m.edges.insert(m.edges.end(), na.begin(), na.end());
+        m.edges.insert(m.edges.end(), nb.begin(), nb.end());
+        m.edges.push_back(float(cls | ((unsigned(i * 12 + k++) * 37u) & 0xFFFu) << 4));
+      };
+      for (float y : {y0, y1}) for (float z : {0.0f, z1})
+        edge({x0, y, z}, {x1, y, z}, {0, y == y0 ? -1.0f : 1.0f, 0}, {0, 0, z == 0 ? -1.0f : 1.0f}, z == 0 ? 5u : 3u);
+      for (float x : {x0, x1}) for (float z : {0.0f, z1})
+        edge({x, y0, z}, {x, y1, z}, {x == x0 ? -1.0f : 1.0f, 0, 0}, {0, 0, z == 0 ? -1.0f : 1.0f}, z == 0 ? 5u : 3u);
+      for (float x : {x0, x1}) for (float y : {y0, y1})
+        edge({x, y, 0}, {x, y, z1}, {x == x0 ? -1.0f : 1.0f, 0, 0}, {0, y == y0 ? -1.0f : 1.0f, 0}, 4u);
       return merian::Result<MeshData>::success(std::move(m));
     });
     if (!mesh.ok()) return 1;
     drawables.push_back({*mesh.value, glm::dmat4(1.0)});
   }
-  auto img = (*gl.value)->render(drawables, camera_at({10, -160, 80}, 5, -25, 45, w, h), style);
+  const FrameCamera cam = so.camera ? camera_at(so.eye, so.heading, so.pitch, so.fov, w, h)
+                                    : camera_at({10, -160, 80}, 5, -25, 45, w, h);
+  auto img = (*gl.value)->render(drawables, cam, style);
   if (!img.ok()) { std::cerr << img.errors[0] << "\n"; return 1; }
+  // One channel of a target as a grey PNG: strokes alpha, edge-map weight.
+  auto dump = [&](const std::string& target, int channel, const std::string& file) {
+    const std::vector<float> s = (*gl.value)->runner().read_float(target, 4);
+    std::vector<uint8_t> grey(size_t(w) * size_t(h) * 4, 255);
+    for (size_t i = 0; i < size_t(w) * size_t(h); ++i)
+      grey[4 * i] = grey[4 * i + 1] = grey[4 * i + 2] = uint8_t(std::lround(std::clamp(s[4 * i + size_t(channel)], 0.0f, 1.0f) * 255));
+    auto spng = encode_png(grey, w, h);
+    std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(spng.data()), long(spng.size()));
+  };
+  if (!so.strokes_alpha.empty()) dump("strokes", 3, so.strokes_alpha);
+  if (!so.edges_mask.empty()) dump("edges", 0, so.edges_mask);
   auto png = encode_png(*img.value, w, h);
   std::ofstream(png_path, std::ios::binary).write(reinterpret_cast<const char*>(png.data()), long(png.size()));
   (*gl.value)->unbind();
@@ -68,7 +118,9 @@ int render_boxes(const std::string& shaders, const nlohmann::json& style, int w,
 }
 
 int usage() {
-  std::cerr << "usage: merian-render-bench --tileset DIR [--select] | --boxes OUT.png [--shaders DIR] [--style FILE] [--lon L --lat L --height H\n"
+  std::cerr << "usage: merian-render-bench --tileset DIR [--select] | --boxes OUT.png [--scene boxes|cube|cylinder]\n"
+               "       [--eye X,Y,Z (root frame; with --heading --pitch --fov)] [--strokes-alpha OUT.png] [--edges-mask OUT.png]\n"
+               "       [--shaders DIR] [--style FILE] [--lon L --lat L --height H\n"
                "       --heading H --pitch P --fov F] [--size WxH]... [--frames N] [--png FILE] [--json FILE]\n";
   return 2;
 }
@@ -84,12 +136,20 @@ int main(int argc, char** argv) {
   std::vector<std::pair<int, int>> sizes;
   int frames = 10;
   bool boxes = false, select = false;
+  SceneOptions so;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--select") { select = true; continue; }
     if (i + 1 >= argc) return usage();
     std::string v = argv[++i];
     if (a == "--boxes") { boxes = true; png_path = v; }
+    else if (a == "--scene") so.scene = v;
+    else if (a == "--strokes-alpha") so.strokes_alpha = v;
+    else if (a == "--edges-mask") so.edges_mask = v;
+    else if (a == "--eye") {
+      so.camera = std::sscanf(v.c_str(), "%lf,%lf,%lf", &so.eye.x, &so.eye.y, &so.eye.z) == 3;
+      if (!so.camera) return usage();
+    }
     else if (a == "--tileset") req.tileset_dir = v;
     else if (a == "--shaders") shaders = v;
     else if (a == "--style") style_path = v;
@@ -110,7 +170,11 @@ int main(int argc, char** argv) {
   }
   std::ifstream in(style_path);
   req.style = nlohmann::json::parse(in, nullptr, false);
-  if (boxes) return render_boxes(shaders, req.style, sizes.empty() ? 320 : sizes[0].first, sizes.empty() ? 240 : sizes[0].second, png_path);
+  if (boxes) {
+    so.heading = req.camera.heading, so.pitch = req.camera.pitch, so.fov = req.camera.fov;
+    return render_boxes(shaders, req.style, sizes.empty() ? 320 : sizes[0].first, sizes.empty() ? 240 : sizes[0].second,
+                        png_path, so);
+  }
   if (req.tileset_dir.empty()) return usage();
   if (sizes.empty()) sizes = {{512, 512}, {1280, 720}};
   if (select) {  // the tiles the thumbnail would draw, for tests/e2e/reference_selection.test.mjs

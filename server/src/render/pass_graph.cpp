@@ -1,6 +1,26 @@
 #include "pass_graph.h"
 
 #include <fstream>
+
+// Static: the tinygltf TU of merian_tiles_io may carry its own stb_image.
+#define STB_IMAGE_STATIC
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_ONLY_PNG
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wsign-conversion"
+#pragma GCC diagnostic ignored "-Wconversion"
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wdouble-promotion"
+#pragma GCC diagnostic ignored "-Wcast-qual"
+#pragma GCC diagnostic ignored "-Wold-style-cast"
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wuseless-cast"
+#endif
+#include <stb_image.h>
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
 #include <set>
 #include <sstream>
 
@@ -56,7 +76,7 @@ Result<PassGraph> parse_pass_graph(const json& doc, const std::string& shader_di
     g.targets.push_back({name, t["format"].get<std::string>()});
     names.insert(name);
   }
-  std::set<std::string> files;
+  std::set<std::string> files, images;
   for (size_t i = 0; i < doc["passes"].size(); ++i) {
     const json& p = doc["passes"][i];
     const std::string where = "passes.json: passes[" + std::to_string(i) + "]";
@@ -64,7 +84,14 @@ Result<PassGraph> parse_pass_graph(const json& doc, const std::string& shader_di
       PassDesc d;
       d.name = p.at("name").get<std::string>();
       d.type = p.at("type").get<std::string>();
-      if (d.type != "scene" && d.type != "fullscreen") return R::failure(where + ".type: scene or fullscreen");
+      if (d.type != "scene" && d.type != "fullscreen" && d.type != "edges")
+        return R::failure(where + ".type: scene, fullscreen or edges");
+      d.vertices_per_instance = p.value("vertices_per_instance", 0);
+      if (d.type == "edges" && d.vertices_per_instance <= 0)
+        return R::failure(where + ".vertices_per_instance: a positive integer for an edges pass");
+      d.skip_unless = p.value("skip_unless", "");
+      const json textures = p.value("textures", json::object());
+      for (const auto& [u, file] : textures.items()) d.textures.emplace_back(u, file.get<std::string>());
       d.vertex = p.at("vertex").get<std::string>();
       d.fragment = p.at("fragment").get<std::string>();
       // Keep value() copies alive while iterating over them.
@@ -107,6 +134,7 @@ Result<PassGraph> parse_pass_graph(const json& doc, const std::string& shader_di
           return R::failure(where + ".uniforms." + u + ": unknown drawable field " + ud.key.dump());
         d.uniforms.push_back(std::move(ud));
       }
+      for (const auto& t : d.textures) images.insert(t.second);
       files.insert(d.vertex);
       files.insert(d.fragment);
       g.passes.push_back(std::move(d));
@@ -118,6 +146,16 @@ Result<PassGraph> parse_pass_graph(const json& doc, const std::string& shader_di
     std::string text;
     if (!read_text(shader_dir + "/" + f, text)) return R::failure("shader " + shader_dir + "/" + f + ": cannot read");
     g.sources[f] = std::move(text);
+  }
+  for (const auto& f : images) {
+    Image img;
+    int n = 0;
+    const std::string path = shader_dir + "/" + f;
+    unsigned char* px = stbi_load(path.c_str(), &img.width, &img.height, &n, 4);
+    if (!px) return R::failure("texture " + path + ": cannot read PNG (" + stbi_failure_reason() + ")");
+    img.rgba.assign(px, px + size_t(img.width) * size_t(img.height) * 4);
+    stbi_image_free(px);
+    g.images[f] = std::move(img);
   }
   return R::success(std::move(g));
 }

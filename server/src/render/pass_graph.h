@@ -25,7 +25,7 @@ struct UniformDesc {
 
 struct PassDesc {
   std::string name;
-  std::string type;    // scene | fullscreen
+  std::string type;    // scene | fullscreen | edges
   std::string vertex, fragment;
   std::vector<std::pair<std::string, std::string>> inputs;  // sampler uniform → target
   std::vector<std::string> outputs;                         // targets, or "screen"
@@ -34,12 +34,22 @@ struct PassDesc {
   bool depth_test = false, depth_write = false, blend = false;
   std::string cull = "none";                                // none | back | front
   std::vector<UniformDesc> uniforms;
+  int vertices_per_instance = 0;                              // edges: vertices drawn per edge instance
+  std::vector<std::pair<std::string, std::string>> textures;  // sampler uniform → image file (shader dir)
+  std::string skip_unless;                                    // style path: 0 → the pass only clears
+};
+
+// An RGBA8 image a pass samples (passes.json "textures"), rows top-down.
+struct Image {
+  int width = 0, height = 0;
+  std::vector<unsigned char> rgba;
 };
 
 struct PassGraph {
   std::vector<TargetDesc> targets;
   std::vector<PassDesc> passes;
   std::map<std::string, std::string> sources;  // file name → GLSL text
+  std::map<std::string, Image> images;          // file name → pixels
 };
 
 // Parses and checks passes.json (every referenced target and shader exists).

@@ -85,7 +85,10 @@ std::vector<float> to_floats(const glm::dmat4& m) {
 void GpuMesh::release() {
   if (vao) glDeleteVertexArrays(1, &vao);
   glDeleteBuffers(4, buffers);
-  vao = 0;
+  if (edge_vao) glDeleteVertexArrays(1, &edge_vao);
+  if (edge_buffer) glDeleteBuffers(1, &edge_buffer);
+  vao = edge_vao = edge_buffer = 0;
+  edge_count = 0;
   std::fill(std::begin(buffers), std::end(buffers), 0);
 }
 
@@ -107,6 +110,24 @@ GpuMesh upload_mesh(const MeshData& m) {
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(m.indices.size() * 4), m.indices.data(), GL_STATIC_DRAW);
   g.bytes += m.indices.size() * 4;
   g.count = GLsizei(m.indices.size());
+  if (!m.edges.empty()) {
+    // One instance per edge: locations 3 p0, 4 p1, 5 normal A, 6 normal B, 7 info.
+    glGenVertexArrays(1, &g.edge_vao);
+    glBindVertexArray(g.edge_vao);
+    glGenBuffers(1, &g.edge_buffer);
+    glBindBuffer(GL_ARRAY_BUFFER, g.edge_buffer);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(m.edges.size() * sizeof(float)), m.edges.data(), GL_STATIC_DRAW);
+    const GLsizei stride = 13 * sizeof(float);
+    const int sizes[5] = {3, 3, 3, 3, 1};
+    for (int i = 0, off = 0; i < 5; off += sizes[i], ++i) {
+      glEnableVertexAttribArray(GLuint(3 + i));
+      glVertexAttribPointer(GLuint(3 + i), sizes[i], GL_FLOAT, GL_FALSE, stride,
+                            reinterpret_cast<const void*>(size_t(off) * sizeof(float)));
+      glVertexAttribDivisor(GLuint(3 + i), 1);
+    }
+    g.edge_count = GLsizei(m.edges.size() / 13);
+    g.bytes += m.edges.size() * sizeof(float);
+  }
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   return g;
@@ -153,6 +174,19 @@ Result<std::unique_ptr<PassRunner>> PassRunner::create(const PassGraph& graph) {
       p.uniforms.push_back(uu);
     }
     for (const auto& [name, target] : d.inputs) p.samplers.emplace_back(glGetUniformLocation(p.program, name.c_str()), target);
+    for (const auto& [name, file] : d.textures) {
+      const Image& img = graph.images.at(file);
+      GLuint tex = 0;
+      glGenTextures(1, &tex);
+      glBindTexture(GL_TEXTURE_2D, tex);
+      glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA8, img.width, img.height);
+      glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+      glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, img.width, img.height, GL_RGBA, GL_UNSIGNED_BYTE, img.rgba.data());
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      glBindTexture(GL_TEXTURE_2D, 0);
+      p.textures.emplace_back(glGetUniformLocation(p.program, name.c_str()), tex);
+    }
     if (std::find(d.outputs.begin(), d.outputs.end(), "screen") == d.outputs.end()) glGenFramebuffers(1, &p.fbo);
     r->passes_.push_back(std::move(p));
   }
@@ -224,7 +258,9 @@ void PassRunner::clear(const Pass& pass) {
       glClearBufferfv(GL_COLOR, GLint(i), f);
     }
   }
-  if (!pass.desc.depth_stencil.empty())
+  // Depth/stencil only when the pass clears them: a later pass may test against
+  // the G-buffer's depth (the strokes pass does).
+  if (!pass.desc.depth_stencil.empty() && (c.contains("depth") || c.contains("stencil")))
     glClearBufferfi(GL_DEPTH_STENCIL, 0, float(c.value("depth", 1.0)), c.value("stencil", 0));
 }
 
@@ -280,10 +316,17 @@ Result<bool> PassRunner::render(const std::vector<Drawable>& drawables, const Fr
   for (const auto& p : passes_) {
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, p.fbo);
     clear(p);
+    if (!p.desc.skip_unless.empty()) {
+      const json* on = style_lookup(style, p.desc.skip_unless);
+      if (!on || !on->is_number())
+        return Result<bool>::failure("pass " + p.desc.name + ": style has no number '" + p.desc.skip_unless + "'");
+      if (on->get<double>() == 0) continue;  // switched off: outputs stay cleared
+    }
     p.desc.depth_test ? glEnable(GL_DEPTH_TEST) : glDisable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDepthMask(p.desc.depth_write ? GL_TRUE : GL_FALSE);
     p.desc.blend ? glEnable(GL_BLEND) : glDisable(GL_BLEND);
+    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // "blend": premultiplied-alpha over
     if (p.desc.cull == "none") {
       glDisable(GL_CULL_FACE);
     } else {
@@ -296,19 +339,31 @@ Result<bool> PassRunner::render(const std::vector<Drawable>& drawables, const Fr
       glBindTexture(GL_TEXTURE_2D, targets_[p.samplers[i].second].texture);
       glUniform1i(p.samplers[i].first, GLint(i));
     }
+    for (size_t i = 0; i < p.textures.size(); ++i) {
+      const size_t unit = p.samplers.size() + i;
+      glActiveTexture(GLenum(GL_TEXTURE0 + unit));
+      glBindTexture(GL_TEXTURE_2D, p.textures[i].second);
+      glUniform1i(p.textures[i].first, GLint(unit));
+    }
     for (const auto& u : p.uniforms) {
       if (u.desc.source == "drawable") continue;
       auto r = set_uniform(u, cam, style, nullptr, 0);
       if (!r.ok()) return Result<bool>::failure("pass " + p.desc.name + ": " + r.errors[0]);
     }
-    if (p.desc.type == "scene") {
+    if (p.desc.type == "scene" || p.desc.type == "edges") {
+      const bool edges = p.desc.type == "edges";
       for (size_t i = 0; i < drawables.size(); ++i) {
         const Drawable& d = drawables[i];
-        if (!d.mesh || d.mesh->count == 0) continue;
+        if (!d.mesh || (edges ? d.mesh->edge_count : d.mesh->count) == 0) continue;
         for (const auto& u : p.uniforms) {
           if (u.desc.source != "drawable") continue;
           auto r = set_uniform(u, cam, style, &d.model, uint32_t(i + 1));
           if (!r.ok()) return Result<bool>::failure("pass " + p.desc.name + ": " + r.errors[0]);
+        }
+        if (edges) {
+          glBindVertexArray(d.mesh->edge_vao);
+          glDrawArraysInstanced(GL_TRIANGLES, 0, p.desc.vertices_per_instance, d.mesh->edge_count);
+          continue;
         }
         glBindVertexArray(d.mesh->vao);
         glDrawElements(GL_TRIANGLES, d.mesh->count, GL_UNSIGNED_INT, nullptr);

@@ -24,12 +24,17 @@ struct MeshData {
   std::vector<float> normals;      // xyz
   std::vector<float> feature_ids;  // one per vertex
   std::vector<uint32_t> indices;   // triangles
+  // MERIAN_npr_edges for "edges" passes: 13 floats per edge, p0 xyz, p1 xyz,
+  // face A normal, face B normal, info (class | smooth << 3 | seed << 4).
+  std::vector<float> edges;
 };
 
 // GL buffers of one mesh; release() needs the owning context current.
 struct GpuMesh {
   GLuint vao = 0, buffers[4] = {0, 0, 0, 0};
   GLsizei count = 0;
+  GLuint edge_vao = 0, edge_buffer = 0;  // instanced attributes 3..7 (shaders/strokes.vert)
+  GLsizei edge_count = 0;
   size_t bytes = 0;
   void release();
 };
@@ -70,6 +75,7 @@ class PassRunner {
     PassDesc desc;
     GLuint program = 0, fbo = 0;
     std::vector<std::pair<GLint, std::string>> samplers;  // location, target
+    std::vector<std::pair<GLint, GLuint>> textures;       // location, texture (passes.json "textures")
     std::vector<Uniform> uniforms;
   };
 

@@ -65,7 +65,7 @@ constexpr double kInf = INFINITY;
 
 std::vector<std::string> validate_style(const json& s) {
   Checker c;
-  if (!c.object(s, "", {"tones", "base_colors", "edges", "light", "background", "fog"},
+  if (!c.object(s, "", {"tones", "base_colors", "edges", "light", "background", "fog", "strokes"},
                 {"name", "description", "max_sse"})) {
     c.errors = {"style: expected a JSON object"};
     return c.errors;
@@ -132,6 +132,45 @@ std::vector<std::string> validate_style(const json& s) {
     bool a = f.contains("start") && c.number(f["start"], "fog.start", 0, kInf);
     bool b = f.contains("end") && c.number(f["end"], "fog.end", 0, kInf);
     if (a && b && f["end"].get<double>() <= f["start"].get<double>()) c.fail("fog.end", "must be greater than fog.start");
+  }
+  if (s.contains("strokes") &&
+      c.object(s["strokes"], "strokes",
+               {"weight", "color", "brightness", "alpha", "width", "count", "length_jitter", "tilt", "wobble",
+                "depth_offset", "creases", "min_length", "cull_length", "fade_start", "fade_end", "class_texture",
+                "class_width"})) {
+    const json& k = s["strokes"];
+    auto num = [&](const char* key, double lo, double hi, bool lo_open = false) {
+      return k.contains(key) && c.number(k[key], std::string("strokes.") + key, lo, hi, lo_open);
+    };
+    num("weight", 0, 1);
+    if (k.contains("color")) c.color(k["color"], "strokes.color");
+    num("brightness", 0, 4);
+    num("alpha", 0, 1);
+    num("width", 0, 64, true);
+    if (num("count", 1, 3) && k["count"].get<double>() != std::floor(k["count"].get<double>()))
+      c.fail("strokes.count", "expected an integer");
+    num("length_jitter", 0, 100);
+    num("tilt", 0, 50);
+    num("wobble", 0, 20);
+    num("depth_offset", 0, 16);
+    num("creases", 0, 1);
+    num("min_length", 0, kInf);
+    num("cull_length", 0, kInf);
+    bool a = num("fade_start", 0, kInf), b = num("fade_end", 0, kInf);
+    if (a && b && k["fade_end"].get<double>() <= k["fade_start"].get<double>())
+      c.fail("strokes.fade_end", "must be greater than strokes.fade_start");
+    for (const char* key : {"class_texture", "class_width"}) {
+      if (!k.contains(key)) continue;
+      const std::string path = std::string("strokes.") + key;
+      const json& v = k[key];
+      if (!v.is_array() || v.size() != 8) { c.fail(path, "expected 8 numbers, one per edge class"); continue; }
+      const bool tex = key[6] == 't';
+      for (size_t i = 0; i < 8; ++i) {
+        const std::string pi = path + "[" + std::to_string(i) + "]";
+        if (c.number(v[i], pi, 0, tex ? 3 : 4) && tex && v[i].get<double>() != std::floor(v[i].get<double>()))
+          c.fail(pi, "expected an integer (atlas row)");
+      }
+    }
   }
   return c.errors;
 }

@@ -28,6 +28,22 @@ std::string file_key(const std::string& path) {
          std::to_string(ec ? 0 : time.time_since_epoch().count());
 }
 
+#ifdef MERIAN_HAVE_TILES_IO
+// MERIAN_npr_edges → the "edges" pass instance layout of MeshData::edges.
+void append_edges(const DecodedPrimitive& p, std::vector<float>& out) {
+  const size_t n = p.edge_info.size();
+  out.reserve(out.size() + 13 * n);
+  for (size_t e = 0; e < n; ++e) {
+    const float* a = &p.positions[3 * p.edge_lines[2 * e]];
+    const float* b = &p.positions[3 * p.edge_lines[2 * e + 1]];
+    out.insert(out.end(), a, a + 3);
+    out.insert(out.end(), b, b + 3);
+    out.insert(out.end(), &p.edge_normals[6 * e], &p.edge_normals[6 * e] + 6);
+    out.push_back(float(p.edge_info[e]));
+  }
+}
+#endif
+
 Result<MeshData> load_tile_mesh(const std::string& path) {
 #ifdef MERIAN_HAVE_TILES_IO
   auto tile = read_glb_file(path);
@@ -51,6 +67,7 @@ Result<MeshData> load_tile_mesh(const std::string& path) {
       if (i >= n) return Result<MeshData>::failure(path + ": index " + std::to_string(i) + " out of range");
       m.indices.push_back(base + i);
     }
+    append_edges(p, m.edges);
   }
   return Result<MeshData>::success(std::move(m));
 #else
