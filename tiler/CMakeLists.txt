@@ -6,7 +6,8 @@ add_library(merian_tiles_io STATIC
   src/tiles/tinygltf_impl.cpp
   src/tiles/tile_reader.cpp
   src/tiles/gltf_writer.cpp
-  src/tiles/edge_extension.cpp)
+  src/tiles/edge_extension.cpp
+  src/tiles/shadow_writer.cpp)
 target_include_directories(merian_tiles_io PUBLIC include)
 target_include_directories(merian_tiles_io SYSTEM PRIVATE /usr/include/stb)
 target_link_libraries(merian_tiles_io PUBLIC draco::draco nlohmann_json::nlohmann_json)
@@ -57,6 +58,7 @@ add_library(merian_tiler_core STATIC
   src/model/roofs_mesh.cpp
   src/model/skeleton_pool.cpp
   src/derive/edges.cpp
+  src/derive/shadow_volumes.cpp
   src/tiles/partition.cpp
   src/tiles/tileset_writer.cpp
   src/cli/output_dir.cpp

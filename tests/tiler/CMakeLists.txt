@@ -9,6 +9,11 @@ target_link_libraries(merian_sun_test PRIVATE merian_sun GTest::gtest_main)
 merian_target(merian_sun_test)
 gtest_discover_tests(merian_sun_test)
 
+add_executable(merian_shadow_volumes_test shadow_volumes.test.cpp test_meshes.cpp)
+target_link_libraries(merian_shadow_volumes_test PRIVATE merian_tiler_core GTest::gtest_main)
+merian_target(merian_shadow_volumes_test)
+gtest_discover_tests(merian_shadow_volumes_test)
+
 # Unit tests per stage and end-to-end runs on fixtures (tests/data) and on
 # the Helsinki extract.
 file(GLOB MERIAN_TILER_STAGE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stage_*.test.cpp)

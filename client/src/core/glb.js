@@ -170,7 +170,8 @@ const ATTRIBUTE_COMPONENTS = { POSITION: 3, NORMAL: 3, _FEATURE_ID_0: 1 };
 //   json, vertexCount, positions (Float32Array xyz, glTF y-up, tile-local metres),
 //   normals (Float32Array|null), featureIds (Float32Array|null), indices (Uint32Array),
 //   outlineIndices (Uint32Array|null, line pairs), nprEdges (npr_edges.js|null), featureCount,
-//   propertyTable ({class, count, properties: {name: array}}|null), bounds {min, max}
+//   propertyTable ({class, count, properties: {name: array}}|null), bounds {min, max},
+//   shadowVolume ({positions, normals, featureIds, indices, vertexCount}|null: MERIAN_shadow_volume)
 // }>.
 // options: {draco (decoder module), name (for messages), requireDraco (default false)}.
 export function parseGlb(buffer, options = {}) {
@@ -197,7 +198,8 @@ function parseGlbUnsafe(buffer, options, name) {
   }
   const mesh = json.meshes && json.meshes[0];
   if (!mesh || !Array.isArray(mesh.primitives) || mesh.primitives.length === 0) return fail(`${name}: no mesh with a primitive`);
-  if (json.meshes.length > 1 || mesh.primitives.length > 1) warnings.push(`${name}: only the first primitive of the first mesh is read`);
+  const drawn = json.meshes.reduce((n, m) => n + (m.primitives || []).filter((p) => !p.extensions?.MERIAN_shadow_volume).length, 0);
+  if (drawn > 1) warnings.push(`${name}: only the first primitive of the first mesh is read`);
   const prim = mesh.primitives[0];
   const what = `${name} mesh 0 primitive 0`;
   if ((prim.mode ?? 4) !== 4) return fail(`${what}: mode ${prim.mode}, expected 4 (triangles)`);
@@ -309,8 +311,12 @@ function parseGlbUnsafe(buffer, options, name) {
     }
   }
 
+  const shadow = readShadowVolume(json, bin, options, name, featureCount);
+  if (!shadow.ok) return shadow;
+
   return ok({
     json,
+    shadowVolume: shadow.value,
     vertexCount,
     positions: data.POSITION,
     normals: data.NORMAL || null,
@@ -322,6 +328,61 @@ function parseGlbUnsafe(buffer, options, name) {
     propertyTable,
     bounds: computeBounds(data.POSITION),
   }, warnings);
+}
+
+// The MERIAN_shadow_volume primitive (docs/tile-format.md "Shadow-volume primitive"):
+// {positions, normals (each vertex's face normal), featureIds, indices} or null.
+function readShadowVolume(json, bin, options, name, featureCount) {
+  for (const [mi, m] of (json.meshes || []).entries()) {
+    for (const [pi, prim] of (m.primitives || []).entries()) {
+      if (!prim.extensions?.MERIAN_shadow_volume) continue;
+      const what = `${name} mesh ${mi} primitive ${pi} (shadow volume)`;
+      const attrs = prim.attributes || {};
+      const data = {};
+      let indices;
+      let vertexCount;
+      const dracoExt = prim.extensions.KHR_draco_mesh_compression;
+      if (dracoExt) {
+        const view = bufferViewBytes(json, bin, dracoExt.bufferView, `${what} KHR_draco_mesh_compression`);
+        if (!view.ok) return view;
+        const ids = {};
+        for (const semantic of Object.keys(ATTRIBUTE_COMPONENTS)) {
+          const id = dracoExt.attributes && dracoExt.attributes[semantic];
+          if (!Number.isInteger(id)) return fail(`${what}: ${semantic} has no Draco attribute id`);
+          ids[semantic] = id;
+        }
+        const decoded = decodeDracoMesh(options.draco, view.value.bytes, ids, what);
+        if (!decoded.ok) return decoded;
+        vertexCount = decoded.value.vertexCount;
+        indices = decoded.value.indices;
+        for (const [semantic, { data: arr }] of Object.entries(decoded.value.attributes)) data[semantic] = arr;
+      } else {
+        for (const semantic of Object.keys(ATTRIBUTE_COMPONENTS)) {
+          if (attrs[semantic] === undefined) return fail(`${what}: no ${semantic} attribute`);
+          const arr = readAccessor(json, bin, attrs[semantic], `${what} ${semantic}`);
+          if (!arr.ok) return arr;
+          data[semantic] = Float32Array.from(arr.value);
+        }
+        vertexCount = data.POSITION.length / 3;
+        const idx = readAccessor(json, bin, prim.indices, `${what} indices`);
+        if (!idx.ok) return idx;
+        indices = Uint32Array.from(idx.value);
+      }
+      for (const semantic of Object.keys(ATTRIBUTE_COMPONENTS)) {
+        if (data[semantic].length !== vertexCount * ATTRIBUTE_COMPONENTS[semantic]) return fail(`${what}: ${semantic} has ${data[semantic].length} values for ${vertexCount} vertices`);
+      }
+      if (indices.length % 3 !== 0) return fail(`${what}: ${indices.length} indices is not a multiple of 3`);
+      for (let i = 0; i < indices.length; i++) {
+        if (indices[i] >= vertexCount) return fail(`${what}: index ${indices[i]} ≥ vertex count ${vertexCount}`);
+      }
+      const ids = data._FEATURE_ID_0;
+      for (let i = 0; i < ids.length; i++) {
+        if (!(ids[i] >= 0 && ids[i] < featureCount && Number.isInteger(ids[i]))) return fail(`${what}: _FEATURE_ID_0 value ${ids[i]} outside 0..${featureCount - 1}`);
+      }
+      return ok({ positions: data.POSITION, normals: data.NORMAL, featureIds: ids, indices, vertexCount });
+    }
+  }
+  return ok(null);
 }
 
 function computeBounds(p) {

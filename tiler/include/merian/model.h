@@ -176,6 +176,7 @@ struct TileContent {
   Mesh mesh;
   EdgeSet edges;
   std::vector<FeatureRow> features;  // feature id i = row i
+  Mesh shadow;  // light-independent shadow volumes (shadow_volume.h); empty: none
 };
 
 }  // namespace merian

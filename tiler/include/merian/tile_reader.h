@@ -25,7 +25,10 @@ struct DecodedPrimitive {
 };
 
 struct DecodedTile {
-  std::vector<DecodedPrimitive> primitives;
+  std::vector<DecodedPrimitive> primitives;  // what a viewer draws
+  // The MERIAN_shadow_volume primitive (docs/tile-format.md), not in
+  // `primitives`; empty if the tile has none. normals = each vertex's face normal.
+  DecodedPrimitive shadow_volume;
   // The property table as plain JSON: {"class": "...", "count": N,
   // "properties": {"name": [v0, v1, ...], ...}} — one array entry per feature.
   nlohmann::json properties;

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "merian/tiler.h"
+#include "merian/shadow_volume.h"
 #include "../model/geometry2d.h"
 #include "output_dir.h"
 
@@ -40,11 +41,16 @@ struct LeafOut {
   double model_ms = 0, derive_ms = 0, encode_ms = 0;
   std::size_t vertices = 0, triangles = 0, edges = 0;
   std::vector<std::pair<uint32_t, std::string>> extra_fallbacks;  // building, reason
+  ShadowStats shadow;
 };
 
 LeafOut build_leaf(TileNode& leaf, const std::vector<Building>& bs, const TilerOptions& opt) {
   LeafOut out;
   TileContent c = leaf_content(leaf, bs, opt, out.extra_fallbacks, &out.model_ms, &out.derive_ms);
+  auto t1 = Clock::now();
+  // shadow volumes of the finished meshes; casters left out are counted
+  out.shadow = derive_shadow_volumes(c.mesh, ShadowOptions{}, c.shadow);
+  out.derive_ms += ms_since(t1);
   auto t2 = Clock::now();
   auto glb = write_glb(c, opt.encode);
   out.encode_ms = ms_since(t2);
@@ -214,6 +220,7 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   if (!dir.ok()) return fail(RunError::write, dir.errors.front());
   double model_ms = 0, derive_ms = 0, encode_ms = 0;
   std::size_t vertices = 0, triangles = 0, edges = 0, glb_bytes = 0, features_out = 0;
+  ShadowStats shadow;
   std::vector<Incomplete> incomplete = src.incomplete;
   std::map<uint32_t, std::vector<std::string>> extra;
   for (std::size_t i = 0; i < leaves.size(); ++i) {
@@ -228,6 +235,8 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
       continue;
     }
     vertices += o.vertices, triangles += o.triangles, edges += o.edges, glb_bytes += o.glb.size();
+    shadow.casters += o.shadow.casters, shadow.repaired += o.shadow.repaired, shadow.left_out += o.shadow.left_out;
+    shadow.quads += o.shadow.quads;
     features_out += leaves[i]->buildings.size();
     if (auto w = dir.value->write(tile_uri(*leaves[i]), o.glb.data(), o.glb.size()); !w.ok())
       return fail(RunError::write, w.errors.front());
@@ -267,7 +276,11 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
                  {"vertices", vertices},
                  {"triangles", triangles},
                  {"outline_edges", edges},
-                 {"glb_bytes", glb_bytes}};
+                 {"glb_bytes", glb_bytes},
+                 {"shadow_casters", shadow.casters},
+                 {"shadow_repaired", shadow.repaired},
+                 {"shadow_left_out", shadow.left_out},
+                 {"shadow_quads", shadow.quads}};
   json fb = json::object(), inv = json::object(), inc = json::array();
   for (const auto& [k, v] : fallbacks.items) fb[k] = v;
   for (const auto& [k, v] : invalid_tags.items) inv[k] = v;

@@ -18,6 +18,7 @@
 
 #include "edge_extension.h"
 #include "merian/pipeline.h"
+#include "merian/shadow_volume.h"
 
 namespace merian {
 namespace {
@@ -400,12 +401,25 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
         {"MERIAN_npr_edges", npr},
         {"EXT_mesh_features",
          {{"featureIds", json::array({{{"featureCount", c.features.size()}, {"attribute", 0}, {"propertyTable", 0}}})}}}}}};
+  // Shadow volumes: a second mesh that no node draws, so that other viewers
+  // ignore it (docs/tile-format.md "Shadow-volume primitive").
+  json meshes = json::array({{{"primitives", json::array({primitive})}}});
+  json used = json::array({"CESIUM_primitive_outline", "EXT_mesh_features", "EXT_structural_metadata",
+                           "KHR_draco_mesh_compression", "MERIAN_npr_edges"});
+  if (!c.shadow.indices.empty()) {
+    std::string err;
+    json sp = write_shadow_primitive(c.shadow, bits, opt.normal_bits, opt.speed, views, accessors, bin, err);
+    if (sp.is_null()) return Result<std::vector<uint8_t>>::failure(err);
+    meshes.push_back({{"primitives", json::array({sp})}});
+    used.push_back("MERIAN_shadow_volume");
+    align(bin, 8);
+  }
   json gltf = {
       {"asset", {{"version", "2.0"}, {"generator", "merian-tiler"}}},
       {"scene", 0},
       {"scenes", json::array({{{"nodes", json::array({0})}}})},
       {"nodes", json::array({{{"mesh", 0}}})},
-      {"meshes", json::array({{{"primitives", json::array({primitive})}}})},
+      {"meshes", meshes},
       {"materials", json::array({{{"pbrMetallicRoughness",
                                    {{"baseColorFactor", json::array({1.0, 1.0, 1.0, 1.0})},
                                     {"metallicFactor", 0.0},
@@ -414,8 +428,7 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
       {"accessors", accessors},
       {"bufferViews", views},
       {"buffers", json::array({{{"byteLength", bin.size()}}})},
-      {"extensionsUsed", json::array({"CESIUM_primitive_outline", "EXT_mesh_features",
-                                      "EXT_structural_metadata", "KHR_draco_mesh_compression", "MERIAN_npr_edges"})},
+      {"extensionsUsed", used},
       {"extensionsRequired", json::array({"KHR_draco_mesh_compression"})},
       {"extensions",
        {{"EXT_structural_metadata",

@@ -222,7 +222,8 @@ Result<DecodedTile> read_glb_bytes(const std::vector<uint8_t>& bytes) {
         if (i >= nv) return R::failure("outline index out of range");
       for (uint32_t i : out.edge_lines)
         if (i >= nv) return R::failure("MERIAN_npr_edges: index out of range");
-      tile.primitives.push_back(std::move(out));
+      if (prim.extensions.count("MERIAN_shadow_volume")) tile.shadow_volume = std::move(out);
+      else tile.primitives.push_back(std::move(out));
     }
   }
   auto props = read_properties(model, tile.gltf);
