@@ -1,7 +1,10 @@
 #version 300 es
 // Compose: 2-/3-tone shading by N·L bands (Döllner & Walther 2003), edge-map
 // darkening, stylized strokes (premultiplied, weighted), linear distance fog, and a background of ground plane (z = 0 in the
-// root frame) and sky.
+// root frame) and sky. Shadows: the stencil shadow-volume mask and the ground
+// shadows (hard, soft, hatched); a shadowed surface takes the darkest tone band
+// tinted by the shadow colour — never black, edges stay on top (shadows never
+// hide geometry).
 precision highp float;
 precision highp int;
 precision highp sampler2D;
@@ -11,6 +14,8 @@ uniform sampler2D u_normal;
 uniform sampler2D u_depth;
 uniform sampler2D u_edges;
 uniform sampler2D u_strokes;     // premultiplied RGBA from the strokes pass
+uniform sampler2D u_shadow;        // 1 inside a shadow volume
+uniform sampler2D u_ground_shadow; // r coverage, g caster height (m)
 
 uniform mat4 u_view;
 uniform mat4 u_inv_projection;
@@ -32,20 +37,65 @@ uniform float u_fog_end;
 uniform vec3 u_sky_color;
 uniform vec3 u_ground_color;
 
+uniform float u_shadow_volumes;    // 0 off, 1 on
+uniform int u_ground_mode;         // 0 none, 1 hard, 2 soft, 3 hatched
+uniform float u_shadow_intensity;  // 0..1
+uniform vec3 u_shadow_color;
+uniform float u_softness;          // penumbra width per metre of caster height
+uniform float u_hatch_spacing;     // metres on the ground
+uniform float u_hatch_angle;       // degrees from east
+
 out vec4 o_color;
 
 float fogAmount(float dist) {
   return clamp((dist - u_fog_start) / max(u_fog_end - u_fog_start, 1e-3), 0.0, 1.0);
 }
 
-vec3 background() {
+// Ground-shadow amount at pixel p (0..1) for the ground point g (root frame) at
+// distance t from the eye.
+float groundShadow(ivec2 p, vec2 g, float t) {
+  vec2 cov = texelFetch(u_ground_shadow, p, 0).rg;
+  if (u_ground_mode == 1) return step(0.5, cov.r);
+  if (u_ground_mode == 3) {
+    if (cov.r < 0.5) return 0.0;
+    float a = radians(u_hatch_angle);
+    float s = dot(g, vec2(-sin(a), cos(a))) / max(u_hatch_spacing, 1e-3);
+    // lines of a third of the spacing, fixed to the ground (world space)
+    return fract(s) < 0.34 ? 1.0 : 0.25;
+  }
+  if (u_ground_mode == 2) {
+    // penumbra: average coverage over a disc whose radius grows with the
+    // caster height found nearby (metres → pixels at this distance)
+    float pixel = 2.0 * t * u_inv_projection[1][1] / u_viewport.y;  // metres per pixel
+    float h = cov.g;
+    for (int i = 0; i < 8; ++i) {
+      float ang = float(i) * 0.7853982;
+      h = max(h, texelFetch(u_ground_shadow, p + ivec2(6.0 * vec2(cos(ang), sin(ang))), 0).g);
+    }
+    float r = clamp(u_softness * h / max(pixel, 1e-3), 0.0, 12.0);
+    float sum = 0.0;
+    for (int i = 0; i < 16; ++i) {
+      float ang = float(i) * 2.3999632;     // golden angle spiral
+      float rr = r * sqrt((float(i) + 0.5) / 16.0);
+      ivec2 q = p + ivec2(round(rr * vec2(cos(ang), sin(ang))));
+      sum += step(0.5, texelFetch(u_ground_shadow, q, 0).r);
+    }
+    return sum / 16.0;
+  }
+  return 0.0;
+}
+
+vec3 background(ivec2 p, float volume) {
   vec2 ndc = gl_FragCoord.xy / u_viewport * 2.0 - 1.0;
   vec4 v = u_inv_projection * vec4(ndc, 1.0, 1.0);
   vec3 dirView = normalize(v.xyz / v.w);
   vec3 dir = transpose(mat3(u_view)) * dirView;  // view → root frame (rotation)
   if (dir.z < -1e-4 && u_eye.z > 0.0) {
     float t = -u_eye.z / dir.z;
-    return mix(u_ground_color, u_fog_color, fogAmount(t));
+    vec3 g = u_eye + dir * t;
+    float s = max(volume, groundShadow(p, g.xy, t));
+    vec3 ground = mix(u_ground_color, u_ground_color * u_shadow_color, u_shadow_intensity * s);
+    return mix(ground, u_fog_color, fogAmount(t));
   }
   return mix(u_fog_color, u_sky_color, clamp(dir.z * 4.0, 0.0, 1.0));
 }
@@ -55,8 +105,9 @@ void main() {
   vec4 base = texelFetch(u_color, p, 0);
   float edge = texelFetch(u_edges, p, 0).r * u_edge_strength;
   vec3 color;
+  float volume = u_shadow_volumes * step(0.5, texelFetch(u_shadow, p, 0).r);
   if (base.a < 0.5) {
-    color = background();
+    color = background(p, volume);
   } else {
     vec3 n = normalize(texelFetch(u_normal, p, 0).xyz);
     vec3 l = normalize(mat3(u_view) * u_light_dir);
@@ -66,6 +117,11 @@ void main() {
       if (i < u_tone_count - 1 && ndl > u_tone_thresholds[i]) band = i + 1;
     }
     color = base.rgb * u_tone_colors[band];
+    if (volume > 0.5 && ndl > 0.0) {
+      // in another building's shadow: the darkest band, tinted — still readable
+      vec3 shaded = base.rgb * u_tone_colors[0] * mix(vec3(1.0), u_shadow_color, u_shadow_intensity);
+      color = min(color, shaded);
+    }
     float dist = texelFetch(u_depth, p, 0).r;
     color = mix(color, u_fog_color, fogAmount(dist));
   }

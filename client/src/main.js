@@ -149,7 +149,7 @@ async function main() {
   panel = createPanel(container, style, (s) => {
     const r = viewer.setStyle(s);
     if (!r.ok) console.warn(`merian: style rejected: ${r.error}`);
-  });
+  }, { lon: params.lon, lat: params.lat });
   resolveReady(viewer);
 }
 

@@ -37,3 +37,17 @@ test('tone count 3 → 2 → 3 keeps the end colours and valid thresholds', () =
   assert.notEqual(s2, s3, 'a copy, the input is untouched');
   assert.equal(s3.tones.colors.length, 3);
 });
+
+test('sun date/time → light direction (SPA; Helsinki midsummer noon is high in the south)', async () => {
+  const { sunLight } = await import('../../client/src/ui/panel.js');
+  // local solar noon in Helsinki (24.94 E) is about 10:20 UT
+  const s = sunLight(24.94, 60.17, '2026-06-21', 10 * 60 + 20);
+  assert.ok(Math.abs(s.elevation - (90 - 60.17 + 23.44)) < 0.3, `elevation ${s.elevation}`);
+  assert.ok(Math.abs(s.azimuth - 180) < 3, `azimuth ${s.azimuth}`);
+  const a = lightToAngles(s.direction);
+  assert.ok(Math.abs(a.elevation - s.elevation) < 1e-9);
+  // midnight in December: below the horizon → clamped to 0.5°
+  const n = sunLight(24.94, 60.17, '2026-12-21', 0);
+  assert.ok(n.elevation < 0);
+  assert.ok(Math.abs(lightToAngles(n.direction).elevation - 0.5) < 1e-9);
+});

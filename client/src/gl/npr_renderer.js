@@ -67,6 +67,8 @@ class NprRenderer {
     gl.disable(gl.SCISSOR_TEST);
     const frame = { camera, style: this.style, drawables };
     for (const p of this.passes) p.render(frame);
+    gl.disable(gl.STENCIL_TEST);
+    gl.colorMask(true, true, true, true);
     for (let i = 0; i < 8; i++) { gl.activeTexture(gl.TEXTURE0 + i); gl.bindTexture(gl.TEXTURE_2D, null); }
     gl.activeTexture(gl.TEXTURE0);
     gl.bindFramebuffer(gl.FRAMEBUFFER, null);

@@ -69,6 +69,20 @@ export class Pass {
     gl.depthMask(!!st.depth_write);
     if (st.blend) gl.enable(gl.BLEND); else gl.disable(gl.BLEND);
     gl.blendFunc(gl.ONE, gl.ONE_MINUS_SRC_ALPHA); // "blend": premultiplied-alpha over
+    const cw = st.color_write ?? true;
+    gl.colorMask(cw, cw, cw, cw);
+    if (st.stencil) {
+      // passes.json state.stencil: func against ref; ops when the depth test fails (z-fail)
+      const op = (o) => ({ incr_wrap: gl.INCR_WRAP, decr_wrap: gl.DECR_WRAP }[o] ?? gl.KEEP);
+      const func = { equal: gl.EQUAL, notequal: gl.NOTEQUAL }[st.stencil.func] ?? gl.ALWAYS;
+      gl.enable(gl.STENCIL_TEST);
+      gl.stencilFunc(func, st.stencil.ref ?? 0, 0xff);
+      gl.stencilMask(0xff);
+      gl.stencilOpSeparate(gl.BACK, gl.KEEP, op(st.stencil.back_zfail), gl.KEEP);
+      gl.stencilOpSeparate(gl.FRONT, gl.KEEP, op(st.stencil.front_zfail), gl.KEEP);
+    } else {
+      gl.disable(gl.STENCIL_TEST);
+    }
     const cull = st.cull || 'none';
     if (cull === 'none') gl.disable(gl.CULL_FACE);
     else { gl.enable(gl.CULL_FACE); gl.cullFace(cull === 'back' ? gl.BACK : gl.FRONT); }

@@ -42,6 +42,7 @@ export function createProgram(gl, desc, sources) {
     kind: Object.keys(spec.source)[0],
     key: Object.values(spec.source)[0],
     source: spec.source,
+    fallback: spec.default, // used when the style has no such field
     location: gl.getUniformLocation(program, name),
     size: sizes.get(name) ?? 1,
   }));
@@ -70,7 +71,8 @@ function values(u, frame, drawable) {
   switch (u.kind) {
     case 'style':
     case 'style_length': {
-      const v = styleLookup(frame.style, u.key);
+      let v = styleLookup(frame.style, u.key);
+      if (v === undefined) v = u.fallback;
       if (v === undefined) throw new Error(`uniform ${u.name}: style has no '${u.key}'`);
       return u.kind === 'style_length' ? [Array.isArray(v) ? v.length : 0] : flat(v);
     }

@@ -33,7 +33,7 @@ export function validateStyle(s) {
     v.forEach((c, i) => color(c, `${path}[${i}]`));
   };
 
-  if (!object(s, '', ['tones', 'base_colors', 'edges', 'light', 'background', 'fog', 'strokes'], ['name', 'description', 'max_sse'])) {
+  if (!object(s, '', ['tones', 'base_colors', 'edges', 'light', 'background', 'fog', 'strokes'], ['name', 'description', 'max_sse', 'shadows'])) {
     return ['style: expected a JSON object'];
   }
   if ('name' in s && typeof s.name !== 'string') fail('name', 'expected a string');
@@ -115,6 +115,20 @@ export function validateStyle(s) {
         if (number(x, `strokes.${key}[${i}]`, 0, tex ? 3 : 4) && tex && !Number.isInteger(x)) fail(`strokes.${key}[${i}]`, 'expected an integer (atlas row)');
       });
     }
+  }
+  // shadows (optional): volumes 0|1, ground 0 none 1 hard 2 soft 3 hatched
+  if ('shadows' in s && object(s.shadows, 'shadows', [], ['volumes', 'ground', 'intensity', 'color', 'softness', 'hatch_spacing', 'hatch_angle'])) {
+    const h = s.shadows;
+    const integer = (k, hi) => {
+      if (k in h && number(h[k], `shadows.${k}`, 0, hi) && !Number.isInteger(h[k])) fail(`shadows.${k}`, 'expected an integer');
+    };
+    integer('volumes', 1);
+    integer('ground', 3);
+    if ('intensity' in h) number(h.intensity, 'shadows.intensity', 0, 1);
+    if ('color' in h) color(h.color, 'shadows.color');
+    if ('softness' in h) number(h.softness, 'shadows.softness', 0, 1);
+    if ('hatch_spacing' in h) number(h.hatch_spacing, 'shadows.hatch_spacing', 0, Infinity, true);
+    if ('hatch_angle' in h) number(h.hatch_angle, 'shadows.hatch_angle', -360, 360);
   }
   return errors;
 }

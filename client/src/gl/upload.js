@@ -31,7 +31,13 @@ export function uploadPrimitive(gl, prim, { id = 0, matrix = null } = {}) {
   const edges = prim.nprEdges ? uploadEdges(gl, prim.positions, prim.nprEdges) : null;
   if (edges) buffers.push(edges.buffer);
   const identity = Float64Array.from([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
+  // the tile's MERIAN_shadow_volume mesh (glb.js shadowVolume), drawn by passes with
+  // "geometry": "shadow_volume"; same frame and matrix as the mesh
+  const shadow = prim.shadowVolume && prim.shadowVolume.indices.length
+    ? uploadPrimitive(gl, { ...prim.shadowVolume, shadowVolume: null }, { id, matrix })
+    : null;
   return {
+    shadow,
     id,
     vao,
     count: prim.indices.length,
@@ -40,7 +46,7 @@ export function uploadPrimitive(gl, prim, { id = 0, matrix = null } = {}) {
     buffers,
     edgeVao: edges ? edges.vao : null,
     edgeCount: edges ? edges.count : 0,
-    byteLength: n * 28 + prim.indices.length * 4 + (edges ? edges.count * 52 : 0),
+    byteLength: n * 28 + prim.indices.length * 4 + (edges ? edges.count * 52 : 0) + (shadow ? shadow.byteLength : 0),
   };
 }
 
@@ -78,6 +84,7 @@ function uploadEdges(gl, positions, e) {
 
 export function disposeDrawable(gl, d) {
   if (!d) return;
+  if (d.shadow) disposeDrawable(gl, d.shadow);
   if (d.vao) gl.deleteVertexArray(d.vao);
   if (d.edgeVao) gl.deleteVertexArray(d.edgeVao);
   d.edgeVao = null;

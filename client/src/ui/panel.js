@@ -4,9 +4,18 @@
 // Light direction convention: the style's light.direction is a root-frame vector
 // (x east, y north, z up) pointing toward the light; azimuth is clockwise from north.
 
+import { sunPosition } from '../core/sun.js';
 import { addStrokeControls } from './stroke_controls.js';
 
 const DEG = Math.PI / 180;
+
+// Light direction of the sun at a place and UT instant (NREL SPA, core/sun.js); the
+// sun below the horizon is clamped to 0.5° (a map keeps a light; its shadows get long).
+export function sunLight(lon, lat, date, minutesUtc) {
+  const [year, month, day] = date.split('-').map(Number);
+  const s = sunPosition({ year, month, day, hour: 0, minute: minutesUtc, second: 0, timezone: 0 }, { lat, lon });
+  return { ...s, direction: anglesToLight(s.azimuth, Math.max(s.elevation, 0.5)) };
+}
 
 export function lightToAngles(dir) {
   const [x, y, z] = dir;
@@ -42,7 +51,8 @@ export function setToneCount(style, n) {
   return s;
 }
 
-export function createPanel(container, initialStyle, onChange) {
+// place: {lon, lat} of the view, for the sun's date/time controls (omitted: none).
+export function createPanel(container, initialStyle, onChange, place = null) {
   let style = structuredClone(initialStyle);
   const root = document.createElement('form');
   root.className = 'merian-panel';
@@ -71,6 +81,16 @@ export function createPanel(container, initialStyle, onChange) {
   const el = row('Light elevation', input('range', { name: 'light-elevation', min: 5, max: 90, step: 1 }));
   const strokes = addStrokeControls(row, input, () => style, () => emit());
 
+  let sunDate = null, sunTime = null, sunLabel = null;
+  if (place && Number.isFinite(place.lon) && Number.isFinite(place.lat)) {
+    const now = new Date();
+    sunDate = row('Sun date', input('date', { name: 'sun-date', value: now.toISOString().slice(0, 10) }));
+    sunTime = row('Time (UTC)', input('range', { name: 'sun-time', min: 0, max: 1439, step: 5,
+      value: String(now.getUTCHours() * 60 + now.getUTCMinutes()) }));
+    sunLabel = document.createElement('output');
+    root.appendChild(sunLabel);
+  }
+
   const emit = () => onChange(structuredClone(style));
   const renderColors = () => {
     colorBox.replaceChildren();
@@ -94,6 +114,22 @@ export function createPanel(container, initialStyle, onChange) {
   const light = () => { style.light.direction = anglesToLight(Number(az.value), Number(el.value)); emit(); };
   az.addEventListener('input', light);
   el.addEventListener('input', light);
+  const sun = () => {
+    if (!sunDate.value) return;
+    const minutes = Number(sunTime.value);
+    const s = sunLight(place.lon, place.lat, sunDate.value, minutes);
+    style.light.direction = s.direction;
+    const hh = String(Math.floor(minutes / 60)).padStart(2, '0'), mm = String(minutes % 60).padStart(2, '0');
+    sunLabel.textContent = `${hh}:${mm} UTC — sun ${s.azimuth.toFixed(1)}° / ${s.elevation.toFixed(1)}°`;
+    const a = lightToAngles(style.light.direction);
+    az.value = String(Math.round(a.azimuth));
+    el.value = String(Math.round(a.elevation));
+    emit();
+  };
+  if (sunDate) {
+    sunDate.addEventListener('input', sun);
+    sunTime.addEventListener('input', sun);
+  }
   sync();
   return {
     element: root,

@@ -116,6 +116,22 @@ Result<PassGraph> parse_pass_graph(const json& doc, const std::string& shader_di
       d.depth_write = st.value("depth_write", false);
       d.blend = st.value("blend", false);
       d.cull = st.value("cull", "none");
+      d.color_write = st.value("color_write", true);
+      if (st.contains("stencil")) {
+        const json& sj = st["stencil"];
+        d.stencil.enabled = true;
+        d.stencil.func = sj.value("func", "always");
+        d.stencil.ref = sj.value("ref", 0);
+        d.stencil.back_zfail = sj.value("back_zfail", "keep");
+        d.stencil.front_zfail = sj.value("front_zfail", "keep");
+        const std::set<std::string> funcs = {"always", "equal", "notequal"}, ops = {"keep", "incr_wrap", "decr_wrap"};
+        if (!funcs.count(d.stencil.func)) return R::failure(where + ".state.stencil.func: always, equal or notequal");
+        if (!ops.count(d.stencil.back_zfail) || !ops.count(d.stencil.front_zfail))
+          return R::failure(where + ".state.stencil: zfail ops keep, incr_wrap or decr_wrap");
+      }
+      d.geometry = p.value("geometry", "mesh");
+      if (d.geometry != "mesh" && d.geometry != "shadow_volume")
+        return R::failure(where + ".geometry: mesh or shadow_volume");
       if (d.cull != "none" && d.cull != "back" && d.cull != "front")
         return R::failure(where + ".state.cull: none, back or front");
       for (const auto& [u, spec] : uniforms.items()) {
@@ -128,6 +144,7 @@ Result<PassGraph> parse_pass_graph(const json& doc, const std::string& shader_di
           return R::failure(where + ".uniforms." + u + ".source: one of style, style_length, camera, drawable, constant");
         ud.source = src.begin().key();
         ud.key = src.begin().value();
+        ud.fallback = spec.value("default", json());
         if (ud.source == "camera" && !kCamera.count(ud.key.get<std::string>()))
           return R::failure(where + ".uniforms." + u + ": unknown camera field " + ud.key.dump());
         if (ud.source == "drawable" && !kDrawable.count(ud.key.get<std::string>()))

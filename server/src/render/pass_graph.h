@@ -21,6 +21,16 @@ struct UniformDesc {
   std::string type;    // float, int, uint, vec2, vec3, vec4, mat4, float[], vec3[]
   std::string source;  // style, style_length, camera, drawable, constant
   nlohmann::json key;  // style path "a.b", camera/drawable field, or the constant value
+  nlohmann::json fallback;  // "default": used when a style field is absent (null: required)
+};
+
+// Stencil state of a pass (passes.json state.stencil): test func against ref,
+// and the ops when the depth test fails for back / front faces (z-fail).
+struct StencilDesc {
+  bool enabled = false;
+  std::string func = "always";  // always | equal | notequal
+  int ref = 0;
+  std::string back_zfail = "keep", front_zfail = "keep";  // keep | incr_wrap | decr_wrap
 };
 
 struct PassDesc {
@@ -31,7 +41,9 @@ struct PassDesc {
   std::vector<std::string> outputs;                         // targets, or "screen"
   std::string depth_stencil;                                // target or empty
   nlohmann::json clear;                                     // may be null
-  bool depth_test = false, depth_write = false, blend = false;
+  bool depth_test = false, depth_write = false, blend = false, color_write = true;
+  StencilDesc stencil;
+  std::string geometry = "mesh";                            // scene passes: mesh | shadow_volume
   std::string cull = "none";                                // none | back | front
   std::vector<UniformDesc> uniforms;
   int vertices_per_instance = 0;                              // edges: vertices drawn per edge instance

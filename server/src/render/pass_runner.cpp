@@ -272,6 +272,7 @@ Result<bool> PassRunner::set_uniform(const Uniform& u, const FrameCamera& cam, c
   if (src == "style" || src == "style_length") {
     const std::string path = u.desc.key.get<std::string>();
     const json* j = style_lookup(style, path);
+    if (!j && !u.desc.fallback.is_null()) j = &u.desc.fallback;
     if (!j) return Result<bool>::failure("uniform " + u.desc.name + ": style has no '" + path + "'");
     if (src == "style_length") v = {float(j->is_array() ? j->size() : 0)};
     else v = numbers(*j);
@@ -327,6 +328,19 @@ Result<bool> PassRunner::render(const std::vector<Drawable>& drawables, const Fr
     glDepthMask(p.desc.depth_write ? GL_TRUE : GL_FALSE);
     p.desc.blend ? glEnable(GL_BLEND) : glDisable(GL_BLEND);
     glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // "blend": premultiplied-alpha over
+    const GLboolean cw = p.desc.color_write ? GL_TRUE : GL_FALSE;
+    glColorMask(cw, cw, cw, cw);
+    if (p.desc.stencil.enabled) {
+      const auto& s = p.desc.stencil;
+      auto op = [](const std::string& o) { return o == "incr_wrap" ? GL_INCR_WRAP : o == "decr_wrap" ? GL_DECR_WRAP : GL_KEEP; };
+      glEnable(GL_STENCIL_TEST);
+      glStencilFunc(s.func == "equal" ? GL_EQUAL : s.func == "notequal" ? GL_NOTEQUAL : GL_ALWAYS, s.ref, 0xff);
+      glStencilMask(0xff);
+      glStencilOpSeparate(GL_BACK, GL_KEEP, op(s.back_zfail), GL_KEEP);
+      glStencilOpSeparate(GL_FRONT, GL_KEEP, op(s.front_zfail), GL_KEEP);
+    } else {
+      glDisable(GL_STENCIL_TEST);
+    }
     if (p.desc.cull == "none") {
       glDisable(GL_CULL_FACE);
     } else {
@@ -354,19 +368,20 @@ Result<bool> PassRunner::render(const std::vector<Drawable>& drawables, const Fr
       const bool edges = p.desc.type == "edges";
       for (size_t i = 0; i < drawables.size(); ++i) {
         const Drawable& d = drawables[i];
-        if (!d.mesh || (edges ? d.mesh->edge_count : d.mesh->count) == 0) continue;
+        const GpuMesh* mesh = p.desc.geometry == "shadow_volume" ? d.shadow : d.mesh;
+        if (!mesh || (edges ? mesh->edge_count : mesh->count) == 0) continue;
         for (const auto& u : p.uniforms) {
           if (u.desc.source != "drawable") continue;
           auto r = set_uniform(u, cam, style, &d.model, uint32_t(i + 1));
           if (!r.ok()) return Result<bool>::failure("pass " + p.desc.name + ": " + r.errors[0]);
         }
         if (edges) {
-          glBindVertexArray(d.mesh->edge_vao);
-          glDrawArraysInstanced(GL_TRIANGLES, 0, p.desc.vertices_per_instance, d.mesh->edge_count);
+          glBindVertexArray(mesh->edge_vao);
+          glDrawArraysInstanced(GL_TRIANGLES, 0, p.desc.vertices_per_instance, mesh->edge_count);
           continue;
         }
-        glBindVertexArray(d.mesh->vao);
-        glDrawElements(GL_TRIANGLES, d.mesh->count, GL_UNSIGNED_INT, nullptr);
+        glBindVertexArray(mesh->vao);
+        glDrawElements(GL_TRIANGLES, mesh->count, GL_UNSIGNED_INT, nullptr);
       }
     } else {
       glBindVertexArray(empty_vao_);
@@ -374,6 +389,8 @@ Result<bool> PassRunner::render(const std::vector<Drawable>& drawables, const Fr
     }
   }
   glBindVertexArray(0);
+  glDisable(GL_STENCIL_TEST);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   for (size_t i = 0; i < 8; ++i) {
     glActiveTexture(GLenum(GL_TEXTURE0 + i));
     glBindTexture(GL_TEXTURE_2D, 0);

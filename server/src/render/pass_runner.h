@@ -43,6 +43,7 @@ GpuMesh upload_mesh(const MeshData& mesh);
 struct Drawable {
   const GpuMesh* mesh = nullptr;
   glm::dmat4 model{1.0};  // mesh frame → root frame
+  const GpuMesh* shadow = nullptr;  // MERIAN_shadow_volume mesh (same frame), or none
 };
 
 class PassRunner {

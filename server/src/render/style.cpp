@@ -66,7 +66,7 @@ constexpr double kInf = INFINITY;
 std::vector<std::string> validate_style(const json& s) {
   Checker c;
   if (!c.object(s, "", {"tones", "base_colors", "edges", "light", "background", "fog", "strokes"},
-                {"name", "description", "max_sse"})) {
+                {"name", "description", "max_sse", "shadows"})) {
     c.errors = {"style: expected a JSON object"};
     return c.errors;
   }
@@ -171,6 +171,24 @@ std::vector<std::string> validate_style(const json& s) {
           c.fail(pi, "expected an integer (atlas row)");
       }
     }
+  }
+  // shadows (optional): volumes 0|1, ground 0 none 1 hard 2 soft 3 hatched
+  if (s.contains("shadows") &&
+      c.object(s["shadows"], "shadows", {},
+               {"volumes", "ground", "intensity", "color", "softness", "hatch_spacing", "hatch_angle"})) {
+    const json& h = s["shadows"];
+    auto integer = [&](const char* k, double hi) {
+      const std::string p = std::string("shadows.") + k;
+      if (h.contains(k) && c.number(h[k], p, 0, hi) && h[k].get<double>() != std::floor(h[k].get<double>()))
+        c.fail(p, "expected an integer");
+    };
+    integer("volumes", 1);
+    integer("ground", 3);
+    if (h.contains("intensity")) c.number(h["intensity"], "shadows.intensity", 0, 1);
+    if (h.contains("color")) c.color(h["color"], "shadows.color");
+    if (h.contains("softness")) c.number(h["softness"], "shadows.softness", 0, 1);
+    if (h.contains("hatch_spacing")) c.number(h["hatch_spacing"], "shadows.hatch_spacing", 0, kInf, true);
+    if (h.contains("hatch_angle")) c.number(h["hatch_angle"], "shadows.hatch_angle", -360, 360);
   }
   return c.errors;
 }

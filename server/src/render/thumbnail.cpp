@@ -44,7 +44,8 @@ void append_edges(const DecodedPrimitive& p, std::vector<float>& out) {
 }
 #endif
 
-Result<MeshData> load_tile_mesh(const std::string& path) {
+// The tile's drawn primitives, or (shadow) its MERIAN_shadow_volume primitive.
+Result<MeshData> load_tile_mesh(const std::string& path, bool shadow = false) {
 #ifdef MERIAN_HAVE_TILES_IO
   auto tile = read_glb_file(path);
   if (!tile.ok()) {
@@ -54,7 +55,9 @@ Result<MeshData> load_tile_mesh(const std::string& path) {
     return r;
   }
   MeshData m;
-  for (const auto& p : tile.value->primitives) {
+  std::vector<DecodedPrimitive> prims = tile.value->primitives;
+  if (shadow) prims = {tile.value->shadow_volume};
+  for (const auto& p : prims) {
     const uint32_t base = uint32_t(m.positions.size() / 3);
     const size_t n = p.positions.size() / 3;
     if (p.normals.size() != n * 3 || (!p.feature_ids.empty() && p.feature_ids.size() != n))
@@ -116,11 +119,16 @@ class OsmesaRenderer final : public Renderer {
         result.errors = mesh.errors;
         break;
       }
-      drawables.push_back({*mesh.value, n.transform * y_up_to_z_up()});
+      auto shadow = o.mesh(file_key(n.content) + "|shadow", [&] { return load_tile_mesh(n.content, true); });
+      if (!shadow.ok()) {
+        result.errors = shadow.errors;
+        break;
+      }
+      drawables.push_back({*mesh.value, n.transform * y_up_to_z_up(), *shadow.value});
     }
     if (result.errors.empty()) {
       result = o.render(drawables, cam, req.style);
-      o.trim(drawables.size());
+      o.trim(2 * drawables.size());  // each drawable: its mesh and its shadow volume
     }
     o.unbind();
     return result;

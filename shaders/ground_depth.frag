@@ -1,0 +1,29 @@
+#version 300 es
+// Ground depth: writes the depth of the ground plane z = 0 (root frame) where
+// nothing was drawn, so that shadow volumes (stencil z-fail) shadow the ground
+// too. Buildings keep their depth (the ground lies behind them: depth LESS).
+precision highp float;
+
+uniform mat4 u_view;
+uniform mat4 u_projection;
+uniform mat4 u_inv_projection;
+uniform vec2 u_viewport;
+
+out vec4 o_color;
+
+void main() {
+  vec2 ndc = gl_FragCoord.xy / u_viewport * 2.0 - 1.0;
+  vec4 v = u_inv_projection * vec4(ndc, 1.0, 1.0);
+  vec3 dir = v.xyz / v.w;                   // view space, from the eye
+  vec3 n = mat3(u_view) * vec3(0.0, 0.0, 1.0);
+  float d0 = -dot(n, u_view[3].xyz);        // plane: dot(n, x) + d0 = 0 (u_view[3]: the origin)
+  float den = dot(n, dir);
+  if (abs(den) < 1e-12) discard;
+  float t = -d0 / den;
+  if (t <= 0.0) discard;                    // sky
+  vec4 c = u_projection * vec4(dir * t, 1.0);
+  float z = c.z / c.w;
+  if (z >= 1.0) discard;                    // beyond the far plane
+  gl_FragDepth = z * 0.5 + 0.5;
+  o_color = vec4(0.0);
+}

@@ -1,0 +1,8 @@
+#version 300 es
+// Ground shadows, fragment stage: coverage 1 and the caster height (the
+// largest wins where footprints overlap: MAX blending is not needed, the
+// compose pass only asks "covered?" and "how far from the caster?").
+precision highp float;
+in float v_height;
+out vec4 o_color;
+void main() { o_color = vec4(1.0, v_height, 0.0, 1.0); }

@@ -1,0 +1,264 @@
+// Shadows drawn by OSMesa through the real pass graph (shaders/passes.json)
+// against CPU ground truth (tests/server/shadow_truth.h: rays to the sun,
+// CGAL AABB tree over the same triangles): IoU of the shadow mask for sun
+// elevations 60°, 30°, 10°, 3°, the camera inside a shadow volume, the sun
+// parallel to walls, and an open volume (a caster with a missing face) that
+// must not flood the picture.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstdio>
+#include <fstream>
+
+#include "merian/shadow_volume.h"
+#include "offscreen.h"
+#include "png.h"
+#include "render_test_util.h"
+#include "shadow_truth.h"
+
+namespace merian::render {
+namespace {
+
+glm::dvec3 sun_dir(double az, double el) {
+  const double a = glm::radians(az), e = glm::radians(el);
+  return {std::sin(a) * std::cos(e), std::cos(a) * std::cos(e), std::sin(e)};
+}
+
+MeshData shadow_of(const MeshData& m) {
+  Mesh in;
+  in.positions = m.positions;
+  in.normals = m.normals;
+  for (float f : m.feature_ids) in.feature_ids.push_back(uint32_t(f));
+  in.indices = m.indices;
+  Mesh out;
+  derive_shadow_volumes(in, {}, out);
+  MeshData s;
+  s.positions = out.positions;
+  s.normals = out.normals;
+  for (uint32_t f : out.feature_ids) s.feature_ids.push_back(float(f));
+  s.indices = out.indices;
+  return s;
+}
+
+void append(MeshData& a, const MeshData& b) {
+  const uint32_t base = uint32_t(a.positions.size() / 3);
+  a.positions.insert(a.positions.end(), b.positions.begin(), b.positions.end());
+  a.normals.insert(a.normals.end(), b.normals.begin(), b.normals.end());
+  a.feature_ids.insert(a.feature_ids.end(), b.feature_ids.begin(), b.feature_ids.end());
+  for (uint32_t i : b.indices) a.indices.push_back(base + i);
+}
+
+// Three boxes of 20, 35 and 10 m.
+MeshData city() {
+  MeshData m = test::box({-10, -10, 0}, {10, 10, 20}, 0);
+  append(m, test::box({25, -5, 0}, {35, 5, 35}, 1));
+  append(m, test::box({-30, 20, 0}, {-20, 28, 10}, 2));
+  return m;
+}
+
+std::vector<float> triangles(const MeshData& m) {
+  std::vector<float> t;
+  for (uint32_t i : m.indices) t.insert(t.end(), &m.positions[3 * i], &m.positions[3 * i] + 3);
+  return t;
+}
+
+struct Shot {
+  std::vector<uint8_t> mask, truth, ground;
+  double iou = 0, rendered_fraction = 0, truth_fraction = 0;
+};
+
+class ShadowScene : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto graph = load_pass_graph(test::source_dir() + "/shaders");
+    ASSERT_TRUE(graph.ok()) << graph.errors[0];
+    auto made = Offscreen::create(*graph.value);
+    ASSERT_TRUE(made.ok()) << made.errors[0];
+    gl_ = std::move(*made.value).release();
+  }
+  static void TearDownTestSuite() {
+    delete gl_;
+    gl_ = nullptr;
+  }
+
+  // Renders `scene` with volumes only and compares the shadow mask with the truth.
+  Shot shoot(const std::string& name, const MeshData& scene, const MeshData& volume, const FrameCamera& cam,
+             const glm::dvec3& sun) {
+    Shot s;
+    nlohmann::json style = test::style();
+    style["light"]["direction"] = {sun.x, sun.y, sun.z};
+    style["shadows"] = {{"volumes", 1}, {"ground", 0}};
+    EXPECT_TRUE(gl_->bind(cam.width, cam.height).ok());
+    auto mesh = gl_->mesh(name + "/mesh", [&] { return Result<MeshData>::success(scene); });
+    auto sv = gl_->mesh(name + "/shadow", [&] { return Result<MeshData>::success(volume); });
+    EXPECT_TRUE(mesh.ok() && sv.ok());
+    auto img = gl_->render({{*mesh.value, glm::dmat4(1.0), *sv.value}}, cam, style);
+    EXPECT_TRUE(img.ok()) << (img.ok() ? "" : img.errors[0]);
+    const auto m = gl_->runner().read_float("shadow_mask", 4);
+    s.mask.resize(m.size() / 4);
+    for (size_t i = 0; i < s.mask.size(); ++i) s.mask[i] = m[4 * i] > 0.5f;
+    test::ShadowTruth truth(triangles(scene));
+    s.truth = truth.mask(cam.view, cam.projection, cam.width, cam.height, sun, &s.ground);
+    size_t inter = 0, uni = 0, r = 0, t = 0;
+    for (size_t i = 0; i < s.mask.size(); ++i) {
+      inter += s.mask[i] && s.truth[i];
+      uni += s.mask[i] || s.truth[i];
+      r += s.mask[i];
+      t += s.truth[i];
+    }
+    s.iou = uni ? double(inter) / double(uni) : 1.0;
+    s.rendered_fraction = double(r) / double(s.mask.size());
+    s.truth_fraction = double(t) / double(s.mask.size());
+    std::printf("%-24s IoU %.4f  rendered %.3f  truth %.3f\n", name.c_str(), s.iou, s.rendered_fraction,
+                s.truth_fraction);
+    if (const char* dump = std::getenv("MERIAN_RENDER_DUMP")) {
+      std::vector<uint8_t> rgba(s.mask.size() * 4, 255);
+      for (size_t i = 0; i < s.mask.size(); ++i) {
+        rgba[4 * i] = s.mask[i] ? 0 : 255;      // rendered: cyan/blue
+        rgba[4 * i + 2] = s.truth[i] ? 0 : 255;  // truth: yellow; both: black-ish green
+        rgba[4 * i + 1] = (s.mask[i] && s.truth[i]) ? 0 : 255;
+      }
+      auto png = encode_png(rgba, cam.width, cam.height);
+      std::ofstream(std::string(dump) + "/shadow-" + name + ".png", std::ios::binary)
+          .write(reinterpret_cast<const char*>(png.data()), long(png.size()));
+      auto pic = encode_png(*img.value, cam.width, cam.height);
+      std::ofstream(std::string(dump) + "/shadow-" + name + "-picture.png", std::ios::binary)
+          .write(reinterpret_cast<const char*>(pic.data()), long(pic.size()));
+    }
+    return s;
+  }
+
+  static FrameCamera oblique(int w = 256, int h = 256) {
+    const glm::dvec3 target(0, 5, 0), eye(-75, -90, 95);
+    const glm::dvec3 d = target - eye;
+    return camera_at(eye, glm::degrees(std::atan2(d.x, d.y)), glm::degrees(std::atan2(d.z, std::hypot(d.x, d.y))),
+                     45, w, h);
+  }
+
+  static Offscreen* gl_;
+};
+Offscreen* ShadowScene::gl_ = nullptr;
+
+// Bounds from measurements on this scene at 256×256 (printed IoUs, OSMesa
+// llvmpipe): 0.988, 0.991, 0.998, 0.998 for 60°, 30°, 10°, 3°. The misses are
+// pixels along shadow borders (the mask and the ray at the pixel centre differ
+// by at most a pixel) and the lit caps' inward bias (2 cm + depth steps).
+TEST_F(ShadowScene, IoUForSunElevations) {
+  const MeshData scene = city();
+  const MeshData volume = shadow_of(scene);
+  const std::pair<double, double> cases[] = {{60, 0.975}, {30, 0.975}, {10, 0.975}, {3, 0.975}};
+  for (const auto& [el, bound] : cases) {
+    // sun from the east-north-east: shadows fall towards the camera (south-west)
+    const Shot s = shoot("el" + std::to_string(int(el)), scene, volume, oblique(), sun_dir(60, el));
+    EXPECT_GE(s.iou, bound) << "sun elevation " << el;
+    EXPECT_GT(s.truth_fraction, 0.01);
+  }
+}
+
+TEST_F(ShadowScene, CameraInsideAShadowVolume) {
+  const MeshData scene = city();
+  const MeshData volume = shadow_of(scene);
+  const glm::dvec3 sun = sun_dir(210, 30);
+  // 15 m down-shadow of the 35 m box, 5 m up: the ray to the sun hits the box
+  const glm::dvec3 eye(37.5, 13, 5);
+  const FrameCamera cam = camera_at(eye, 30, -20, 60, 256, 256);
+  const Shot s = shoot("inside", scene, volume, cam, sun);
+  EXPECT_GT(s.truth_fraction, 0.2);  // the camera really is in shadow: the ground near it is dark
+  EXPECT_GE(s.iou, 0.97);
+}
+
+TEST_F(ShadowScene, SunParallelToWalls) {
+  const MeshData scene = city();
+  const MeshData volume = shadow_of(scene);
+  for (double az : {270.0, 180.0}) {  // light along x (walls facing ±y), then along y
+    const Shot s = shoot("parallel" + std::to_string(int(az)), scene, volume, oblique(), sun_dir(az, 25));
+    EXPECT_GE(s.iou, 0.96) << "azimuth " << az;
+  }
+}
+
+TEST_F(ShadowScene, OpenVolumeDoesNotFloodThePicture) {
+  MeshData scene = test::box({-10, -10, 0}, {10, 10, 20}, 0);
+  MeshData volume = shadow_of(scene);
+  // the tiler leaves such casters out; a renderer given one anyway must stay local:
+  // drop the top cap's two triangles (the first caps of the +z face)
+  MeshData open = volume;
+  size_t dropped = 0;
+  for (size_t t = 0; t < open.indices.size() && dropped < 2;) {
+    const uint32_t v = open.indices[t];
+    if (open.normals[3 * v + 2] > 0.9f && open.positions[3 * v + 2] > 19.f) {
+      open.indices.erase(open.indices.begin() + long(t), open.indices.begin() + long(t) + 3);
+      ++dropped;
+    } else {
+      t += 3;
+    }
+  }
+  ASSERT_EQ(dropped, 2u);
+  const Shot s = shoot("open", scene, open, oblique(), sun_dir(210, 40));
+  // wrong inside the hole's footprint at most: never the whole screen
+  EXPECT_LT(s.rendered_fraction, s.truth_fraction + 0.1);
+  EXPECT_LT(s.rendered_fraction, 0.5);
+  Mesh in;
+  in.positions = scene.positions;
+  in.normals = scene.normals;
+  in.feature_ids.assign(scene.feature_ids.size(), 0);
+  in.indices.assign(scene.indices.begin() + 6, scene.indices.end());
+  Mesh out;
+  EXPECT_EQ(derive_shadow_volumes(in, {}, out).left_out, 1);
+}
+
+// scripts/bench/shadows.sh: ms per frame and IoU per method (none, ground only,
+// volumes, both) at the four elevations, as JSON to $MERIAN_SHADOW_BENCH.
+TEST_F(ShadowScene, Benchmark) {
+  const char* out = std::getenv("MERIAN_SHADOW_BENCH");
+  if (!out) GTEST_SKIP() << "set MERIAN_SHADOW_BENCH=<file.json> to run";
+  const MeshData scene = city();
+  const MeshData volume = shadow_of(scene);
+  const FrameCamera cam = oblique(512, 512);
+  nlohmann::json rows = nlohmann::json::array();
+  const char* modes[] = {"none", "ground", "volumes", "both"};
+  for (double el : {60.0, 30.0, 10.0, 3.0}) {
+    const glm::dvec3 sun = sun_dir(60, el);  // as IoUForSunElevations
+    test::ShadowTruth truth(triangles(scene));
+    std::vector<uint8_t> ground_px;
+    const auto gt = truth.mask(cam.view, cam.projection, cam.width, cam.height, sun, &ground_px);
+    for (int m = 0; m < 4; ++m) {
+      nlohmann::json style = test::style();
+      style["light"]["direction"] = {sun.x, sun.y, sun.z};
+      style["shadows"] = {{"volumes", m >= 2 ? 1 : 0}, {"ground", (m == 1 || m == 3) ? 1 : 0}};
+      ASSERT_TRUE(gl_->bind(cam.width, cam.height).ok());
+      auto mesh = gl_->mesh("bench/mesh", [&] { return Result<MeshData>::success(scene); });
+      auto sv = gl_->mesh("bench/shadow", [&] { return Result<MeshData>::success(volume); });
+      // passes that a mode does not need are dropped from the frame: none draws no
+      // volume (shadow = nullptr), ground draws no volume either
+      const GpuMesh* shadow = m >= 2 ? *sv.value : nullptr;
+      std::vector<Drawable> ds = {{*mesh.value, glm::dmat4(1.0), shadow}};
+      ASSERT_TRUE(gl_->render(ds, cam, style).ok());  // warm-up
+      const int frames = 5;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int f = 0; f < frames; ++f) ASSERT_TRUE(gl_->render(ds, cam, style).ok());
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / frames;
+      const auto vol = gl_->runner().read_float("shadow_mask", 4);
+      const auto gnd = gl_->runner().read_float("ground_shadow", 4);
+      const auto col = gl_->runner().read_float("gb_color", 4);
+      size_t inter = 0, uni = 0;
+      for (size_t i = 0; i < gt.size(); ++i) {
+        const bool on_ground = col[4 * i + 3] < 0.5f;
+        bool r = false;
+        if (m >= 2) r = r || vol[4 * i] > 0.5f;
+        if (m == 1 || m == 3) r = r || (on_ground && gnd[4 * i] > 0.5f);
+        inter += r && gt[i];
+        uni += r || gt[i];
+      }
+      const double iou = uni ? double(inter) / double(uni) : 1.0;
+      rows.push_back({{"elevation", el}, {"method", modes[m]}, {"ms_per_frame", ms}, {"iou", iou}});
+      std::printf("el %4.0f  %-8s %7.2f ms  IoU %.4f\n", el, modes[m], ms, iou);
+    }
+  }
+  nlohmann::json doc = {{"scene", "3 boxes, oblique camera, 512x512, OSMesa llvmpipe"}, {"rows", rows}};
+  std::ofstream(out) << doc.dump(2) << "\n";
+}
+
+}  // namespace
+}  // namespace merian::render
