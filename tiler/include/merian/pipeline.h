@@ -91,12 +91,14 @@ struct RoofOptions {
   double simplify_tolerance = 0.5;         // m, footprint simplification of the second skeleton try
   double skeleton_timeout_ms = 2000;       // per call in a worker process; then the next fallback
   int skeleton_workers = 2;                // forked skeleton processes; 0: call CGAL in-process (unsafe)
+  std::string skeleton_fault;              // tests only: "hang" or "crash" makes every worker call do that
   void lod1_only() { lod2 = false; }
 };
 // How a building's geometry was made, for the report and the metadata.
 struct RoofOutcome {
   std::string method;                   // "lod1", "flat", "skeleton", "skeleton_simplified", "skillion", "pyramid", "gable"
   std::vector<std::string> fallbacks;   // reasons taken on the way (docs/tile-format.md)
+  std::string detail;                   // the last failure's explanation (debugging, tests)
 };
 // The building's top after panoramic scaling (what the mesh reaches).
 double scaled_top(const Building& b, const RoofOptions& opt);

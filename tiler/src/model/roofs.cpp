@@ -85,13 +85,14 @@ bool skeleton_solid(const Polygon& poly, SkeletonRoof kind, const Building& b, c
   Polygon fixed, local;
   Vec2 origin;
   std::string why;
-  if (!skeleton_normalise(poly, fixed, local, origin, why)) return note(o, "roof_skeleton_failed"), false;
+  if (!skeleton_normalise(poly, fixed, local, origin, why)) return o.detail = why, note(o, "roof_skeleton_failed"), false;
   Skeleton sk;
   const SkeletonStatus st = skeleton_call(local, opt, sk, why);
+  o.detail = why;
   if (st == SkeletonStatus::timeout) return note(o, "roof_skeleton_timeout"), false;
   if (st == SkeletonStatus::crashed) return note(o, "roof_skeleton_crashed"), false;
   if (st != SkeletonStatus::ok || !skeleton_verify(local, sk, why) || !skeleton_roof(fixed, origin, sk, kind, b, opt, s, why))
-    return note(o, "roof_skeleton_failed"), false;
+    return o.detail = why, note(o, "roof_skeleton_failed"), false;
   return true;
 }
 
@@ -160,6 +161,7 @@ bool build_lod2(const Building& b, const Vec3& origin, uint32_t fid, const RoofO
       }
     }
     if (!ok) {
+      if (!why.empty()) o.detail = why;
       note(o, "roof_flat");
       if (!flat(poly)) { broken = true; break; }
       m = "flat";
