@@ -67,6 +67,9 @@ test('bad parameters are 400 with a JSON reason naming them', async () => {
     [{ tileset: 'empty', bbox: '25,60,24,61' }, /bbox/],
     [{ tileset: 'empty', bbox: '24,60,25' }, /bbox/],
     [{ ...cam, bbox: '24.9,60.1,25,60.2' }, /not both/],
+    [{ ...cam, time: 'yesterday' }, /'time'/],
+    [{ ...cam, time: '2026-12-13T25:00Z' }, /'time'/],
+    [{ ...cam, time: '2026-12-13T23:00Z' }, /below the horizon/],
   ];
   for (const [params, re] of cases) {
     const r = await getJson(srv.url + q(params));
@@ -111,6 +114,18 @@ test('Helsinki thumbnails: PNG of the asked size, cache headers, ETag/304', asyn
   assert.equal(box.status, 200, box.body.toString().slice(0, 300));
   const bpng = PNG.sync.read(box.body);
   assert.deepEqual([bpng.width, bpng.height], [64, 48]);
+
+  // time= lights the view from the sun (NREL SPA) over it: the tone bands of a
+  // morning and an afternoon differ from each other and from the style's fixed light.
+  const view = { tileset: 'helsinki', lon, lat: lat - 0.02, height: 1200, pitch: -45, w: 512, h: 512 };
+  const [fixed, morning, afternoon] = await Promise.all([
+    get(srv.url + q(view)),
+    get(srv.url + q({ ...view, time: '2026-06-21T06:00Z' })),
+    get(srv.url + q({ ...view, time: '2026-06-21T14:00+00:00' })),
+  ]);
+  for (const r of [fixed, morning, afternoon]) assert.equal(r.status, 200, r.body.toString().slice(0, 300));
+  assert.ok(!morning.body.equals(afternoon.body), 'the sun moved');
+  assert.ok(!morning.body.equals(fixed.body), 'time= overrides the style light');
 });
 
 test('8 concurrent thumbnails all succeed with identical bytes', async (t) => {

@@ -109,6 +109,24 @@ TEST(ThumbnailParams, UnknownRepeatedAndMissing) {
   EXPECT_NE(error_of(empty_style).find("style"), std::string::npos);
 }
 
+TEST(ThumbnailParams, TimeForTheSun) {
+  Params p = camera();
+  p.insert({"time", "2026-06-21T12:30+03:00"});
+  auto r = parse_thumbnail_params(p, limits());
+  auto* q = std::get_if<ThumbnailQuery>(&r);
+  ASSERT_NE(q, nullptr);
+  ASSERT_TRUE(q->sun_time.has_value());
+  EXPECT_EQ(q->sun_time->hour, 12);
+  EXPECT_EQ(q->sun_time->minute, 30);
+  EXPECT_DOUBLE_EQ(q->sun_time->timezone, 3);
+  EXPECT_FALSE(std::get<ThumbnailQuery>(parse_thumbnail_params(camera(), limits())).sun_time.has_value());
+  for (const char* bad : {"", "noon", "2026-06-21", "2026-13-01T12:00Z", "2026-06-21T12:00+25:00"}) {
+    Params b = camera();
+    b.insert({"time", bad});
+    EXPECT_NE(error_of(b).find("'time'"), std::string::npos) << bad;
+  }
+}
+
 TEST(ThumbnailParams, LimitsComeFromTheConfig) {
   ThumbnailLimits l{256, 32, 1024, 300000};
   auto q = std::get<ThumbnailQuery>(parse_thumbnail_params(camera(), l));

@@ -319,6 +319,19 @@ void App::handle_thumbnail(const httplib::Request& req, httplib::Response& res) 
   rq.height = q.height;
   rq.style = st->second;
   rq.max_sse = options_.thumbnail_max_sse;
+  if (q.sun_time) {
+    // The sun over the middle of the view; the root frame's axes are the local
+    // ENU's to well under 0.1° over a city (docs/rendering.md).
+    SunPlace place;
+    place.lon = q.use_bbox ? (q.bbox[0] + q.bbox[2]) / 2 : q.camera.lon;
+    place.lat = q.use_bbox ? (q.bbox[1] + q.bbox[3]) / 2 : q.camera.lat;
+    SunPosition sun = sun_position(*q.sun_time, place);
+    if (sun.elevation <= 0)
+      return send_error(res, 400, "the sun is below the horizon at that time and place (elevation " +
+                                      std::to_string(sun.elevation) + "°)");
+    auto d = sun_direction_enu(sun.azimuth, sun.elevation);
+    rq.style["light"]["direction"] = {d[0], d[1], d[2]};
+  }
   {
     std::unique_lock lock(render_mutex_);
     if (render_free_ == 0 && render_waiting_ >= options_.thumbnail_queue) {

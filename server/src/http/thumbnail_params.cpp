@@ -38,7 +38,7 @@ std::string fmt(double x) {
 std::variant<ThumbnailQuery, ParamError> parse_thumbnail_params(
     const std::multimap<std::string, std::string>& params, const ThumbnailLimits& limits) {
   static const std::set<std::string> known = {"tileset", "lon", "lat", "height", "heading", "pitch",
-                                              "fov",     "bbox", "w",  "h",      "style"};
+                                              "fov",     "bbox", "w",  "h",      "style", "time"};
   auto err = [](std::string why) { return ParamError{std::move(why)}; };
 
   for (auto& [k, v] : params) {
@@ -106,6 +106,11 @@ std::variant<ThumbnailQuery, ParamError> parse_thumbnail_params(
     if (num.count("pitch")) q.camera.pitch = num["pitch"];
   }
   if (num.count("fov")) q.camera.fov = num["fov"];
+  if (auto t = get("time")) {
+    q.sun_time = parse_date_time(*t);
+    if (!q.sun_time)
+      return err("parameter 'time' must be YYYY-MM-DDTHH:MM[:SS][Z|+HH:MM], got '" + *t + "'");
+  }
 
   for (auto [name, field] : {std::pair{"w", &q.width}, std::pair{"h", &q.height}}) {
     const std::string* v = get(name);

@@ -4,9 +4,11 @@
 // style is the route's business (404 / 400).
 #pragma once
 #include <map>
+#include <optional>
 #include <string>
 #include <variant>
 
+#include "merian/sun.h"
 #include "render/thumbnail.h"
 
 namespace merian::server {
@@ -25,6 +27,9 @@ struct ThumbnailQuery {
   double bbox[4] = {0, 0, 0, 0};  // west, south, east, north
   render::Camera camera;
   int width = 512, height = 512;
+  // `time`: light from the sun at this date/time over the view (NREL SPA),
+  // instead of the style's fixed light.direction.
+  std::optional<SunTime> sun_time;
 };
 
 struct ParamError {

@@ -293,7 +293,8 @@ std::optional<SunTime> parse_date_time(const std::string& text) {
     if (auto colon = tz.find(':'); colon != std::string::npos) tz.erase(colon, 1);
     t.timezone = sign * (std::stoi(tz.substr(0, 2)) + std::stoi(tz.substr(2)) / 60.0);
   }
-  if (t.month < 1 || t.month > 12 || t.day < 1 || t.day > 31 || t.hour > 24 || t.minute > 59 || t.second >= 61)
+  if (t.month < 1 || t.month > 12 || t.day < 1 || t.day > 31 || t.hour > 24 || t.minute > 59 || t.second >= 61 ||
+      std::abs(t.timezone) > 14)  // no zone is further than UTC±14
     return std::nullopt;
   return t;
 }
