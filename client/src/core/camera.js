@@ -4,6 +4,11 @@
 // reference test compares pictures of both runners pixel by pixel.
 // Matrices are Float64Array(16), column-major (element [col * 4 + row]).
 
+import { multiply } from './mat4.js';
+
+// Re-exported: callers of the camera module compose matrices with the one multiply.
+export { multiply };
+
 const A = 6378137.0;             // WGS84 semi-major axis
 const F = 1 / 298.257223563;     // WGS84 flattening
 const E2 = F * (2 - F);
@@ -29,18 +34,6 @@ export function invertRigid(m) {
   for (let k = 0; k < 3; k++) r[12 + k] = -(r[k] * m[12] + r[4 + k] * m[13] + r[8 + k] * m[14]);
   r[15] = 1;
   return r;
-}
-
-export function multiply(a, b) {
-  const out = new Float64Array(16);
-  for (let c = 0; c < 4; c++) {
-    for (let r = 0; r < 4; r++) {
-      let s = 0;
-      for (let k = 0; k < 4; k++) s += a[k * 4 + r] * b[c * 4 + k];
-      out[c * 4 + r] = s;
-    }
-  }
-  return out;
 }
 
 export function transformPoint(m, p) {

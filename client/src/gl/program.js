@@ -1,6 +1,6 @@
 // Programs of the pass graph and uniform values from their declared sources
 // (style field / camera / drawable / constant) — the twin of pass_runner.cpp.
-import { multiply } from '../core/camera.js';
+import { multiply } from '../core/mat4.js';
 
 function compile(gl, stage, name, source) {
   const s = gl.createShader(stage);
