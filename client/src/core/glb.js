@@ -165,6 +165,8 @@ function copyFromHeap(draco, n, Ctor, fill) {
 }
 
 const ATTRIBUTE_COMPONENTS = { POSITION: 3, NORMAL: 3, _FEATURE_ID_0: 1 };
+// The shadow volume carries exactly these (docs/tile-format.md "Shadow-volume primitive").
+const SHADOW_ATTRIBUTE_COMPONENTS = { POSITION: 3, NORMAL: 3, _FEATURE_ID_0: 1 };
 
 // Parses a merian tile .glb. Returns Result<{
 //   json, vertexCount, positions (Float32Array xyz, glTF y-up, tile-local metres),
@@ -210,53 +212,9 @@ function parseGlbUnsafe(buffer, options, name) {
   // glTF 2.0 §5.1.1 requires POSITION min/max; CesiumJS fails tiles without them.
   if (!Array.isArray(posAcc.min) || !Array.isArray(posAcc.max)) warnings.push(`${what}: POSITION accessor has no min/max (required by glTF 2.0)`);
 
-  let vertexCount;
-  let indices;
-  const data = {};
-  const dracoExt = prim.extensions && prim.extensions.KHR_draco_mesh_compression;
-  if (dracoExt) {
-    const view = bufferViewBytes(json, bin, dracoExt.bufferView, `${what} KHR_draco_mesh_compression`);
-    if (!view.ok) return view;
-    const ids = {};
-    for (const semantic of Object.keys(ATTRIBUTE_COMPONENTS)) {
-      if (attrs[semantic] === undefined) continue;
-      const id = dracoExt.attributes && dracoExt.attributes[semantic];
-      if (!Number.isInteger(id)) return fail(`${what}: ${semantic} has no Draco attribute id`);
-      ids[semantic] = id;
-    }
-    const decoded = decodeDracoMesh(options.draco, view.value.bytes, ids, what);
-    if (!decoded.ok) return decoded;
-    vertexCount = decoded.value.vertexCount;
-    indices = decoded.value.indices;
-    for (const [semantic, { data: arr, components }] of Object.entries(decoded.value.attributes)) {
-      if (components !== ATTRIBUTE_COMPONENTS[semantic]) return fail(`${what}: Draco ${semantic} has ${components} components, expected ${ATTRIBUTE_COMPONENTS[semantic]}`);
-      data[semantic] = arr;
-    }
-  } else {
-    if (options.requireDraco) return fail(`${what}: not Draco-compressed`);
-    for (const semantic of Object.keys(ATTRIBUTE_COMPONENTS)) {
-      if (attrs[semantic] === undefined) continue;
-      const arr = readAccessor(json, bin, attrs[semantic], `${what} ${semantic}`);
-      if (!arr.ok) return arr;
-      data[semantic] = arr.value instanceof Float32Array ? arr.value : Float32Array.from(arr.value);
-    }
-    vertexCount = data.POSITION.length / 3;
-    if (prim.indices !== undefined) {
-      const idx = readAccessor(json, bin, prim.indices, `${what} indices`);
-      if (!idx.ok) return idx;
-      indices = Uint32Array.from(idx.value);
-    } else {
-      indices = Uint32Array.from({ length: vertexCount }, (_, i) => i);
-    }
-  }
-  for (const semantic of Object.keys(data)) {
-    const expected = vertexCount * ATTRIBUTE_COMPONENTS[semantic];
-    if (data[semantic].length !== expected) return fail(`${what}: ${semantic} has ${data[semantic].length} values, expected ${expected}`);
-  }
-  if (indices.length % 3 !== 0) return fail(`${what}: ${indices.length} triangle indices is not a multiple of 3`);
-  for (let i = 0; i < indices.length; i++) {
-    if (indices[i] >= vertexCount) return fail(`${what}: triangle index ${indices[i]} ≥ vertex count ${vertexCount}`);
-  }
+  const geometry = readPrimitiveGeometry(json, bin, prim, ATTRIBUTE_COMPONENTS, options, what);
+  if (!geometry.ok) return geometry;
+  const { data, indices, vertexCount } = geometry.value;
 
   // CESIUM_primitive_outline: line pairs indexing the decoded vertices.
   let outlineIndices = null;
@@ -337,44 +295,9 @@ function readShadowVolume(json, bin, options, name, featureCount) {
     for (const [pi, prim] of (m.primitives || []).entries()) {
       if (!prim.extensions?.MERIAN_shadow_volume) continue;
       const what = `${name} mesh ${mi} primitive ${pi} (shadow volume)`;
-      const attrs = prim.attributes || {};
-      const data = {};
-      let indices;
-      let vertexCount;
-      const dracoExt = prim.extensions.KHR_draco_mesh_compression;
-      if (dracoExt) {
-        const view = bufferViewBytes(json, bin, dracoExt.bufferView, `${what} KHR_draco_mesh_compression`);
-        if (!view.ok) return view;
-        const ids = {};
-        for (const semantic of Object.keys(ATTRIBUTE_COMPONENTS)) {
-          const id = dracoExt.attributes && dracoExt.attributes[semantic];
-          if (!Number.isInteger(id)) return fail(`${what}: ${semantic} has no Draco attribute id`);
-          ids[semantic] = id;
-        }
-        const decoded = decodeDracoMesh(options.draco, view.value.bytes, ids, what);
-        if (!decoded.ok) return decoded;
-        vertexCount = decoded.value.vertexCount;
-        indices = decoded.value.indices;
-        for (const [semantic, { data: arr }] of Object.entries(decoded.value.attributes)) data[semantic] = arr;
-      } else {
-        for (const semantic of Object.keys(ATTRIBUTE_COMPONENTS)) {
-          if (attrs[semantic] === undefined) return fail(`${what}: no ${semantic} attribute`);
-          const arr = readAccessor(json, bin, attrs[semantic], `${what} ${semantic}`);
-          if (!arr.ok) return arr;
-          data[semantic] = Float32Array.from(arr.value);
-        }
-        vertexCount = data.POSITION.length / 3;
-        const idx = readAccessor(json, bin, prim.indices, `${what} indices`);
-        if (!idx.ok) return idx;
-        indices = Uint32Array.from(idx.value);
-      }
-      for (const semantic of Object.keys(ATTRIBUTE_COMPONENTS)) {
-        if (data[semantic].length !== vertexCount * ATTRIBUTE_COMPONENTS[semantic]) return fail(`${what}: ${semantic} has ${data[semantic].length} values for ${vertexCount} vertices`);
-      }
-      if (indices.length % 3 !== 0) return fail(`${what}: ${indices.length} indices is not a multiple of 3`);
-      for (let i = 0; i < indices.length; i++) {
-        if (indices[i] >= vertexCount) return fail(`${what}: index ${indices[i]} ≥ vertex count ${vertexCount}`);
-      }
+      const geometry = readPrimitiveGeometry(json, bin, prim, SHADOW_ATTRIBUTE_COMPONENTS, { draco: options.draco, required: true }, what);
+      if (!geometry.ok) return geometry;
+      const { data, indices, vertexCount } = geometry.value;
       const ids = data._FEATURE_ID_0;
       for (let i = 0; i < ids.length; i++) {
         if (!(ids[i] >= 0 && ids[i] < featureCount && Number.isInteger(ids[i]))) return fail(`${what}: _FEATURE_ID_0 value ${ids[i]} outside 0..${featureCount - 1}`);
@@ -383,6 +306,66 @@ function readShadowVolume(json, bin, options, name, featureCount) {
     }
   }
   return ok(null);
+}
+
+// The geometry of one triangle primitive, Draco-compressed or plain (the main primitive and
+// the shadow volume alike): Result<{data: {semantic: Float32Array}, indices, vertexCount}>.
+// semantics: {semantic: components}. Semantics missing from prim.attributes are skipped,
+// or a failure when `required`. `requireDraco` refuses a primitive without Draco.
+function readPrimitiveGeometry(json, bin, prim, semantics, { draco, requireDraco = false, required = false }, what) {
+  const attrs = prim.attributes || {};
+  const present = [];
+  for (const semantic of Object.keys(semantics)) {
+    if (attrs[semantic] !== undefined) present.push(semantic);
+    else if (required) return fail(`${what}: no ${semantic} attribute`);
+  }
+  let vertexCount;
+  let indices;
+  const data = {};
+  const dracoExt = prim.extensions && prim.extensions.KHR_draco_mesh_compression;
+  if (dracoExt) {
+    const view = bufferViewBytes(json, bin, dracoExt.bufferView, `${what} KHR_draco_mesh_compression`);
+    if (!view.ok) return view;
+    const ids = {};
+    for (const semantic of present) {
+      const id = dracoExt.attributes && dracoExt.attributes[semantic];
+      if (!Number.isInteger(id)) return fail(`${what}: ${semantic} has no Draco attribute id`);
+      ids[semantic] = id;
+    }
+    const decoded = decodeDracoMesh(draco, view.value.bytes, ids, what);
+    if (!decoded.ok) return decoded;
+    vertexCount = decoded.value.vertexCount;
+    indices = decoded.value.indices;
+    for (const [semantic, { data: arr, components }] of Object.entries(decoded.value.attributes)) {
+      if (components !== semantics[semantic]) return fail(`${what}: Draco ${semantic} has ${components} components, expected ${semantics[semantic]}`);
+      data[semantic] = arr;
+    }
+  } else {
+    if (requireDraco) return fail(`${what}: not Draco-compressed`);
+    for (const semantic of present) {
+      const arr = readAccessor(json, bin, attrs[semantic], `${what} ${semantic}`);
+      if (!arr.ok) return arr;
+      data[semantic] = arr.value instanceof Float32Array ? arr.value : Float32Array.from(arr.value);
+    }
+    if (!data.POSITION) return fail(`${what}: no POSITION attribute`);
+    vertexCount = data.POSITION.length / 3;
+    if (prim.indices !== undefined) {
+      const idx = readAccessor(json, bin, prim.indices, `${what} indices`);
+      if (!idx.ok) return idx;
+      indices = Uint32Array.from(idx.value);
+    } else {
+      indices = Uint32Array.from({ length: vertexCount }, (_, i) => i);
+    }
+  }
+  for (const semantic of Object.keys(data)) {
+    const expected = vertexCount * semantics[semantic];
+    if (data[semantic].length !== expected) return fail(`${what}: ${semantic} has ${data[semantic].length} values, expected ${expected}`);
+  }
+  if (indices.length % 3 !== 0) return fail(`${what}: ${indices.length} triangle indices is not a multiple of 3`);
+  for (let i = 0; i < indices.length; i++) {
+    if (indices[i] >= vertexCount) return fail(`${what}: triangle index ${indices[i]} ≥ vertex count ${vertexCount}`);
+  }
+  return ok({ data, indices, vertexCount });
 }
 
 function computeBounds(p) {
