@@ -47,6 +47,7 @@ merian_target(merian_skeleton)
 add_library(merian_tiler_core STATIC
   src/io/read_osm.cpp
   src/io/read_ogr.cpp
+  src/io/read_cityjson.cpp
   src/geo/frames.cpp
   src/model/footprint_repair.cpp
   src/model/heights.cpp

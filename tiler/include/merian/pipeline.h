@@ -23,7 +23,12 @@ Result<SourceData> read_osm(const std::string& path);
 // GeoJSON (or any OGR vector source): every Polygon/MultiPolygon feature is a
 // building; attributes become tags.
 Result<SourceData> read_ogr(const std::string& path);
-// Picks the reader by file name (.pbf/.osm → OSM, anything else → OGR).
+// CityJSON 1.1/2.0 (src/io/read_cityjson.cpp, merian/cityjson.h): every
+// Building and BuildingPart with a footprint; roofType and eaves/ridge
+// heights become roof:shape, height, roof:height tags.
+Result<SourceData> read_cityjson(const std::string& path);
+// Picks the reader by file name and content (.pbf/.osm → OSM, .city.json or
+// JSON with "type": "CityJSON" → CityJSON, anything else → OGR).
 Result<SourceData> read_input(const std::string& path);
 
 // ---- geo (src/geo) ---------------------------------------------------------

@@ -10,6 +10,7 @@
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
 
+#include "merian/cityjson.h"
 #include "merian/pipeline.h"
 
 namespace merian {
@@ -84,6 +85,7 @@ Result<SourceData> read_input(const std::string& path) {
     return path.size() >= e.size() && path.compare(path.size() - e.size(), e.size(), e) == 0;
   };
   if (ends(".pbf") || ends(".osm") || ends(".osm.bz2") || ends(".osm.gz")) return read_osm(path);
+  if (is_cityjson(path)) return read_cityjson(path);
   return read_ogr(path);
 }
 
