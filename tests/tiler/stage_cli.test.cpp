@@ -51,6 +51,17 @@ TEST(Cli, ExitCodesAreNamed) {
   EXPECT_EQ(sh("inspect /nonexistent.glb").code, 121);
 }
 
+// Every numeric option goes through one parser (options.cpp num()): ranges, whole
+// numbers for integral fields, no trailing garbage, --name=value.
+TEST(Cli, NumericOptionsShareOneParser) {
+  EXPECT_EQ(sh("--threads 2.5 x -o y").code, 101);         // int field: a whole number
+  EXPECT_EQ(sh("--max-depth 31 x -o y").code, 101);        // above the range
+  EXPECT_EQ(sh("--position-error 0 x -o y").code, 101);    // below the range
+  EXPECT_EQ(sh("--crease-angle 30deg x -o y").code, 101);  // trailing garbage
+  const std::string out = merian::test::fresh_dir("cli-numeric");
+  EXPECT_EQ(sh(fixture("unclosed_rings") + " --max-depth=1e1 --threads 1 --position-error 0.01 --roof-angle 45.5 -q -o " + out).code, 0);
+}
+
 TEST(Cli, RefusesToReplaceAForeignDirectory) {
   const std::string out = merian::test::fresh_dir("cli-foreign");
   fs::create_directories(out);

@@ -1,10 +1,14 @@
 #include "options.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <type_traits>
 
 namespace merian {
 namespace {
+
+using Setter = std::function<bool(CliArgs&, const char*)>;
 
 struct Option {
   const char* group;
@@ -12,40 +16,56 @@ struct Option {
   char short_name;    // 0: none
   const char* arg;    // nullptr: a flag
   const char* help;
-  std::function<bool(CliArgs&, const char*)> set;
+  Setter set;
 };
 
-bool number(const char* s, double lo, double hi, double& out) {
-  char* end = nullptr;
-  out = std::strtod(s, &end);
-  return end != s && *end == 0 && out >= lo && out <= hi;
+// The field a chain of member pointers leads to: field(t, &A::b, &B::c) is t.b.c.
+template <typename T>
+T& field(T& x) {
+  return x;
 }
-#define MERIAN_NUM(expr, lo, hi, cast)            \
-  [](CliArgs& a, const char* s) {                 \
-    double v;                                     \
-    if (!number(s, lo, hi, v)) return false;      \
-    a.tiler.expr = static_cast<cast>(v);          \
-    return true;                                  \
-  }
+template <typename T, typename M, typename... Ms>
+auto& field(T& x, M T::*m, Ms... ms) {
+  return field(x.*m, ms...);
+}
+
+// The one numeric option parser, for every numeric field type: the whole argument is a
+// number in [lo, hi] (integral fields: a whole number), stored in a.tiler.<path>.
+template <typename... Ms>
+Setter num(double lo, double hi, Ms... path) {
+  return [=](CliArgs& a, const char* s) {
+    auto& out = field(a.tiler, path...);
+    using T = std::remove_reference_t<decltype(out)>;
+    static_assert(std::is_arithmetic_v<T>, "num() sets numeric fields");
+    char* end = nullptr;
+    const double v = std::strtod(s, &end);
+    if (end == s || *end != 0 || !(v >= lo && v <= hi)) return false;
+    if (std::is_integral_v<T> && v != std::floor(v)) return false;
+    out = static_cast<T>(v);
+    return true;
+  };
+}
+
+using O = TilerOptions;
 
 const std::vector<Option>& table() {
   static const std::vector<Option> t = {
       {"Output", "output", 'o', "DIR", "output directory (tileset.json, tiles/, report.json); replaced atomically",
        [](CliArgs& a, const char* s) { a.tiler.output = s; return true; }},
       {"Tiling", "max-features-per-tile", 0, "N", "split a quadtree node holding more buildings (default 256)",
-       MERIAN_NUM(partition.max_features_per_tile, 1, 65535, int)},
-      {"Tiling", "max-depth", 0, "N", "deepest quadtree level (default 12)", MERIAN_NUM(partition.max_depth, 0, 30, int)},
+       num(1, 65535, &O::partition, &PartitionOptions::max_features_per_tile)},
+      {"Tiling", "max-depth", 0, "N", "deepest quadtree level (default 12)", num(0, 30, &O::partition, &PartitionOptions::max_depth)},
       {"Encoding", "position-error", 0, "M", "allowed position error in metres; sets Draco bits (default 0.001)",
-       MERIAN_NUM(encode.position_error, 1e-6, 100, double)},
+       num(1e-6, 100, &O::encode, &EncodeOptions::position_error)},
       {"Encoding", "position-bits", 0, "N", "force Draco position bits 10..20 instead (benchmarks)",
-       MERIAN_NUM(encode.position_bits, 10, 20, int)},
-      {"Encoding", "normal-bits", 0, "N", "Draco normal bits (default 10)", MERIAN_NUM(encode.normal_bits, 4, 16, int)},
+       num(10, 20, &O::encode, &EncodeOptions::position_bits)},
+      {"Encoding", "normal-bits", 0, "N", "Draco normal bits (default 10)", num(4, 16, &O::encode, &EncodeOptions::normal_bits)},
       {"Encoding", "draco-speed", 0, "N", "Draco encoder speed 0 (smallest) .. 10 (fastest) (default 5)",
-       MERIAN_NUM(encode.speed, 0, 10, int)},
-      {"Model", "level-height", 0, "M", "metres per building:level (default 3)", MERIAN_NUM(heights.level_height, 0.5, 20, double)},
+       num(0, 10, &O::encode, &EncodeOptions::speed)},
+      {"Model", "level-height", 0, "M", "metres per building:level (default 3)", num(0.5, 20, &O::heights, &HeightOptions::level_height)},
       {"Model", "default-height", 0, "M", "height when nothing is tagged (default 9)",
-       MERIAN_NUM(heights.default_height, 0.5, 500, double)},
-      {"Model", "max-height", 0, "M", "higher is absurd and clamped (default 1000)", MERIAN_NUM(heights.max_height, 1, 10000, double)},
+       num(0.5, 500, &O::heights, &HeightOptions::default_height)},
+      {"Model", "max-height", 0, "M", "higher is absurd and clamped (default 1000)", num(1, 10000, &O::heights, &HeightOptions::max_height)},
       {"Roofs", "lod1", 0, nullptr, "flat LoD1 prisms only (no roofs)", [](CliArgs& a, const char*) { a.tiler.roofs.lod1_only(); return true; }},
       {"Roofs", "default-roof", 0, "SHAPE", "roof where roof:shape is missing: flat or plausible (default flat)",
        [](CliArgs& a, const char* s) {
@@ -55,23 +75,23 @@ const std::vector<Option>& table() {
          return true;
        }},
       {"Roofs", "roof-angle", 0, "DEG", "pitch when neither roof:height nor roof:angle is tagged (default 30)",
-       MERIAN_NUM(roofs.default_angle, 1, 80, double)},
-      {"Roofs", "roof-height-scale", 0, "F", "panoramic maps: scale roof heights (default 1)", MERIAN_NUM(roofs.roof_height_scale, 0, 10, double)},
+       num(1, 80, &O::roofs, &RoofOptions::default_angle)},
+      {"Roofs", "roof-height-scale", 0, "F", "panoramic maps: scale roof heights (default 1)", num(0, 10, &O::roofs, &RoofOptions::roof_height_scale)},
       {"Roofs", "body-height-scale", 0, "F", "panoramic maps: scale bodies below the eaves (default 1)",
-       MERIAN_NUM(roofs.body_height_scale, 0.1, 10, double)},
+       num(0.1, 10, &O::roofs, &RoofOptions::body_height_scale)},
       {"Roofs", "half-hip", 0, "F", "half-hipped: gable wall height as a part of the roof height (default 0.5)",
-       MERIAN_NUM(roofs.half_hip_fraction, 0.05, 0.95, double)},
+       num(0.05, 0.95, &O::roofs, &RoofOptions::half_hip_fraction)},
       {"Roofs", "simplify-tolerance", 0, "M", "footprint simplification before the second skeleton try (default 0.5)",
-       MERIAN_NUM(roofs.simplify_tolerance, 0, 100, double)},
+       num(0, 100, &O::roofs, &RoofOptions::simplify_tolerance)},
       {"Roofs", "skeleton-timeout", 0, "MS", "time bound per straight-skeleton call (default 2000)",
-       MERIAN_NUM(roofs.skeleton_timeout_ms, 10, 600000, double)},
+       num(10, 600000, &O::roofs, &RoofOptions::skeleton_timeout_ms)},
       {"Roofs", "skeleton-workers", 0, "N", "skeleton worker processes; 0 runs CGAL in the tiler's process (default 2)",
-       MERIAN_NUM(roofs.skeleton_workers, 0, 64, int)},
+       num(0, 64, &O::roofs, &RoofOptions::skeleton_workers)},
       {"Edges", "roof-crease-angle", 0, "DEG", "crease threshold where a roof face takes part (default 5)",
-       MERIAN_NUM(edges.roof_crease_degrees, 0, 180, double)},
+       num(0, 180, &O::edges, &EdgeOptions::roof_crease_degrees)},
       {"Edges", "crease-angle", 0, "DEG", "dihedral angle above which an edge is drawn (default 30)",
-       MERIAN_NUM(edges.crease_degrees, 0, 180, double)},
-      {"Run", "threads", 'j', "N", "worker threads (default: one per CPU)", MERIAN_NUM(threads, 1, 256, int)},
+       num(0, 180, &O::edges, &EdgeOptions::crease_degrees)},
+      {"Run", "threads", 'j', "N", "worker threads (default: one per CPU)", num(1, 256, &O::threads)},
       {"Run", "quiet", 'q', nullptr, "no progress on the terminal", [](CliArgs& a, const char*) { return a.quiet = true; }},
       {"Run", "help", 'h', nullptr, "this text", [](CliArgs& a, const char*) { return a.help = true; }},
       {"Run", "version", 0, nullptr, "print the version", [](CliArgs& a, const char*) { return a.version = true; }},
