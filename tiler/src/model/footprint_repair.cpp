@@ -20,26 +20,6 @@ void note(std::vector<std::string>& fallbacks, const char* reason) {
   if (std::find(fallbacks.begin(), fallbacks.end(), reason) == fallbacks.end()) fallbacks.emplace_back(reason);
 }
 
-bool self_intersects(const Ring& r) {
-  const std::size_t n = r.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2& a = r[i];
-    const Vec2& b = r[(i + 1) % n];
-    const double x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x), y0 = std::min(a.y, b.y), y1 = std::max(a.y, b.y);
-    for (std::size_t j = i + 1; j < n; ++j) {
-      if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // neighbours share a vertex
-      const Vec2& c = r[j];
-      const Vec2& d = r[(j + 1) % n];
-      if (std::max(c.x, d.x) < x0 || std::min(c.x, d.x) > x1 || std::max(c.y, d.y) < y0 || std::min(c.y, d.y) > y1)
-        continue;
-      if (segments_intersect(a, b, c, d)) return true;
-    }
-    // adjacent segments overlapping (a turn of ~360°) is caught by the spike
-    // removal in clean_ring.
-  }
-  return false;
-}
-
 // Cleans one ring in place; returns false if nothing with area is left.
 bool clean_ring(Ring& r, const RepairOptions& opt, std::vector<std::string>& fallbacks) {
   r.erase(std::remove_if(r.begin(), r.end(), [](const Vec2& p) { return !std::isfinite(p.x) || !std::isfinite(p.y); }),
@@ -61,22 +41,8 @@ bool clean_ring(Ring& r, const RepairOptions& opt, std::vector<std::string>& fal
   while (r.size() > 1 && near(r.front(), r.back())) r.pop_back(), dup = true;
   if (dup) note(fallbacks, "duplicate_vertices");
   // Collinear vertices and spikes: the turn at the vertex has |sin| below the
-  // threshold. Repeat until stable (removing one can expose the next).
-  for (bool changed = true; changed && r.size() >= 3;) {
-    changed = false;
-    for (std::size_t i = 0; i < r.size() && r.size() >= 3;) {
-      const Vec2& a = r[(i + r.size() - 1) % r.size()];
-      const Vec2& b = r[i];
-      const Vec2& c = r[(i + 1) % r.size()];
-      const double la = std::hypot(b.x - a.x, b.y - a.y), lc = std::hypot(c.x - b.x, c.y - b.y);
-      if (std::fabs(cross(a, b, c)) <= opt.collinear_sine * la * lc) {
-        r.erase(r.begin() + i);
-        changed = true;
-      } else {
-        ++i;
-      }
-    }
-  }
+  // threshold.
+  drop_straight(r, opt.collinear_sine);
   // A figure-eight can have zero signed area and still cover ground: the
   // caller's self-intersection test turns it into its hull.
   if (r.size() < 3 || (std::fabs(signed_area(r)) < opt.min_area &&
@@ -85,16 +51,6 @@ bool clean_ring(Ring& r, const RepairOptions& opt, std::vector<std::string>& fal
     return false;
   }
   return true;
-}
-
-// Rings closer than `tol` anywhere: a hole "touching" its shell through
-// lon/lat → ENU rounding is as bad as one sharing an edge exactly (the walls
-// between them would be non-manifold or millimetres thick).
-bool rings_touch(const Ring& p, const Ring& q, double tol) {
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (std::size_t j = 0; j < q.size(); ++j)
-      if (segments_near(p[i], p[(i + 1) % p.size()], q[j], q[(j + 1) % q.size()], tol)) return true;
-  return false;
 }
 
 }  // namespace

@@ -84,6 +84,58 @@ inline bool segments_near(const Vec2& a, const Vec2& b, const Vec2& c, const Vec
          point_segment_distance2(c, a, b) <= t2 || point_segment_distance2(d, a, b) <= t2;
 }
 
+// Two non-adjacent edges of the ring share a point (it is not simple). Adjacent edges
+// share their vertex; their overlap (a ~360° turn, a spike) is left to drop_straight.
+inline bool self_intersects(const Ring& r) {
+  const std::size_t n = r.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& a = r[i];
+    const Vec2& b = r[(i + 1) % n];
+    const double x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x), y0 = std::min(a.y, b.y), y1 = std::max(a.y, b.y);
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // neighbours share a vertex
+      const Vec2& c = r[j];
+      const Vec2& d = r[(j + 1) % n];
+      if (std::max(c.x, d.x) < x0 || std::min(c.x, d.x) > x1 || std::max(c.y, d.y) < y0 || std::min(c.y, d.y) > y1)
+        continue;
+      if (segments_intersect(a, b, c, d)) return true;
+    }
+  }
+  return false;
+}
+
+// Rings closer than `tol` anywhere (or crossing): a hole "touching" its shell through
+// lon/lat → ENU rounding is as bad as one sharing an edge exactly (the walls between
+// them would be non-manifold or millimetres thick).
+inline bool rings_touch(const Ring& p, const Ring& q, double tol) {
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = 0; j < q.size(); ++j)
+      if (segments_near(p[i], p[(i + 1) % p.size()], q[j], q[(j + 1) % q.size()], tol)) return true;
+  return false;
+}
+
+// Drops collinear vertices and spikes (the turn at the vertex has |sin| at most
+// `collinear_sine`) and vertices after an edge shorter than `min_edge`, until stable
+// (removing one can expose the next). Returns whether 3 or more vertices are left.
+inline bool drop_straight(Ring& r, double collinear_sine, double min_edge = 0) {
+  for (bool changed = true; changed && r.size() >= 3;) {
+    changed = false;
+    for (std::size_t i = 0; i < r.size() && r.size() >= 3;) {
+      const Vec2& a = r[(i + r.size() - 1) % r.size()];
+      const Vec2& b = r[i];
+      const Vec2& c = r[(i + 1) % r.size()];
+      const double la = std::hypot(b.x - a.x, b.y - a.y), lc = std::hypot(c.x - b.x, c.y - b.y);
+      if (la < min_edge || std::fabs(cross(a, b, c)) <= collinear_sine * la * lc) {
+        r.erase(r.begin() + i);
+        changed = true;
+      } else {
+        ++i;
+      }
+    }
+  }
+  return r.size() >= 3;
+}
+
 // Andrew's monotone chain; counter-clockwise, no collinear points.
 inline Ring convex_hull(Ring pts) {
   std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });

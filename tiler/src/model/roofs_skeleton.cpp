@@ -25,41 +25,7 @@ constexpr double kMinEdge = 0.01;        // m: shorter edges are collapsed
 constexpr double kCollinearSine = 1e-3;  // |sin| of a turn treated as straight
 constexpr double kClearance = 0.01;      // m between rings
 
-bool ring_simple(const Ring& r) {
-  const std::size_t n = r.size();
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue;
-      if (segments_intersect(r[i], r[(i + 1) % n], r[j], r[(j + 1) % n])) return false;
-    }
-  return true;
-}
-
-bool rings_clear(const Ring& p, const Ring& q, double tol) {
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (std::size_t j = 0; j < q.size(); ++j)
-      if (segments_near(p[i], p[(i + 1) % p.size()], q[j], q[(j + 1) % q.size()], tol)) return false;
-  return true;
-}
-
-bool clean(Ring& r) {
-  for (bool changed = true; changed && r.size() >= 3;) {
-    changed = false;
-    for (std::size_t i = 0; i < r.size() && r.size() >= 3;) {
-      const Vec2& a = r[(i + r.size() - 1) % r.size()];
-      const Vec2& b = r[i];
-      const Vec2& c = r[(i + 1) % r.size()];
-      const double la = std::hypot(b.x - a.x, b.y - a.y), lc = std::hypot(c.x - b.x, c.y - b.y);
-      if (la < kMinEdge || std::fabs(cross(a, b, c)) <= kCollinearSine * la * lc) {
-        r.erase(r.begin() + i);
-        changed = true;
-      } else {
-        ++i;
-      }
-    }
-  }
-  return r.size() >= 3;
-}
+bool clean(Ring& r) { return drop_straight(r, kCollinearSine, kMinEdge); }
 
 double distance_to_line(const Vec2& p, const Vec2& a, const Vec2& b) {
   return cross(a, b, p) / std::hypot(b.x - a.x, b.y - a.y);
@@ -109,15 +75,15 @@ bool skeleton_normalise(const Polygon& in, Polygon& fixed, Polygon& local, Vec2&
   fixed = in;
   if (!clean(fixed.outer)) return why = "outer ring degenerate", false;
   if (signed_area(fixed.outer) < 0) std::reverse(fixed.outer.begin(), fixed.outer.end());
-  if (!ring_simple(fixed.outer)) return why = "outer ring not simple", false;
+  if (self_intersects(fixed.outer)) return why = "outer ring not simple", false;
   std::vector<Ring> holes;
   for (Ring h : fixed.holes) {
     if (!clean(h)) continue;  // a sliver hole: the roof covers it
     if (signed_area(h) > 0) std::reverse(h.begin(), h.end());
-    if (!ring_simple(h)) return why = "hole not simple", false;
-    if (!inside(fixed.outer, h[0]) || !rings_clear(fixed.outer, h, kClearance)) return why = "hole touches the shell", false;
+    if (self_intersects(h)) return why = "hole not simple", false;
+    if (!inside(fixed.outer, h[0]) || rings_touch(fixed.outer, h, kClearance)) return why = "hole touches the shell", false;
     for (const auto& o : holes)
-      if (!rings_clear(o, h, kClearance) || inside(o, h[0]) || inside(h, o[0])) return why = "holes touch", false;
+      if (rings_touch(o, h, kClearance) || inside(o, h[0]) || inside(h, o[0])) return why = "holes touch", false;
     holes.push_back(std::move(h));
   }
   fixed.holes = std::move(holes);
