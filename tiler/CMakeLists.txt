@@ -79,3 +79,12 @@ merian_target(merian-tiler)
 add_executable(merian-tiler-bench src/cli/bench_main.cpp)
 target_link_libraries(merian-tiler-bench PRIVATE merian_tiler_core)
 merian_target(merian-tiler-bench)
+
+# Roof accuracy against CityJSON LoD2 ground truth: merian-roof-bench
+# (scripts/bench/roofs.sh) and the accuracy test link it.
+add_library(merian_roof_accuracy STATIC src/bench/roof_accuracy.cpp)
+target_link_libraries(merian_roof_accuracy PUBLIC merian_tiler_core)
+merian_target(merian_roof_accuracy)
+add_executable(merian-roof-bench src/cli/roof_bench_main.cpp)
+target_link_libraries(merian-roof-bench PRIVATE merian_roof_accuracy)
+merian_target(merian-roof-bench)

@@ -97,6 +97,10 @@ struct RoofOptions {
   double skeleton_timeout_ms = 2000;       // per call in a worker process; then the next fallback
   int skeleton_workers = 2;                // forked skeleton processes; 0: call CGAL in-process (unsafe)
   std::string skeleton_fault;              // tests only: "hang" or "crash" makes every worker call do that
+  // benchmarks/tests only (scripts/bench/roofs.sh): "flat" builds every roof flat at the building's
+  // top (where the fallback puts it); "skeleton_simplified" simplifies each footprint polygon by
+  // simplify_tolerance before the normal chain; "" is the normal chain.
+  std::string force_method;
   void lod1_only() { lod2 = false; }
 };
 // How a building's geometry was made, for the report and the metadata.

@@ -106,7 +106,7 @@ bool build_lod2(const Building& b, const Vec3& origin, uint32_t fid, const RoofO
                 RoofOutcome& o) {
   o = {};
   const std::size_t v0 = mesh.vertex_count(), i0 = mesh.indices.size();
-  const Shape shape = pick_shape(b, opt, o);
+  const Shape shape = opt.force_method == "flat" ? Shape::flat : pick_shape(b, opt, o);
   std::string why;
   std::string method;
   bool broken = false;
@@ -117,7 +117,13 @@ bool build_lod2(const Building& b, const Vec3& origin, uint32_t fid, const RoofO
     roof_flat(p, b.height * opt.body_height_scale, s.roof);
     return emit_solid(s, origin, fid, mesh, why);
   };
-  for (const Polygon& poly : b.footprint) {
+  for (const Polygon& given : b.footprint) {
+    Polygon simplified;
+    if (opt.force_method == "skeleton_simplified") {
+      simplified.outer = simplify_ring(given.outer, opt.simplify_tolerance);
+      for (const auto& h : given.holes) simplified.holes.push_back(simplify_ring(h, opt.simplify_tolerance));
+    }
+    const Polygon& poly = opt.force_method == "skeleton_simplified" ? simplified : given;
     Solid s;
     bool ok = false;
     std::string m;
