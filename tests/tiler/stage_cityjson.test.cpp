@@ -68,6 +68,7 @@ TEST(CityJson, ReadsBuildingsPartsAndTags) {
   Counters inv;
   const Building b = build_building(gable, f, RepairOptions{}, HeightOptions{}, inv);
   EXPECT_NEAR(b.area, 80.0, 0.2);  // 10 × 8 m
+  EXPECT_TRUE(b.fallbacks.empty()) << b.fallbacks.front();  // rings closed by the reader
   EXPECT_NEAR(b.height, 9.5, 1e-9);
   EXPECT_NEAR(b.roof.height, 3.5, 1e-9);
   // without semantics the footprint is the face at the lowest z

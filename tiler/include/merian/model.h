@@ -103,6 +103,11 @@ struct Building {
   Vec2 centroid;           // footprint centroid, for partitioning
   double area = 0;         // footprint area, m²
   std::vector<std::string> fallbacks;  // reasons, in the order they happened
+  // --landmarks (src/model/landmarks.cpp): the landmark's own triangles (3 vertices
+  // each, root ENU frame, z above ground) and a Surface per triangle; when set they
+  // are the building's geometry instead of a generated solid.
+  std::vector<Vec3> landmark;
+  std::vector<uint8_t> landmark_surfaces;
 };
 
 // Tallies a stage adds to; merged into report.json.

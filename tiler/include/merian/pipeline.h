@@ -74,6 +74,32 @@ Building build_building(const SourceBuilding& src, const Frame& frame,
 // (Simple 3D Buildings: the parts represent them). Returns how many.
 long apply_building_parts(std::vector<Building>& buildings);
 
+// Landmarks (--landmarks, src/model/landmarks.cpp): detailed CityJSON LoD2/LoD3
+// buildings that replace generated ones.
+struct Landmark {
+  std::string id;                  // the top-level CityObject's id
+  std::vector<Vec3> triangles;     // root ENU frame, z above the landmark's lowest point
+  std::vector<uint8_t> surfaces;   // Surface per triangle
+  std::vector<Polygon> ground;     // its GroundSurfaces (xy), else the convex hull of all vertices
+  Ring hull;                       // convex hull of all vertices (xy)
+  double height = 0;
+};
+// Reads every top-level Building (with its BuildingParts), Bridge, Tunnel,
+// OtherConstruction or GenericCityObject of a CityJSON file (highest LoD ≤ 3)
+// and triangulates its surfaces into the frame.
+Result<std::vector<Landmark>> read_landmarks(const std::string& path, const Frame& frame);
+struct LandmarkStats {
+  long placed = 0, by_id = 0, by_overlap = 0, added = 0, replaced = 0;
+};
+// Each landmark takes the place of the building with its id, else of the one
+// whose footprint it overlaps most; other buildings lying mostly (≥ 50 %) under
+// it keep their rows but lose their geometry (`replaced_by_landmark`). A
+// landmark overlapping nothing becomes a building of its own ("landmark/<id>").
+// Keeps `buildings` sorted by source id.
+LandmarkStats apply_landmarks(std::vector<Landmark> landmarks, std::vector<Building>& buildings);
+// Appends the building's landmark triangles (flat normals, surfaces tagged) like build_lod2 does.
+void emit_landmark(const Building& b, const Vec3& origin, uint32_t feature_id, Mesh& mesh);
+
 // Triangulates a polygon with holes (CGAL constrained Delaunay). Vertices are
 // numbered outer first, then each hole in order; appends CCW triangles.
 // Returns false if CGAL had to add vertices (input not simple).

@@ -13,6 +13,7 @@ namespace merian {
 
 struct TilerOptions {
   std::vector<std::string> inputs;
+  std::vector<std::string> landmarks;  // --landmarks CityJSON files (src/model/landmarks.cpp)
   std::string output;  // directory; replaced atomically at the end
   RepairOptions repair;
   HeightOptions heights;
@@ -42,6 +43,7 @@ struct Prepared {
   Counters invalid_tags;
   std::size_t parts = 0;
   long represented_by_parts = 0;
+  LandmarkStats landmarks;
   double read_ms = 0, repair_ms = 0, partition_ms = 0;
 };
 Result<Prepared> prepare(const TilerOptions& opt);

@@ -66,6 +66,8 @@ const std::vector<Option>& table() {
       {"Model", "default-height", 0, "M", "height when nothing is tagged (default 9)",
        num(0.5, 500, &O::heights, &HeightOptions::default_height)},
       {"Model", "max-height", 0, "M", "higher is absurd and clamped (default 1000)", num(1, 10000, &O::heights, &HeightOptions::max_height)},
+      {"Model", "landmarks", 0, "FILE", "CityJSON LoD2/LoD3 models replacing the buildings with their id or that they overlap most (repeatable)",
+       [](CliArgs& a, const char* s) { a.tiler.landmarks.emplace_back(s); return true; }},
       {"Roofs", "lod1", 0, nullptr, "flat LoD1 prisms only (no roofs)", [](CliArgs& a, const char*) { a.tiler.roofs.lod1_only(); return true; }},
       {"Roofs", "default-roof", 0, "SHAPE", "roof where roof:shape is missing: flat or plausible (default flat)",
        [](CliArgs& a, const char* s) {
@@ -105,8 +107,9 @@ std::string help_text() {
   std::string s =
       "usage: merian-tiler [options] INPUT... -o OUTDIR\n"
       "       merian-tiler inspect TILE.glb     (print a tile as canonical JSON)\n\n"
-      "INPUT: OSM .osm.pbf/.osm (buildings, building:part, multipolygons) or any OGR\n"
-      "vector source such as GeoJSON (every polygon feature is a building).\n";
+      "INPUT: OSM .osm.pbf/.osm (buildings, building:part, multipolygons), CityJSON\n"
+      "1.1/2.0 (.city.json: Buildings and BuildingParts) or any OGR vector source such as\n"
+      "GeoJSON (every polygon feature is a building).\n";
   const char* group = "";
   for (const auto& o : table()) {
     if (std::string(group) != o.group) s += std::string("\n") + (group = o.group) + ":\n";

@@ -86,6 +86,10 @@ TileContent leaf_content(TileNode& leaf, const std::vector<Building>& bs, const 
     std::string extra;
     RoofOutcome roof;
     bool made = b.footprint.empty();
+    if (!made && !b.landmark.empty()) {
+      emit_landmark(b, leaf.centre, fid, c.mesh);
+      made = true;
+    }
     if (!made && opt.roofs.lod2) {
       made = build_lod2(b, leaf.centre, fid, opt.roofs, c.mesh, roof);
       for (const auto& f : roof.fallbacks) extras.emplace_back(leaf.buildings[fid], f);
@@ -147,6 +151,15 @@ Result<Prepared> prepare(const TilerOptions& opt) {
   std::vector<SourceBuilding>().swap(src.buildings);
   p.parts = std::count_if(p.buildings.begin(), p.buildings.end(), [](const Building& b) { return b.is_part; });
   p.represented_by_parts = apply_building_parts(p.buildings);
+  for (const auto& path : opt.landmarks) {
+    auto lms = read_landmarks(path, p.frame);
+    if (!lms.ok()) return Result<Prepared>::failure(lms.errors.front());
+    const LandmarkStats st = apply_landmarks(std::move(*lms.value), p.buildings);
+    p.landmarks.placed += st.placed, p.landmarks.by_id += st.by_id, p.landmarks.by_overlap += st.by_overlap;
+    p.landmarks.added += st.added, p.landmarks.replaced += st.replaced;
+    p.source_buildings += st.added;  // a landmark of its own is an input building object too
+    src.inputs.push_back(path);
+  }
   p.repair_ms = ms_since(t);
 
   t = Clock::now();
@@ -280,7 +293,12 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
                  {"shadow_casters", shadow.casters},
                  {"shadow_repaired", shadow.repaired},
                  {"shadow_left_out", shadow.left_out},
-                 {"shadow_quads", shadow.quads}};
+                 {"shadow_quads", shadow.quads},
+                 {"landmarks", P.landmarks.placed},
+                 {"landmarks_by_id", P.landmarks.by_id},
+                 {"landmarks_by_overlap", P.landmarks.by_overlap},
+                 {"landmarks_added", P.landmarks.added},
+                 {"replaced_by_landmark", P.landmarks.replaced}};
   json fb = json::object(), inv = json::object(), inc = json::array();
   for (const auto& [k, v] : fallbacks.items) fb[k] = v;
   for (const auto& [k, v] : invalid_tags.items) inv[k] = v;

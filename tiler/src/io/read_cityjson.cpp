@@ -327,6 +327,10 @@ bool footprint_of(const CityObject& o, SourceBuilding& b, double& ground, double
     for (std::size_t k = 0; k < s->rings.size(); ++k) {
       LonLatRing r;
       for (const auto& v : s->rings[k]) r.push_back({v.lon, v.lat}), sum += v.z, ++n;
+      // CityJSON rings never repeat their first vertex (spec § "Geometry
+      // objects"); close them as OSM/GeoJSON rings are, so repair does not
+      // report every CityJSON footprint as `unclosed_ring`
+      if (!r.empty()) r.push_back(r.front());
       (k == 0 ? b.outers : b.inners).push_back(std::move(r));
     }
   }
