@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import { readFileSync, readdirSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { parseGlb, featureProperties } from '../../client/src/core/glb.js';
+import { parseGlb, featureProperties, SURFACE_NAMES } from '../../client/src/core/glb.js';
 import { buildTileGlb, dracoDecoder, boxesMesh } from './helpers/glb_builder.mjs';
 import { BOXES } from './fixtures/boxes.mjs';
 
@@ -68,6 +68,36 @@ test('fixtures are up to date with the builder', async () => {
   assert.deepEqual(Buffer.from(built.glb), fixture('good.glb'));
 });
 
+// Surface tags (docs/tile-format.md "Surface tags"): roof vertices face up, walls are
+// vertical, ground faces down; the building feature ids are unaffected.
+for (const name of ['good-surfaces.glb', 'good-surfaces-plain.glb']) {
+  test(`${name}: surface tags decode (_FEATURE_ID_1, 0 ground, 1 wall, 2 roof)`, () => {
+    const r = parseGlb(fixture(name), { draco, name });
+    checkGood(r, name);
+    assert.deepEqual(r.warnings, []);
+    const c = r.value;
+    assert.ok(c.surfaces instanceof Uint8Array);
+    assert.equal(c.surfaces.length, c.vertexCount);
+    const count = [0, 0, 0];
+    for (let v = 0; v < c.vertexCount; v++) {
+      const s = c.surfaces[v];
+      const ny = c.normals[3 * v + 1];
+      count[s] += 1;
+      if (SURFACE_NAMES[s] === 'roof') assert.ok(ny > 0.99, `roof vertex ${v} faces up`);
+      else if (SURFACE_NAMES[s] === 'wall') assert.ok(Math.abs(ny) < 0.01, `wall vertex ${v} is vertical`);
+      else assert.ok(ny < -0.99, `ground vertex ${v} faces down`);
+    }
+    // per box: 4 roof, 4 ground, 16 wall vertices (before Draco splits or merges)
+    assert.ok(count.every((n) => n > 0));
+    assert.equal(count[1], 4 * count[2]);
+  });
+}
+
+test('a tile without surface tags has surfaces null', () => {
+  const r = parseGlb(fixture('good.glb'), { draco, name: 'good.glb' });
+  assert.equal(r.value.surfaces, null);
+});
+
 test('Draco glb without a decoder is an error value', () => {
   const r = parseGlb(fixture('good.glb'), { name: 'good.glb' });
   assert.equal(r.ok, false);
@@ -87,6 +117,8 @@ const broken = {
   'bufferview-outside-bin.glb': /outside the .*BIN chunk/,
   'unknown-required-extension.glb': /EXT_meshopt_compression/,
   'feature-id-out-of-range.glb': /_FEATURE_ID_0 value/,
+  'surface-set-malformed.glb': /"surface" set needs an attribute and featureCount 3/,
+  'surface-out-of-range.glb': /_FEATURE_ID_1 \(surface\) value 4/,
 };
 
 for (const [name, pattern] of Object.entries(broken)) {

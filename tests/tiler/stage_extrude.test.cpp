@@ -1,5 +1,5 @@
 // triangulate_polygon + extrude_lod1: closed, watertight, consistently
-// oriented, positive volume equal to area × height.
+// oriented, positive volume equal to area × height, surfaces tagged.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -49,6 +49,23 @@ void expect_closed(const Building& b) {
     const float* vn = &m.normals[3 * m.indices[t]];
     EXPECT_GT(n[0] * vn[0] + n[1] * vn[1] + n[2] * vn[2], 0) << "triangle " << t / 3;
   }
+  // surface tags (docs/tile-format.md): top cap roof (faces up), bottom cap ground
+  // (faces down), sides wall (vertical), one tag per triangle
+  ASSERT_EQ(m.surfaces.size(), m.vertex_count());
+  std::size_t count[3] = {0, 0, 0};
+  for (std::size_t t = 0; t < m.indices.size(); t += 3) {
+    const uint8_t s = m.surfaces[m.indices[t]];
+    ASSERT_LE(s, 2u);
+    ++count[s];
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = m.indices[t + k];
+      EXPECT_EQ(m.surfaces[v], s) << "triangle " << t / 3;
+      const float ny = m.normals[3 * v + 1];
+      EXPECT_EQ(ny, s == 2 ? 1.0f : s == 0 ? -1.0f : 0.0f) << "triangle " << t / 3 << " surface " << int(s);
+    }
+  }
+  EXPECT_EQ(count[0], count[2]);  // the caps share one triangulation
+  EXPECT_GT(count[1], 0u);
 }
 
 }  // namespace

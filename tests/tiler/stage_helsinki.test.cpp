@@ -4,7 +4,10 @@
 // feature or listed incomplete; reruns are byte-identical.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <cstring>
 #include <set>
 
@@ -12,9 +15,20 @@
 #include <osmium/io/any_input.hpp>
 #include <osmium/visitor.hpp>
 
+#include "merian/pipeline.h"
+#include "merian/shadow_volume.h"
 #include "run_helpers.h"
 
 using namespace merian;
+
+// Per-part budgets in bytes per building (BytesPerBuildingPerPartWithinBudget), each the
+// measurement on this extract with default options plus ~5 % headroom. Measured
+// 2026-12-13: geometry (main Draco buffer) 182.7, outline 138.8, npr_edges 152.6,
+// shadow (volume Draco buffer) 432.4, properties 66.2, container (JSON chunk, headers,
+// padding) 50.1, surfaces 13.0 — total 1,035.7 (1,022.7 before surface tags, against
+// the old single budget of 1,024).
+constexpr double BUDGET_GEOMETRY = 192, BUDGET_OUTLINE = 146, BUDGET_NPR = 160, BUDGET_SHADOW = 454,
+                 BUDGET_PROPERTIES = 70, BUDGET_CONTAINER = 53, BUDGET_SURFACES = 14;
 
 namespace {
 
@@ -141,7 +155,126 @@ TEST_F(Helsinki, RerunIsByteIdentical) {
   }
 }
 
-TEST_F(Helsinki, BytesPerBuildingWithinBudget) {
-  const double per = back_->report["counts"]["glb_bytes"].get<double>() / back_->report["counts"]["buildings_out"].get<double>();
-  EXPECT_LE(per, 1024.0);
+namespace {
+
+// Bytes of a .glb by part (docs/tile-format.md ".glb content"): the buffer views each
+// part owns, read from the JSON chunk; `container` is the rest (JSON chunk, GLB and
+// chunk headers, alignment padding).
+struct GlbParts {
+  double geometry = 0, outline = 0, npr_edges = 0, shadow = 0, properties = 0, container = 0, surfaces = 0;
+};
+
+void add_parts(const std::vector<uint8_t>& glb, GlbParts& p) {
+  auto t = read_glb_bytes(glb);
+  ASSERT_TRUE(t.ok()) << t.errors.front();
+  const auto& g = t.value->gltf;
+  auto view_bytes = [&](const nlohmann::json& v) { return g["bufferViews"][v.get<int>()]["byteLength"].get<double>(); };
+  auto accessor_bytes = [&](const nlohmann::json& a) { return view_bytes(g["accessors"][a.get<int>()]["bufferView"]); };
+  double views = 0;
+  auto take = [&](double& part, double n) { part += n, views += n; };
+  const auto& ext = g["meshes"][0]["primitives"][0]["extensions"];
+  take(p.geometry, view_bytes(ext["KHR_draco_mesh_compression"]["bufferView"]));
+  take(p.outline, accessor_bytes(ext["CESIUM_primitive_outline"]["indices"]));
+  for (const char* k : {"normals", "info", "smoothIndices"})
+    if (ext["MERIAN_npr_edges"].contains(k)) take(p.npr_edges, accessor_bytes(ext["MERIAN_npr_edges"][k]));
+  if (g["meshes"].size() > 1)
+    take(p.shadow, view_bytes(g["meshes"][1]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["bufferView"]));
+  for (const auto& [name, prop] : g["extensions"]["EXT_structural_metadata"]["propertyTables"][0]["properties"].items())
+    for (const char* k : {"values", "stringOffsets"})
+      if (prop.contains(k)) take(p.properties, view_bytes(prop[k]));
+  p.container += static_cast<double>(glb.size()) - views;
+}
+
+}  // namespace
+
+// Bytes per building, per part of the glb, on this extract with default options. Each
+// tile is encoded as the run does (leaf_content, shadow volumes, write_glb) and once
+// more without surface tags: that difference is what `_FEATURE_ID_1` costs (its share
+// of the Draco buffer plus its accessor and featureIds entry in the JSON); every other
+// part is measured on the tile without tags, i.e. as before surface tags.
+// Figures and bounds: BUDGET_* at the top of this file.
+TEST_F(Helsinki, BytesPerBuildingPerPartWithinBudget) {
+  TilerOptions opt;
+  opt.inputs = {MERIAN_HELSINKI_PBF};
+  auto prepared = prepare(opt);
+  ASSERT_TRUE(prepared.ok()) << prepared.errors.front();
+  Prepared& P = *prepared.value;
+  std::vector<TileNode*> leaves;
+  std::function<void(TileNode&)> collect = [&](TileNode& n) {
+    if (n.leaf()) leaves.push_back(&n);
+    for (auto& k : n.children) collect(k);
+  };
+  collect(P.root);
+  GlbParts parts;
+  double total = 0;
+  for (TileNode* leaf : leaves) {
+    std::vector<std::pair<uint32_t, std::string>> extra;
+    TileContent c = leaf_content(*leaf, P.buildings, opt, extra);
+    derive_shadow_volumes(c.mesh, ShadowOptions{}, c.shadow);
+    ASSERT_EQ(c.mesh.surfaces.size(), c.mesh.vertex_count()) << "every building tags its surfaces";
+    auto with = write_glb(c, opt.encode);
+    c.mesh.surfaces.clear();
+    auto without = write_glb(c, opt.encode);
+    ASSERT_TRUE(with.ok() && without.ok());
+    add_parts(*without.value, parts);
+    parts.surfaces += static_cast<double>(with.value->size()) - static_cast<double>(without.value->size());
+    total += static_cast<double>(with.value->size());
+  }
+  const double n = back_->report["counts"]["buildings_out"].get<double>();
+  EXPECT_EQ(total, back_->report["counts"]["glb_bytes"].get<double>()) << "the measurement encodes what the run wrote";
+  const GlbParts per{parts.geometry / n, parts.outline / n, parts.npr_edges / n, parts.shadow / n,
+                     parts.properties / n, parts.container / n, parts.surfaces / n};
+  std::printf("bytes per building: geometry %.1f, outline %.1f, npr_edges %.1f, shadow %.1f, properties %.1f, "
+              "container %.1f, surfaces %.1f; total %.1f\n",
+              per.geometry, per.outline, per.npr_edges, per.shadow, per.properties, per.container, per.surfaces, total / n);
+  EXPECT_LE(per.geometry, BUDGET_GEOMETRY);
+  EXPECT_LE(per.outline, BUDGET_OUTLINE);
+  EXPECT_LE(per.npr_edges, BUDGET_NPR);
+  EXPECT_LE(per.shadow, BUDGET_SHADOW);
+  EXPECT_LE(per.properties, BUDGET_PROPERTIES);
+  EXPECT_LE(per.container, BUDGET_CONTAINER);
+  EXPECT_LE(per.surfaces, BUDGET_SURFACES);
+}
+
+// Surface tags (_FEATURE_ID_1) agree with the geometry: a triangle's three vertices
+// share one tag; roof faces face up, walls are vertical, ground faces face down.
+TEST_F(Helsinki, SurfaceTagsMatchTheFaces) {
+  std::size_t count[3] = {0, 0, 0};
+  for (const auto& rel : back_->tiles) {
+    auto t = read_glb_file(*dir_ + "/" + rel);
+    ASSERT_TRUE(t.ok()) << t.errors.front();
+    const auto& fids = t.value->gltf["meshes"][0]["primitives"][0]["extensions"]["EXT_mesh_features"]["featureIds"];
+    ASSERT_EQ(fids.size(), 2u) << rel;
+    EXPECT_EQ(fids[1], nlohmann::json({{"attribute", 1}, {"featureCount", 3}, {"label", "surface"}}));
+    const auto& p = t.value->primitives[0];
+    ASSERT_EQ(p.surfaces.size(), p.positions.size() / 3) << rel;
+    for (std::size_t i = 0; i < p.indices.size(); i += 3) {
+      const uint32_t a = p.indices[i], b = p.indices[i + 1], c = p.indices[i + 2];
+      const uint8_t s = p.surfaces[a];
+      ASSERT_LE(s, 2u);
+      EXPECT_TRUE(p.surfaces[b] == s && p.surfaces[c] == s) << rel << " triangle " << i / 3 << " mixes surfaces";
+      ++count[s];
+      // the face's normal from its (quantised) positions, where it is well defined
+      const float* A = &p.positions[3 * a];
+      const float* B = &p.positions[3 * b];
+      const float* C = &p.positions[3 * c];
+      const double u[3] = {B[0] - A[0], B[1] - A[1], B[2] - A[2]}, v[3] = {C[0] - A[0], C[1] - A[1], C[2] - A[2]};
+      const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+      const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      for (uint32_t k : {a, b, c}) {
+        const float ny = p.normals[3 * k + 1];  // glTF y is up
+        if (s == 2) EXPECT_GT(ny, 0.05f) << rel << " roof vertex " << k << " does not face up";
+        if (s == 1) EXPECT_LT(std::fabs(ny), 0.01f) << rel << " wall vertex " << k << " is not vertical";
+        if (s == 0) EXPECT_LT(ny, -0.999f) << rel << " ground vertex " << k << " does not face down";
+      }
+      if (len < 0.5) continue;  // below 0.25 m²: quantisation tilts slivers
+      const double gy = n[1] / len;
+      if (s == 2) EXPECT_GT(gy, 0.05) << rel << " roof triangle " << i / 3;
+      if (s == 1) EXPECT_LT(std::fabs(gy), 0.01) << rel << " wall triangle " << i / 3;
+      if (s == 0) EXPECT_LT(gy, -0.999) << rel << " ground triangle " << i / 3;
+    }
+  }
+  EXPECT_GT(count[0], 0u);
+  EXPECT_GT(count[1], count[0]);
+  EXPECT_GT(count[2], 0u);
 }

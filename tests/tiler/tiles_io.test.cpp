@@ -122,3 +122,58 @@ TEST(TilesIo, BrokenBytesAreErrorsNotCrashes) {
   EXPECT_FALSE(read_glb_bytes(cut).ok());
   EXPECT_FALSE(read_glb_file("/nonexistent.glb").ok());
 }
+
+namespace {
+
+// The boxes with each vertex tagged as its face: top roof, bottom ground, sides wall
+// (glTF y up).
+TileContent tagged_boxes(int n) {
+  TileContent c = test::boxes(n);
+  for (std::size_t v = 0; v < c.mesh.vertex_count(); ++v) {
+    const float ny = c.mesh.normals[3 * v + 1];
+    c.mesh.surfaces.push_back(static_cast<uint8_t>(ny > 0.5f ? Surface::roof : ny < -0.5f ? Surface::ground : Surface::wall));
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST(TilesIo, SurfaceTagsRoundTrip) {
+  const TileContent c = tagged_boxes(5);
+  const DecodedTile t = round_trip(c);
+  const auto& p = t.primitives[0];
+  ASSERT_EQ(p.surfaces.size(), p.positions.size() / 3);
+  std::size_t count[3] = {0, 0, 0};
+  for (std::size_t v = 0; v < p.surfaces.size(); ++v) {
+    const float ny = p.normals[3 * v + 1];
+    const uint8_t want = ny > 0.5f ? 2 : ny < -0.5f ? 0 : 1;
+    EXPECT_EQ(p.surfaces[v], want) << "vertex " << v;
+    ++count[p.surfaces[v]];
+  }
+  EXPECT_GT(count[0], 0u);
+  EXPECT_GT(count[1], 0u);
+  EXPECT_GT(count[2], 0u);
+  // EXT_mesh_features: the second set, attribute 1, no property table; Draco-compressed.
+  const auto& prim = t.gltf["meshes"][0]["primitives"][0];
+  EXPECT_EQ(prim["extensions"]["EXT_mesh_features"]["featureIds"][1],
+            nlohmann::json({{"attribute", 1}, {"featureCount", 3}, {"label", "surface"}}));
+  EXPECT_TRUE(prim["attributes"].contains("_FEATURE_ID_1"));
+  EXPECT_TRUE(prim["extensions"]["KHR_draco_mesh_compression"]["attributes"].contains("_FEATURE_ID_1"));
+  EXPECT_FALSE(t.gltf["accessors"][prim["attributes"]["_FEATURE_ID_1"].get<int>()].contains("bufferView"));
+  // The outline still lands on decoded triangle edges.
+  EXPECT_EQ(test::outline_pairs_not_triangle_edges(p.indices, p.outline), 0u);
+}
+
+TEST(TilesIo, WithoutSurfaceTagsThereIsNoSecondSet) {
+  const DecodedTile t = round_trip(test::boxes(2));
+  EXPECT_TRUE(t.primitives[0].surfaces.empty());
+  const auto& prim = t.gltf["meshes"][0]["primitives"][0];
+  EXPECT_FALSE(prim["attributes"].contains("_FEATURE_ID_1"));
+  EXPECT_EQ(prim["extensions"]["EXT_mesh_features"]["featureIds"].size(), 1u);
+}
+
+TEST(TilesIo, BadSurfaceTagIsAnError) {
+  TileContent c = tagged_boxes(1);
+  c.mesh.surfaces[3] = 7;
+  EXPECT_FALSE(write_glb(c, {}).ok());
+}

@@ -168,9 +168,26 @@ const ATTRIBUTE_COMPONENTS = { POSITION: 3, NORMAL: 3, _FEATURE_ID_0: 1 };
 // The shadow volume carries exactly these (docs/tile-format.md "Shadow-volume primitive").
 const SHADOW_ATTRIBUTE_COMPONENTS = { POSITION: 3, NORMAL: 3, _FEATURE_ID_0: 1 };
 
+// Surface tag → name (docs/tile-format.md "Surface tags").
+export const SURFACE_NAMES = ['ground', 'wall', 'roof'];
+
+// The attribute of the EXT_mesh_features feature id set labelled "surface"
+// ("_FEATURE_ID_<n>"), or null when the primitive has none.
+function findSurfaceSet(prim, what) {
+  const sets = prim.extensions?.EXT_mesh_features?.featureIds;
+  if (!Array.isArray(sets)) return ok(null);
+  const set = sets.find((f) => f && f.label === 'surface');
+  if (!set) return ok(null);
+  if (!Number.isInteger(set.attribute) || set.attribute < 0 || set.featureCount !== 3) {
+    return fail(`${what} EXT_mesh_features: the "surface" set needs an attribute and featureCount 3`);
+  }
+  return ok(`_FEATURE_ID_${set.attribute}`);
+}
+
 // Parses a merian tile .glb. Returns Result<{
 //   json, vertexCount, positions (Float32Array xyz, glTF y-up, tile-local metres),
 //   normals (Float32Array|null), featureIds (Float32Array|null), indices (Uint32Array),
+//   surfaces (Uint8Array|null: per vertex 0 ground, 1 wall, 2 roof — SURFACE_NAMES),
 //   outlineIndices (Uint32Array|null, line pairs), nprEdges (npr_edges.js|null), featureCount,
 //   propertyTable ({class, count, properties: {name: array}}|null), bounds {min, max},
 //   shadowVolume ({positions, normals, featureIds, indices, vertexCount}|null: MERIAN_shadow_volume)
@@ -212,9 +229,25 @@ function parseGlbUnsafe(buffer, options, name) {
   // glTF 2.0 §5.1.1 requires POSITION min/max; CesiumJS fails tiles without them.
   if (!Array.isArray(posAcc.min) || !Array.isArray(posAcc.max)) warnings.push(`${what}: POSITION accessor has no min/max (required by glTF 2.0)`);
 
-  const geometry = readPrimitiveGeometry(json, bin, prim, ATTRIBUTE_COMPONENTS, options, what);
+  // Surface tags: the EXT_mesh_features set labelled "surface" (docs/tile-format.md
+  // "Surface tags"), read with the other attributes.
+  const surfaceSet = findSurfaceSet(prim, what);
+  if (!surfaceSet.ok) return surfaceSet;
+  const semantics = surfaceSet.value ? { ...ATTRIBUTE_COMPONENTS, [surfaceSet.value]: 1 } : ATTRIBUTE_COMPONENTS;
+  const geometry = readPrimitiveGeometry(json, bin, prim, semantics, options, what);
   if (!geometry.ok) return geometry;
   const { data, indices, vertexCount } = geometry.value;
+  let surfaces = null;
+  if (surfaceSet.value) {
+    const tags = data[surfaceSet.value];
+    if (!tags) return fail(`${what}: the "surface" feature id set names ${surfaceSet.value}, which the primitive lacks`);
+    surfaces = new Uint8Array(tags.length);
+    for (let i = 0; i < tags.length; i++) {
+      const v = tags[i];
+      if (!(v === 0 || v === 1 || v === 2)) return fail(`${what}: ${surfaceSet.value} (surface) value ${v} at vertex ${i} is not 0, 1 or 2`);
+      surfaces[i] = v;
+    }
+  }
 
   // CESIUM_primitive_outline: line pairs indexing the decoded vertices.
   let outlineIndices = null;
@@ -243,7 +276,7 @@ function parseGlbUnsafe(buffer, options, name) {
   let tableIndex = null;
   const features = prim.extensions && prim.extensions.EXT_mesh_features;
   if (features) {
-    const fid = (features.featureIds || [])[0];
+    const fid = (features.featureIds || []).find((f) => f && f.label !== 'surface');
     if (!fid || !Number.isInteger(fid.featureCount)) return fail(`${what} EXT_mesh_features: featureIds[0].featureCount missing`);
     featureCount = fid.featureCount;
     if (fid.attribute !== undefined && fid.attribute !== 0) warnings.push(`${what}: feature id attribute ${fid.attribute}, only _FEATURE_ID_0 is read`);
@@ -279,6 +312,7 @@ function parseGlbUnsafe(buffer, options, name) {
     positions: data.POSITION,
     normals: data.NORMAL || null,
     featureIds: data._FEATURE_ID_0 || null,
+    surfaces,
     indices,
     outlineIndices,
     nprEdges,

@@ -25,6 +25,7 @@ export function boxesMesh(boxes) {
   const pos = [];
   const nrm = [];
   const fid = [];
+  const srf = [];
   const idx = [];
   boxes.forEach((b, f) => {
     const x0 = b.x, x1 = b.x + b.w, n0 = b.y, n1 = b.y + b.d, y0 = b.minHeight ?? 0, y1 = b.h;
@@ -40,11 +41,13 @@ export function boxesMesh(boxes) {
     ];
     for (const [n, quad] of faces) {
       const base = pos.length / 3;
-      for (const v of quad) { pos.push(...v); nrm.push(...n); fid.push(f); }
+      // surface tags (docs/tile-format.md): 0 ground, 1 wall, 2 roof
+      const s = n[1] > 0 ? 2 : n[1] < 0 ? 0 : 1;
+      for (const v of quad) { pos.push(...v); nrm.push(...n); fid.push(f); srf.push(s); }
       idx.push(base, base + 1, base + 2, base, base + 2, base + 3);
     }
   });
-  return { positions: new Float32Array(pos), normals: new Float32Array(nrm), featureIds: new Float32Array(fid), indices: new Uint32Array(idx) };
+  return { positions: new Float32Array(pos), normals: new Float32Array(nrm), featureIds: new Float32Array(fid), surfaces: new Uint8Array(srf), indices: new Uint32Array(idx) };
 }
 
 // Outline = triangle edges used once within a flat face (quad diagonals are used twice).
@@ -62,7 +65,8 @@ export function outlineFromTriangles(indices) {
   return new Uint32Array(out);
 }
 
-export async function dracoEncode(mesh) {
+// withSurfaces: also _FEATURE_ID_1 (the surface tags) as a generic integer attribute.
+export async function dracoEncode(mesh, withSurfaces = false) {
   const enc = await dracoEncoder();
   const builder = new enc.MeshBuilder();
   const dmesh = new enc.Mesh();
@@ -73,6 +77,7 @@ export async function dracoEncode(mesh) {
     NORMAL: builder.AddFloatAttributeToMesh(dmesh, enc.NORMAL, n, 3, mesh.normals),
     _FEATURE_ID_0: builder.AddFloatAttributeToMesh(dmesh, enc.GENERIC, n, 1, mesh.featureIds),
   };
+  if (withSurfaces) ids._FEATURE_ID_1 = builder.AddUInt8Attribute(dmesh, enc.GENERIC, n, 1, mesh.surfaces);
   const encoder = new enc.Encoder();
   encoder.SetAttributeQuantization(enc.POSITION, 14);
   encoder.SetAttributeQuantization(enc.NORMAL, 10);
@@ -137,7 +142,8 @@ export const BUILDING_CLASS = {
 };
 
 // boxes → a complete merian tile .glb (Uint8Array). options.draco=false writes plain
-// accessors; options.mutate(json, views) may break things for failure fixtures.
+// accessors; options.surfaces adds the surface tags (_FEATURE_ID_1, second feature id
+// set labelled "surface"); options.mutate(json, views) may break things for failure fixtures.
 export async function buildTileGlb(boxes, options = {}) {
   const mesh = boxesMesh(boxes);
   const views = []; // Uint8Array per bufferView
@@ -155,7 +161,7 @@ export async function buildTileGlb(boxes, options = {}) {
   let vertexCount = n;
   let outline;
   if (options.draco !== false) {
-    const { bytes, ids } = await dracoEncode(mesh);
+    const { bytes, ids } = await dracoEncode(mesh, options.surfaces);
     const { tri, nv } = await decodedTriangles(bytes);
     vertexCount = nv;
     outline = outlineFromTriangles(tri);
@@ -163,14 +169,16 @@ export async function buildTileGlb(boxes, options = {}) {
     prim.extensions.KHR_draco_mesh_compression = { bufferView: bv, attributes: ids };
     json.extensionsUsed.push('KHR_draco_mesh_compression');
     json.extensionsRequired = ['KHR_draco_mesh_compression'];
-    for (const [sem, type] of [['POSITION', 'VEC3'], ['NORMAL', 'VEC3'], ['_FEATURE_ID_0', 'SCALAR']]) {
+    for (const [sem, type] of [['POSITION', 'VEC3'], ['NORMAL', 'VEC3'], ['_FEATURE_ID_0', 'SCALAR'], ...(options.surfaces ? [['_FEATURE_ID_1', 'SCALAR']] : [])]) {
       json.accessors.push({ componentType: 5126, count: nv, type, ...(sem === 'POSITION' ? positionBounds(mesh.positions) : {}) });
       prim.attributes[sem] = json.accessors.length - 1;
     }
     json.accessors.push({ componentType: 5125, count: tri.length, type: 'SCALAR' });
     prim.indices = json.accessors.length - 1;
   } else {
-    for (const [sem, arr, type] of [['POSITION', mesh.positions, 'VEC3'], ['NORMAL', mesh.normals, 'VEC3'], ['_FEATURE_ID_0', mesh.featureIds, 'SCALAR']]) {
+    const plain = [['POSITION', mesh.positions, 'VEC3'], ['NORMAL', mesh.normals, 'VEC3'], ['_FEATURE_ID_0', mesh.featureIds, 'SCALAR']];
+    if (options.surfaces) plain.push(['_FEATURE_ID_1', Float32Array.from(mesh.surfaces), 'SCALAR']);
+    for (const [sem, arr, type] of plain) {
       const bv = addView(new Uint8Array(arr.buffer));
       json.accessors.push({ bufferView: bv, componentType: 5126, count: n, type, ...(sem === 'POSITION' ? positionBounds(mesh.positions) : {}) });
       prim.attributes[sem] = json.accessors.length - 1;
@@ -184,6 +192,7 @@ export async function buildTileGlb(boxes, options = {}) {
   json.accessors.push({ bufferView: obv, componentType: 5125, count: outline.length, type: 'SCALAR' });
   prim.extensions.CESIUM_primitive_outline = { indices: json.accessors.length - 1 };
   prim.extensions.EXT_mesh_features = { featureIds: [{ featureCount: boxes.length, attribute: 0, propertyTable: 0 }] };
+  if (options.surfaces) prim.extensions.EXT_mesh_features.featureIds.push({ featureCount: 3, attribute: 1, label: 'surface' });
 
   const props = {};
   for (const [key, def] of Object.entries(BUILDING_CLASS)) {

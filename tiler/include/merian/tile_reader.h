@@ -16,6 +16,9 @@ struct DecodedPrimitive {
   std::vector<float> positions;       // xyz per vertex, glTF frame (y up), metres, tile-local
   std::vector<float> normals;         // xyz per vertex, unit length
   std::vector<uint32_t> feature_ids;  // one per vertex (EXT_mesh_features, _FEATURE_ID_0)
+  // One per vertex, 0 ground, 1 wall, 2 roof: the EXT_mesh_features set labelled "surface"
+  // (_FEATURE_ID_1, docs/tile-format.md "Surface tags"); empty if the tile has none.
+  std::vector<uint8_t> surfaces;
   std::vector<uint32_t> indices;      // triangles
   std::vector<uint32_t> outline;      // CESIUM_primitive_outline line pairs, into the decoded vertices
   // MERIAN_npr_edges (docs/tile-format.md), per edge: outline edges first, then smooth seams.

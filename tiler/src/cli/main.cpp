@@ -25,6 +25,7 @@ int inspect(const std::string& path) {
     prims.push_back({{"positions", p.positions},
                      {"normals", p.normals},
                      {"feature_ids", p.feature_ids},
+                     {"surfaces", p.surfaces},
                      {"indices", p.indices},
                      {"outline", p.outline}});
   nlohmann::json out = {{"gltf", tile.value->gltf}, {"properties", tile.value->properties}, {"primitives", prims}};

@@ -248,21 +248,28 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   const std::size_t nv = m.vertex_count();
   if (nv == 0 || m.indices.empty()) return Result<std::vector<uint8_t>>::failure("tile has no triangles");
   if (c.features.size() > 65535) return Result<std::vector<uint8_t>>::failure("more than 65535 features in a tile");
+  // Surface tags (_FEATURE_ID_1: 0 ground, 1 wall, 2 roof) when the model gave them.
+  const bool has_surfaces = m.surfaces.size() == nv;
+  if (has_surfaces)
+    for (uint8_t s : m.surfaces)
+      if (s > static_cast<uint8_t>(Surface::roof)) return Result<std::vector<uint8_t>>::failure("surface tag " + std::to_string(s) + " is not 0, 1 or 2");
 
   // --- Draco mesh. Attribute values are deduplicated here (sorting bit
   // patterns is cheaper than Draco's hashing): positions shared by walls and
   // caps become one value, so edgebreaker sees the connectivity; points are
-  // unique (position, normal, feature id) tuples.
+  // unique (position, normal, feature id, surface) tuples.
   draco::Mesh dm;
   std::vector<uint32_t> pos_of, nrm_of;
   const std::vector<float> pos_values = unique_values(m.positions, nv, pos_of);
   const std::vector<float> nrm_values = unique_values(m.normals, nv, nrm_of);
   std::vector<uint32_t> point_of(nv);
-  std::vector<std::array<uint32_t, 3>> points;
+  std::vector<std::array<uint32_t, 4>> points;
   {
     std::vector<uint32_t> order(nv);
     for (uint32_t i = 0; i < nv; ++i) order[i] = i;
-    auto tuple = [&](uint32_t i) { return std::array<uint32_t, 3>{pos_of[i], nrm_of[i], m.feature_ids[i]}; };
+    auto tuple = [&](uint32_t i) {
+      return std::array<uint32_t, 4>{pos_of[i], nrm_of[i], m.feature_ids[i], has_surfaces ? m.surfaces[i] : 0u};
+    };
     std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return tuple(x) < tuple(y); });
     for (std::size_t k = 0; k < nv; ++k) {
       if (k == 0 || tuple(order[k]) != points.back()) points.push_back(tuple(order[k]));
@@ -275,11 +282,16 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   std::vector<uint16_t> fid16(c.features.size());
   for (std::size_t i = 0; i < fid16.size(); ++i) fid16[i] = static_cast<uint16_t>(i);
   const int fid_id = draco_attribute(dm, draco::GeometryAttribute::GENERIC, 1, draco::DT_UINT16, fid16.size(), fid16.data());
-  for (int id : {pos_id, nrm_id, fid_id}) dm.attribute(id)->SetExplicitMapping(points.size());
+  // Surfaces: a second generic integer attribute (UINT8, lossless, entropy coded), values 0..2.
+  const uint8_t surface_values[3] = {0, 1, 2};
+  const int srf_id = has_surfaces ? draco_attribute(dm, draco::GeometryAttribute::GENERIC, 1, draco::DT_UINT8, 3, surface_values) : -1;
+  for (int id : {pos_id, nrm_id, fid_id, srf_id})
+    if (id >= 0) dm.attribute(id)->SetExplicitMapping(points.size());
   for (uint32_t p = 0; p < points.size(); ++p) {
     dm.attribute(pos_id)->SetPointMapEntry(draco::PointIndex(p), draco::AttributeValueIndex(points[p][0]));
     dm.attribute(nrm_id)->SetPointMapEntry(draco::PointIndex(p), draco::AttributeValueIndex(points[p][1]));
     dm.attribute(fid_id)->SetPointMapEntry(draco::PointIndex(p), draco::AttributeValueIndex(points[p][2]));
+    if (srf_id >= 0) dm.attribute(srf_id)->SetPointMapEntry(draco::PointIndex(p), draco::AttributeValueIndex(points[p][3]));
   }
   dm.SetNumFaces(m.indices.size() / 3);
   for (std::size_t t = 0; t < m.indices.size() / 3; ++t)
@@ -296,6 +308,8 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
   const int bits = opt.position_bits > 0 ? opt.position_bits : position_bits_for(extent, opt.position_error);
 
+  // Surface tags use Draco's default for integer attributes at this speed (measured: as
+  // small as difference prediction, 35 % smaller than none).
   draco::Encoder enc;
   enc.SetAttributeQuantization(draco::GeometryAttribute::POSITION, bits);
   enc.SetAttributeQuantization(draco::GeometryAttribute::NORMAL, opt.normal_bits);
@@ -383,24 +397,32 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   json npr = {{"indices", 4}, {"normals", 5}, {"info", 6}};
   if (smooth_view >= 0) {
     accessors.push_back({{"bufferView", smooth_view}, {"componentType", idx_type}, {"count", smooth.size()}, {"type", "SCALAR"}});
-    npr["smoothIndices"] = 7;
+    npr["smoothIndices"] = accessors.size() - 1;
+  }
+  json attributes = {{"POSITION", 0}, {"NORMAL", 1}, {"_FEATURE_ID_0", 2}};
+  json draco_attributes = {{"POSITION", dm.attribute(pos_id)->unique_id()},
+                           {"NORMAL", dm.attribute(nrm_id)->unique_id()},
+                           {"_FEATURE_ID_0", dm.attribute(fid_id)->unique_id()}};
+  json feature_ids = json::array({{{"featureCount", c.features.size()}, {"attribute", 0}, {"propertyTable", 0}}});
+  if (has_surfaces) {
+    // docs/tile-format.md "Surface tags": the second feature id set, no property table.
+    accessors.push_back({{"componentType", 5126}, {"count", np}, {"type", "SCALAR"}});
+    attributes["_FEATURE_ID_1"] = accessors.size() - 1;
+    draco_attributes["_FEATURE_ID_1"] = dm.attribute(srf_id)->unique_id();
+    feature_ids.push_back({{"featureCount", 3}, {"attribute", 1}, {"label", "surface"}});
   }
   json primitive = {
-      {"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"_FEATURE_ID_0", 2}}},
+      {"attributes", attributes},
       {"indices", 3},
       {"material", 0},
       {"mode", 4},
       {"extensions",
        {{"KHR_draco_mesh_compression",
-         {{"bufferView", draco_view},
-          {"attributes",
-           {{"POSITION", dm.attribute(pos_id)->unique_id()},
-            {"NORMAL", dm.attribute(nrm_id)->unique_id()},
-            {"_FEATURE_ID_0", dm.attribute(fid_id)->unique_id()}}}}},
+         {{"bufferView", draco_view}, {"attributes", draco_attributes}}},
         {"CESIUM_primitive_outline", {{"indices", 4}}},
         {"MERIAN_npr_edges", npr},
         {"EXT_mesh_features",
-         {{"featureIds", json::array({{{"featureCount", c.features.size()}, {"attribute", 0}, {"propertyTable", 0}}})}}}}}};
+         {{"featureIds", feature_ids}}}}}};
   // Shadow volumes: a second mesh that no node draws, so that other viewers
   // ignore it (docs/tile-format.md "Shadow-volume primitive").
   json meshes = json::array({{{"primitives", json::array({primitive})}}});

@@ -167,6 +167,23 @@ std::string read_npr_edges(const tinygltf::Model& m, const tinygltf::Value& ext,
   return {};
 }
 
+// The attribute of the EXT_mesh_features feature id set labelled "surface"
+// ("_FEATURE_ID_<n>"), empty if there is none; error set if it is malformed.
+std::string surface_attribute(const json& prim, std::string& err) {
+  const json* ext = prim.contains("extensions") ? &prim["extensions"] : nullptr;
+  if (!ext || !ext->contains("EXT_mesh_features")) return {};
+  const json& sets = (*ext)["EXT_mesh_features"].value("featureIds", json::array());
+  for (const auto& set : sets) {
+    if (set.value("label", "") != "surface") continue;
+    if (!set.contains("attribute") || !set["attribute"].is_number_integer() || set.value("featureCount", 0) != 3) {
+      err = "the \"surface\" feature id set needs an attribute and featureCount 3";
+      return {};
+    }
+    return "_FEATURE_ID_" + std::to_string(set["attribute"].get<int>());
+  }
+  return {};
+}
+
 }  // namespace
 
 Result<DecodedTile> read_glb_bytes(const std::vector<uint8_t>& bytes) {
@@ -189,8 +206,9 @@ Result<DecodedTile> read_glb_bytes(const std::vector<uint8_t>& bytes) {
   std::string err, warn;
   if (!loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size())))
     return R::failure("tinygltf: " + err);
-  for (const auto& mesh : model.meshes) {
-    for (const auto& prim : mesh.primitives) {
+  for (std::size_t mi = 0; mi < model.meshes.size(); ++mi) {
+    for (std::size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
+      const auto& prim = model.meshes[mi].primitives[pi];
       DecodedPrimitive out;
       std::string e;
       auto attr = [&](const char* name) {
@@ -207,6 +225,17 @@ Result<DecodedTile> read_glb_bytes(const std::vector<uint8_t>& bytes) {
         out.feature_ids.reserve(f.size());
         for (float v : f) out.feature_ids.push_back(static_cast<uint32_t>(v + 0.5f));
       }
+      if (const std::string sa = surface_attribute(tile.gltf["meshes"][mi]["primitives"][pi], e); !e.empty()) {
+        return R::failure("EXT_mesh_features: " + e);
+      } else if (!sa.empty()) {
+        std::vector<float> f;
+        if (!read_accessor(model, attr(sa.c_str()), original_views, f, e)) return R::failure("surfaces: " + e);
+        out.surfaces.reserve(f.size());
+        for (float v : f) {
+          if (!(v >= 0 && v <= 2 && v == static_cast<int>(v))) return R::failure(sa + " (surface) value " + std::to_string(v) + " is not 0, 1 or 2");
+          out.surfaces.push_back(static_cast<uint8_t>(v));
+        }
+      }
       auto ext = prim.extensions.find("CESIUM_primitive_outline");
       if (ext != prim.extensions.end() && ext->second.Has("indices")) {
         if (!read_accessor(model, ext->second.Get("indices").GetNumberAsInt(), original_views, out.outline, e))
@@ -216,6 +245,7 @@ Result<DecodedTile> read_glb_bytes(const std::vector<uint8_t>& bytes) {
         if (auto r = read_npr_edges(model, npr->second, original_views, out); !r.empty()) return R::failure("MERIAN_npr_edges: " + r);
       }
       const std::size_t nv = out.positions.size() / 3;
+      if (!out.surfaces.empty() && out.surfaces.size() != nv) return R::failure("surfaces: not one per vertex");
       for (uint32_t i : out.indices)
         if (i >= nv) return R::failure("triangle index out of range");
       for (uint32_t i : out.outline)
