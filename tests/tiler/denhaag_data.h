@@ -23,8 +23,11 @@ inline std::string denhaag_city_json(std::string& why) {
     if (!std::filesystem::exists(zip)) {
       error = zip + " is absent (set MERIAN_DENHAAG_ZIP)";
     } else {
-      const auto dir = std::filesystem::temp_directory_path() / ("merian-denhaag-" + std::to_string(getpid()));
+      static std::filesystem::path dir;
+      dir = std::filesystem::temp_directory_path() / ("merian-denhaag-" + std::to_string(getpid()));
       std::filesystem::create_directories(dir);
+      // the licensed copy lives only as long as the test process
+      std::atexit([] { std::error_code ec; std::filesystem::remove_all(dir, ec); });
       const std::string cmd = "unzip -o -q '" + zip + "' -d '" + dir.string() + "'";
       const auto file = dir / "DenHaag_01.city.json";
       if (std::system(cmd.c_str()) != 0 || !std::filesystem::exists(file)) error = "unzip of " + zip + " failed";
