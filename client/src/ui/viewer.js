@@ -7,6 +7,7 @@ import { frameBox } from '../core/controls.js';
 import { geodeticToEcefDeg, ecefToGeodeticDeg } from '../core/geodesy.js';
 import { transformPoint } from '../core/mat4.js';
 import { cameraAt } from '../core/camera.js';
+import { pixelRay, surfaceAlongRay } from '../core/surface_pick.js';
 import { attachInput } from './input.js';
 
 export class Viewer {
@@ -229,7 +230,8 @@ export class Viewer {
     return out.slice(0, limit);
   }
 
-  // Feature under CSS pixel (x, y): {tile, featureId, properties} or null.
+  // Feature under CSS pixel (x, y): {tile, featureId, properties} or null; properties
+  // gain `surface` (ground, wall, roof) when the tile has surface tags.
   pick(x, y) {
     const sx = this.canvas.width / (this.canvas.clientWidth || this.canvas.width);
     const sy = this.canvas.height / (this.canvas.clientHeight || this.canvas.height);
@@ -239,6 +241,10 @@ export class Viewer {
     if (!tile || tile.state !== TileState.LOADED) return null;
     const properties = featureProperties(tile.content, hit.featureId);
     if (!properties) return null;
+    const css = this.viewportCss();
+    const ray = pixelRay(cameraAt(this.rootCamera, this.canvas.width, this.canvas.height), x, y, css.width, css.height);
+    const surface = surfaceAlongRay(tile.content, tile.contentMatrix, hit.featureId, ray);
+    if (surface) properties.surface = surface;
     return { tile: tile.contentUri, featureId: hit.featureId, properties };
   }
 }
