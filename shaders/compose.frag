@@ -87,7 +87,7 @@ float groundShadow(ivec2 p, vec2 g, float t) {
 
 vec3 background(ivec2 p, float volume) {
   vec2 ndc = gl_FragCoord.xy / u_viewport * 2.0 - 1.0;
-  vec4 v = u_inv_projection * vec4(ndc, 1.0, 1.0);
+  vec4 v = u_inv_projection * vec4(ndc, -1.0, 1.0);  // on the near plane (no far plane: docs/rendering.md)
   vec3 dirView = normalize(v.xyz / v.w);
   vec3 dir = transpose(mat3(u_view)) * dirView;  // view → root frame (rotation)
   if (dir.z < -1e-4 && u_eye.z > 0.0) {

@@ -13,7 +13,7 @@ out vec4 o_color;
 
 void main() {
   vec2 ndc = gl_FragCoord.xy / u_viewport * 2.0 - 1.0;
-  vec4 v = u_inv_projection * vec4(ndc, 1.0, 1.0);
+  vec4 v = u_inv_projection * vec4(ndc, -1.0, 1.0);  // on the near plane (no far plane: docs/rendering.md)
   vec3 dir = v.xyz / v.w;                   // view space, from the eye
   vec3 n = mat3(u_view) * vec3(0.0, 0.0, 1.0);
   float d0 = -dot(n, u_view[3].xyz);        // plane: dot(n, x) + d0 = 0 (u_view[3]: the origin)

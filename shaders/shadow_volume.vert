@@ -1,11 +1,13 @@
 #version 300 es
 // Shadow volumes, vertex stage: extrusion of the light-independent form of
 // docs/tile-format.md "Shadow-volume primitive" (each vertex carries its face's
-// normal). A vertex whose face looks away from the sun goes to infinity along
-// the light, w = 0 (Everitt & Kilgard, "Practical and Robust Stenciled Shadow
-// Volumes", 2002); its depth is put just inside the far plane so that an
-// ordinary projection keeps it (an infinite far plane for those vertices only,
-// the others use the G-buffer's projection so depths match exactly).
+// normal; Everitt & Kilgard, "Practical and Robust Stenciled Shadow Volumes",
+// 2002). A vertex whose face looks away from the sun is moved along the light
+// until it lies below the ground plane z = 0 of the root frame: every receiver
+// (ground and buildings) is at or above it, so nothing beyond can be shadowed,
+// and the volume stays finite. Extruding to infinity (w = 0) instead made every
+// side triangle reach the clip boundary; the clipped long edges did not
+// rasterize watertight and left lines of false shadow along the light.
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;   // the face normal of this vertex
 
@@ -14,13 +16,22 @@ uniform mat4 u_projection;
 uniform mat4 u_view;
 uniform vec3 u_light_dir;                // towards the sun, root frame
 
+// How far below the ground the far cap lies (m): more than a depth step where
+// the ground is seen at a grazing angle, far away.
+const float kBelowGround = 4.0;
+// The longest extrusion (m), for a sun at or below the horizon.
+const float kMaxExtrusion = 20000.0;
+
 void main() {
   vec3 l = normalize(mat3(u_view) * u_light_dir);
   vec3 n = mat3(u_model_view) * a_normal;
   vec4 p = u_model_view * vec4(a_position, 1.0);
   if (dot(n, l) < 0.0) {
-    vec4 c = u_projection * vec4(-l, 0.0);
-    gl_Position = vec4(c.xy, c.w * (1.0 - 1e-6), c.w);
+    vec3 up = mat3(u_view) * vec3(0.0, 0.0, 1.0);       // root z in view space
+    float height = dot(up, p.xyz - u_view[3].xyz);       // above z = 0 (u_view[3]: the root origin)
+    float rise = dot(up, l);                             // sin(sun elevation)
+    float t = rise > 0.0 ? min((height + kBelowGround) / rise, kMaxExtrusion) : kMaxExtrusion;
+    gl_Position = u_projection * vec4(p.xyz - l * max(t, 0.0), 1.0);
   } else {
     // Lit faces are the near cap: moved into the solid by more than the depth
     // buffer's step at this distance, so they never shadow themselves.

@@ -1,10 +1,12 @@
 // The reference views shared by tests/e2e/reference.test.mjs and scripts/bench/render.mjs.
 // The first is the benchmark's: south of the centre of the Helsinki extract, looking
-// north-north-east over the blocks. The second looks back south, steeper, two tones.
+// north-north-east over the blocks. The last looks back south, steeper, two tones.
 export const REFERENCE_CAMERA = { lon: 24.9443, lat: 60.1626, height: 600, heading: 10, pitch: -35, fov: 45 };
 export const REFERENCE_SIZE = { width: 512, height: 512 };
 export const REFERENCE_VIEWS = [
   { name: 'default-north', style: 'default', camera: REFERENCE_CAMERA, ...REFERENCE_SIZE },
   { name: 'strokes-north', style: 'strokes', camera: REFERENCE_CAMERA, ...REFERENCE_SIZE },
+  // shadow volumes and soft ground shadows (the style's light), looking north
+  { name: 'shadows-north', style: 'shadows', camera: REFERENCE_CAMERA, ...REFERENCE_SIZE },
   { name: 'two-tone-south', style: 'two-tone', camera: { lon: 24.9455, lat: 60.1775, height: 600, heading: 185, pitch: -50, fov: 50 }, width: 480, height: 360 },
 ];

@@ -15,7 +15,7 @@ if(TARGET merian_render)
   add_library(shadow_truth STATIC shadow_truth_cgal.cpp)
   target_link_libraries(shadow_truth PUBLIC CGAL::CGAL)
   target_include_directories(shadow_truth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  add_executable(render_shadow_tests render_shadow_test.cpp
+  add_executable(render_shadow_tests render_shadow_test.cpp render_shadow_helsinki_test.cpp
                  ${PROJECT_SOURCE_DIR}/tiler/src/derive/shadow_volumes.cpp)
   target_link_libraries(render_shadow_tests PRIVATE merian_render shadow_truth GTest::gtest_main)
   target_compile_definitions(render_shadow_tests PRIVATE MERIAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -142,13 +142,14 @@ class ShadowScene : public ::testing::Test {
 Offscreen* ShadowScene::gl_ = nullptr;
 
 // Bounds from measurements on this scene at 256×256 (printed IoUs, OSMesa
-// llvmpipe): 0.988, 0.991, 0.998, 0.998 for 60°, 30°, 10°, 3°. The misses are
+// llvmpipe): 0.9965, 0.998, 0.9985, 0.998 for 60°, 30°, 10°, 3° (volumes ending
+// below the ground; 0.988-0.998 when they went to infinity). The misses are
 // pixels along shadow borders (the mask and the ray at the pixel centre differ
 // by at most a pixel) and the lit caps' inward bias (2 cm + depth steps).
 TEST_F(ShadowScene, IoUForSunElevations) {
   const MeshData scene = city();
   const MeshData volume = shadow_of(scene);
-  const std::pair<double, double> cases[] = {{60, 0.975}, {30, 0.975}, {10, 0.975}, {3, 0.975}};
+  const std::pair<double, double> cases[] = {{60, 0.99}, {30, 0.99}, {10, 0.99}, {3, 0.99}};
   for (const auto& [el, bound] : cases) {
     // sun from the east-north-east: shadows fall towards the camera (south-west)
     const Shot s = shoot("el" + std::to_string(int(el)), scene, volume, oblique(), sun_dir(60, el));
@@ -166,7 +167,7 @@ TEST_F(ShadowScene, CameraInsideAShadowVolume) {
   const FrameCamera cam = camera_at(eye, 30, -20, 60, 256, 256);
   const Shot s = shoot("inside", scene, volume, cam, sun);
   EXPECT_GT(s.truth_fraction, 0.2);  // the camera really is in shadow: the ground near it is dark
-  EXPECT_GE(s.iou, 0.97);
+  EXPECT_GE(s.iou, 0.995);  // measured 0.9998
 }
 
 TEST_F(ShadowScene, SunParallelToWalls) {
@@ -174,7 +175,7 @@ TEST_F(ShadowScene, SunParallelToWalls) {
   const MeshData volume = shadow_of(scene);
   for (double az : {270.0, 180.0}) {  // light along x (walls facing ±y), then along y
     const Shot s = shoot("parallel" + std::to_string(int(az)), scene, volume, oblique(), sun_dir(az, 25));
-    EXPECT_GE(s.iou, 0.96) << "azimuth " << az;
+    EXPECT_GE(s.iou, 0.99) << "azimuth " << az;  // measured 0.9964, 0.9966
   }
 }
 

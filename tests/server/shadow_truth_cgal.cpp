@@ -38,10 +38,10 @@ std::vector<uint8_t> ShadowTruth::mask(const glm::dmat4& view, const glm::dmat4&
   if (hit_ground) hit_ground->assign(out.size(), 0);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      // pixel centre, rows top-down
-      const glm::dvec4 ndc((x + 0.5) / w * 2 - 1, 1 - (y + 0.5) / h * 2, 1, 1);
-      glm::dvec4 far = inv * ndc;
-      const glm::dvec3 dir = glm::normalize(glm::dvec3(far) / far.w - eye);
+      // pixel centre on the near plane, rows top-down (the projection may have no far plane)
+      const glm::dvec4 ndc((x + 0.5) / w * 2 - 1, 1 - (y + 0.5) / h * 2, -1, 1);
+      glm::dvec4 near = inv * ndc;
+      const glm::dvec3 dir = glm::normalize(glm::dvec3(near) / near.w - eye);
       double best = 1e300;
       glm::dvec3 normal(0, 0, 1);
       bool ground = false;

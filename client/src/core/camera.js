@@ -70,7 +70,23 @@ export function perspective(fovY, aspect, near, far) {
   return m;
 }
 
-// Inverse of a perspective() matrix, in closed form.
+// Points at infinity project to depth 1 - INFINITE_EPSILON (server/src/render/camera.h).
+export const INFINITE_EPSILON = 1 / 1048576;
+
+// GLM tweakedInfinitePerspective: perspective() without a far plane (Everitt &
+// Kilgard 2002), so shadow volumes extruded to infinity project with the scene's matrix.
+export function infinitePerspective(fovY, aspect, near, epsilon = INFINITE_EPSILON) {
+  const t = Math.tan(fovY / 2);
+  const m = new Float64Array(16);
+  m[0] = 1 / (aspect * t);
+  m[5] = 1 / t;
+  m[10] = epsilon - 1;
+  m[11] = -1;
+  m[14] = (epsilon - 2) * near;
+  return m;
+}
+
+// Inverse of a perspective() or infinitePerspective() matrix, in closed form.
 export function inversePerspective(p) {
   const m = new Float64Array(16);
   m[0] = 1 / p[0];
@@ -99,7 +115,7 @@ export function cameraAt(cam, width, height) {
   const near = Math.max(1, eye[2] / 1000);
   const far = near * 1e5;
   const w = Math.max(1, width), h = Math.max(1, height);
-  const projection = perspective(fov * DEG, w / h, near, far);
+  const projection = infinitePerspective(fov * DEG, w / h, near);  // `far` only shades
   return {
     eye, forward, right, up, view, projection,
     inverseProjection: inversePerspective(projection),

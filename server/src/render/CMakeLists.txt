@@ -12,6 +12,7 @@ add_library(merian_render STATIC
   png.cpp
   style.cpp
   thumbnail.cpp
+  tile_mesh.cpp
   tileset.cpp)
 merian_target(merian_render)
 target_include_directories(merian_render

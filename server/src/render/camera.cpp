@@ -7,9 +7,6 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace merian::render {
-namespace {
-
-}  // namespace
 
 FrameCamera camera_at(const glm::dvec3& eye, double heading_deg, double pitch_deg, double fov, int width,
                       int height) {
@@ -30,7 +27,11 @@ FrameCamera camera_at(const glm::dvec3& eye, double heading_deg, double pitch_de
   c.fov = fov;
   c.width = std::max(width, 1);
   c.height = std::max(height, 1);
-  c.projection = glm::perspectiveRH_NO(glm::radians(fov), double(c.width) / double(c.height), c.near, c.far);
+  // No far plane (docs/rendering.md "Camera" step 4): shadow volumes extruded to
+  // infinity must project with the same matrix as the scene, or their depths
+  // drift from the ground's and long false shadows appear far away.
+  c.projection = glm::tweakedInfinitePerspective(glm::radians(fov), double(c.width) / double(c.height), c.near,
+                                                 kInfiniteEpsilon);
   return c;
 }
 

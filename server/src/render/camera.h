@@ -7,9 +7,16 @@
 
 namespace merian::render {
 
+// Points at infinity project to depth 1 - ε (Everitt & Kilgard 2002, "tweaked"
+// infinite projection): 2⁻²⁰ keeps them several 24-bit depth steps inside the
+// clip volume after float32 rounding in any GL implementation.
+inline constexpr double kInfiniteEpsilon = 1.0 / 1048576.0;
+
 struct FrameCamera {
   glm::dmat4 view{1.0}, projection{1.0};
   glm::dvec3 eye{0.0}, forward{0.0, 1.0, 0.0};  // root frame
+  // `far` is not a clip plane (the projection has none): it is the distance
+  // the shading passes treat as "nothing here" (edge map, fog).
   double near = 1, far = 1e5, fov = 45;          // fov vertical, degrees
   int width = 1, height = 1;
 };

@@ -7,9 +7,9 @@
 // every vertex carries the normal of the one face it belongs to. The caster's
 // own faces are the caps; every edge between two faces with different normals
 // gets a degenerate quad (a₁ b₁ from face 1, a₂ b₂ from face 2, same positions,
-// zero area). A vertex whose face looks away from the sun is moved to infinity
-// (w = 0) along the light: lit faces stay as the near cap, unlit faces collapse
-// into the point at infinity (a directional light's far cap), and exactly the
+// zero area). A vertex whose face looks away from the sun is moved along the
+// light to below the ground (in the limit, to infinity): lit faces stay as the
+// near cap, unlit faces become the far cap, and exactly the
 // silhouette edges' quads open into the volume's sides. That is closed and
 // consistently oriented only if the caster is a closed 2-manifold, so other
 // casters are repaired (welded) or left out.

@@ -1,0 +1,154 @@
+// Shadow volumes of the real Helsinki tiles (MERIAN_HELSINKI_TILESET: Draco
+// glbs with their MERIAN_shadow_volume primitives, as the server draws them)
+// against CPU ground truth over the same decoded building triangles
+// (tests/server/shadow_truth.h), for sun elevations 60°, 30°, 10° and 3°, and
+// from far away, where depth precision is thinnest.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "offscreen.h"
+#include "png.h"
+#include "render_test_util.h"
+#include "shadow_truth.h"
+#include "tile_mesh.h"
+#include "tileset.h"
+
+namespace merian::render {
+namespace {
+
+glm::dvec3 sun_dir(double az, double el) {
+  const double a = glm::radians(az), e = glm::radians(el);
+  return {std::sin(a) * std::cos(e), std::cos(a) * std::cos(e), std::sin(e)};
+}
+
+struct Tiles {
+  Tileset tileset;
+  std::vector<MeshData> meshes, shadows;  // per node with content (tile frame)
+  std::vector<int> nodes;
+  std::vector<float> triangles;           // every building triangle, root frame (z up)
+};
+
+class HelsinkiShadows : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const char* dir = std::getenv("MERIAN_HELSINKI_TILESET");
+    if (!dir || !std::filesystem::exists(std::filesystem::path(dir) / "tileset.json")) return;
+    auto ts = load_tileset(dir);
+    ASSERT_TRUE(ts.ok()) << ts.errors[0];
+    tiles_ = new Tiles{*ts.value, {}, {}, {}, {}};
+    for (size_t i = 0; i < tiles_->tileset.nodes.size(); ++i) {
+      const TileNode& n = tiles_->tileset.nodes[i];
+      if (n.content.empty()) continue;
+      auto m = load_tile_mesh(n.content);
+      auto s = load_tile_mesh(n.content, true);
+      ASSERT_TRUE(m.ok() && s.ok()) << n.content;
+      const glm::dmat4 model = n.transform * y_up_to_z_up();
+      for (uint32_t v : m.value->indices) {
+        const glm::dvec4 p = model * glm::dvec4(m.value->positions[3 * v], m.value->positions[3 * v + 1],
+                                                m.value->positions[3 * v + 2], 1.0);
+        tiles_->triangles.insert(tiles_->triangles.end(), {float(p.x), float(p.y), float(p.z)});
+      }
+      tiles_->meshes.push_back(std::move(*m.value));
+      tiles_->shadows.push_back(std::move(*s.value));
+      tiles_->nodes.push_back(int(i));
+    }
+    auto graph = load_pass_graph(test::source_dir() + "/shaders");
+    ASSERT_TRUE(graph.ok()) << graph.errors[0];
+    auto made = Offscreen::create(*graph.value);
+    ASSERT_TRUE(made.ok()) << made.errors[0];
+    gl_ = std::move(*made.value).release();
+    truth_ = new test::ShadowTruth(tiles_->triangles);
+  }
+  static void TearDownTestSuite() {
+    delete truth_;
+    delete gl_;
+    delete tiles_;
+    truth_ = nullptr, gl_ = nullptr, tiles_ = nullptr;
+  }
+  void SetUp() override {
+    if (!tiles_) GTEST_SKIP() << "MERIAN_HELSINKI_TILESET not set (scripts/tile-helsinki.sh makes it)";
+  }
+
+  struct Shot {
+    double iou = 0, rendered = 0, truth = 0;
+  };
+
+  // Every tile drawn (no selection: the truth sees every building too), volumes only.
+  Shot shoot(const std::string& name, const FrameCamera& cam, const glm::dvec3& sun) {
+    nlohmann::json style = test::style();
+    style["light"]["direction"] = {sun.x, sun.y, sun.z};
+    style["shadows"] = {{"volumes", 1}, {"ground", 0}};
+    EXPECT_TRUE(gl_->bind(cam.width, cam.height).ok());
+    std::vector<Drawable> ds;
+    for (size_t i = 0; i < tiles_->nodes.size(); ++i) {
+      const TileNode& n = tiles_->tileset.nodes[size_t(tiles_->nodes[i])];
+      auto mesh = gl_->mesh(n.content, [&] { return Result<MeshData>::success(tiles_->meshes[i]); });
+      auto sv = gl_->mesh(n.content + "|shadow", [&] { return Result<MeshData>::success(tiles_->shadows[i]); });
+      EXPECT_TRUE(mesh.ok() && sv.ok());
+      ds.push_back({*mesh.value, n.transform * y_up_to_z_up(), *sv.value});
+    }
+    auto img = gl_->render(ds, cam, style);
+    EXPECT_TRUE(img.ok()) << (img.ok() ? "" : img.errors[0]);
+    const auto m = gl_->runner().read_float("shadow_mask", 4);
+    const auto t = truth_->mask(cam.view, cam.projection, cam.width, cam.height, sun);
+    size_t inter = 0, uni = 0, r = 0, tt = 0;
+    std::vector<uint8_t> rgba(t.size() * 4, 255);
+    for (size_t i = 0; i < t.size(); ++i) {
+      const bool a = m[4 * i] > 0.5f, b = t[i] != 0;
+      inter += a && b, uni += a || b, r += a, tt += b;
+      rgba[4 * i] = a ? 0 : 255, rgba[4 * i + 2] = b ? 0 : 255, rgba[4 * i + 1] = (a && b) ? 0 : 255;
+    }
+    Shot s{uni ? double(inter) / double(uni) : 1.0, double(r) / double(t.size()), double(tt) / double(t.size())};
+    std::printf("%-22s IoU %.4f  rendered %.3f  truth %.3f\n", name.c_str(), s.iou, s.rendered, s.truth);
+    if (const char* dump = std::getenv("MERIAN_RENDER_DUMP")) {
+      auto png = encode_png(rgba, cam.width, cam.height);
+      std::ofstream(std::string(dump) + "/helsinki-shadow-" + name + ".png", std::ios::binary)
+          .write(reinterpret_cast<const char*>(png.data()), long(png.size()));
+      auto pic = encode_png(*img.value, cam.width, cam.height);
+      std::ofstream(std::string(dump) + "/helsinki-shadow-" + name + "-picture.png", std::ios::binary)
+          .write(reinterpret_cast<const char*>(pic.data()), long(pic.size()));
+    }
+    return s;
+  }
+
+  static FrameCamera camera(double lon, double lat, double height, double heading, double pitch, int w, int h) {
+    return make_camera(Camera{lon, lat, height, heading, pitch, 45}, tiles_->tileset.root_transform, w, h);
+  }
+
+  static Tiles* tiles_;
+  static Offscreen* gl_;
+  static test::ShadowTruth* truth_;
+};
+Tiles* HelsinkiShadows::tiles_ = nullptr;
+Offscreen* HelsinkiShadows::gl_ = nullptr;
+test::ShadowTruth* HelsinkiShadows::truth_ = nullptr;
+
+// Measured (OSMesa llvmpipe, 320×240, 7 tiles, 572 buildings): IoU 0.987, 0.990,
+// 0.992, 0.992 for 60°, 30°, 10°, 3°; the misses are shadow borders. With the
+// volumes extruded to infinity (w = 0) the same shots gave 0.40, 0.63, 0.87, 0.96:
+// lines of false shadow along the light from every building.
+TEST_F(HelsinkiShadows, IoUForSunElevations) {
+  const FrameCamera cam = camera(24.9445, 60.1655, 300, 10, -60, 320, 240);
+  for (const auto& [el, bound] : {std::pair{60.0, 0.975}, {30.0, 0.975}, {10.0, 0.975}, {3.0, 0.975}}) {
+    const Shot s = shoot("el" + std::to_string(int(el)), cam, sun_dir(290, el));
+    EXPECT_GE(s.iou, bound) << "sun elevation " << el;
+    EXPECT_GT(s.truth, 0.02) << "sun elevation " << el;
+  }
+}
+
+// From 700 m up, looking over the whole extract to the horizon: a depth step is
+// metres wide at the far end. Measured 0.904 (0.319 before the fix); far away a
+// building's shadow is a few pixels, so borders weigh more.
+TEST_F(HelsinkiShadows, FarAwayOverview) {
+  const FrameCamera cam = camera(24.9445, 60.1605, 700, 10, -35, 320, 200);
+  const Shot s = shoot("overview", cam, sun_dir(290, 25));
+  EXPECT_GE(s.iou, 0.88);
+  EXPECT_LT(s.rendered, s.truth * 1.05);  // no false shadow streaks
+}
+
+}  // namespace
+}  // namespace merian::render
