@@ -1,15 +1,23 @@
 #!/usr/bin/env bash
-# Shadow methods, speed against accuracy: ms per frame (OSMesa, 512²) and shadow-mask IoU
-# against CPU ray-cast ground truth for none / ground only / volumes / both at sun
-# elevations 60°, 30°, 10°, 3° → $OUT/shadows.json and $OUT/shadows.svg.
-#   MERIAN_BUILD_DIR  build directory (default build/); OUT defaults to <build>/bench
+# Shadow methods, speed against accuracy: ms per frame and shadow IoU against CPU
+# ray-cast ground truth for none / ground only / volumes / both at sun elevations
+# 60°, 30°, 10°, 3° — OSMesa on the box scene (512²) and on the Helsinki tiles
+# (640×480), the browser on the same Helsinki view — plus shadow-volume bytes per
+# building → $OUT/shadows.json and $OUT/shadows.svg (scripts/bench/shadows.mjs).
+#   MERIAN_BUILD_DIR         build directory (default build/); OUT defaults to <build>/bench
+#   MERIAN_HELSINKI_TILESET  the tiled extract (default <build>/test-data/helsinki)
+#   extra arguments go to shadows.mjs (--frames N, --no-browser)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
-BUILD_DIR=${MERIAN_BUILD_DIR:-$PWD/build}
-OUT=${OUT:-$BUILD_DIR/bench}
-BIN=$BUILD_DIR/tests/server/render_shadow_tests
+export MERIAN_BUILD_DIR=${MERIAN_BUILD_DIR:-$PWD/build}
+export MERIAN_HELSINKI_TILESET=${MERIAN_HELSINKI_TILESET:-$MERIAN_BUILD_DIR/test-data/helsinki}
+OUT=${OUT:-$MERIAN_BUILD_DIR/bench}
+BIN=$MERIAN_BUILD_DIR/tests/server/render_shadow_tests
 [ -x "$BIN" ] || { echo "bench/shadows: $BIN is not built (target render_shadow_tests)" >&2; exit 1; }
+./scripts/tile-helsinki.sh "$MERIAN_HELSINKI_TILESET" >/dev/null
 mkdir -p "$OUT"
-MERIAN_SHADOW_BENCH="$OUT/shadows.json" "$BIN" --gtest_filter='ShadowScene.Benchmark'
-node scripts/bench/shadows_chart.mjs "$OUT/shadows.json" "$OUT/shadows.svg"
-echo "bench/shadows: $OUT/shadows.json $OUT/shadows.svg"
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+MERIAN_SHADOW_BENCH="$TMP/boxes.json" MERIAN_SHADOW_BENCH_HELSINKI="$TMP/helsinki.json" \
+  "$BIN" --gtest_filter='*.Benchmark'
+node scripts/bench/shadows.mjs "$TMP/boxes.json" "$TMP/helsinki.json" "$OUT" "$@"

@@ -13,6 +13,7 @@
 #include "offscreen.h"
 #include "png.h"
 #include "render_test_util.h"
+#include "shadow_bench.h"
 #include "shadow_truth.h"
 #include "tile_mesh.h"
 #include "tileset.h"
@@ -77,12 +78,8 @@ class HelsinkiShadows : public ::testing::Test {
     double iou = 0, rendered = 0, truth = 0;
   };
 
-  // Every tile drawn (no selection: the truth sees every building too), volumes only.
-  Shot shoot(const std::string& name, const FrameCamera& cam, const glm::dvec3& sun) {
-    nlohmann::json style = test::style();
-    style["light"]["direction"] = {sun.x, sun.y, sun.z};
-    style["shadows"] = {{"volumes", 1}, {"ground", 0}};
-    EXPECT_TRUE(gl_->bind(cam.width, cam.height).ok());
+  // Every tile (no selection: the truth sees every building too), with its volumes.
+  static std::vector<Drawable> drawables() {
     std::vector<Drawable> ds;
     for (size_t i = 0; i < tiles_->nodes.size(); ++i) {
       const TileNode& n = tiles_->tileset.nodes[size_t(tiles_->nodes[i])];
@@ -91,7 +88,21 @@ class HelsinkiShadows : public ::testing::Test {
       EXPECT_TRUE(mesh.ok() && sv.ok());
       ds.push_back({*mesh.value, n.transform * y_up_to_z_up(), *sv.value});
     }
-    auto img = gl_->render(ds, cam, style);
+    return ds;
+  }
+
+  static nlohmann::json style_with_sun(const glm::dvec3& sun) {
+    nlohmann::json style = test::style();
+    style["light"]["direction"] = {sun.x, sun.y, sun.z};
+    return style;
+  }
+
+  // Volumes only.
+  Shot shoot(const std::string& name, const FrameCamera& cam, const glm::dvec3& sun) {
+    nlohmann::json style = style_with_sun(sun);
+    style["shadows"] = {{"volumes", 1}, {"ground", 0}};
+    EXPECT_TRUE(gl_->bind(cam.width, cam.height).ok());
+    auto img = gl_->render(drawables(), cam, style);
     EXPECT_TRUE(img.ok()) << (img.ok() ? "" : img.errors[0]);
     const auto m = gl_->runner().read_float("shadow_mask", 4);
     const auto t = truth_->mask(cam.view, cam.projection, cam.width, cam.height, sun);
@@ -148,6 +159,27 @@ TEST_F(HelsinkiShadows, FarAwayOverview) {
   const Shot s = shoot("overview", cam, sun_dir(290, 25));
   EXPECT_GE(s.iou, 0.88);
   EXPECT_LT(s.rendered, s.truth * 1.05);  // no false shadow streaks
+}
+
+// scripts/bench/shadows.sh: ms per frame and IoU per method (none, ground only,
+// volumes, both) on the real tiles, the reference view (tests/e2e/reference_view.mjs)
+// at 640×480, as JSON to $MERIAN_SHADOW_BENCH_HELSINKI.
+TEST_F(HelsinkiShadows, Benchmark) {
+  const char* out = std::getenv("MERIAN_SHADOW_BENCH_HELSINKI");
+  if (!out) GTEST_SKIP() << "set MERIAN_SHADOW_BENCH_HELSINKI=<file.json> to run";
+  const FrameCamera cam = camera(24.9443, 60.1626, 600, 10, -35, 640, 480);
+  nlohmann::json rows = nlohmann::json::array();
+  for (double el : {60.0, 30.0, 10.0, 3.0}) {
+    const glm::dvec3 sun = sun_dir(290, el);
+    const auto truth = truth_->mask(cam.view, cam.projection, cam.width, cam.height, sun);
+    ASSERT_TRUE(gl_->bind(cam.width, cam.height).ok());
+    const nlohmann::json r = test::shadow_method_rows(*gl_, drawables(), cam, style_with_sun(sun), truth, el, 5);
+    ASSERT_FALSE(r.is_null());
+    rows.insert(rows.end(), r.begin(), r.end());
+  }
+  nlohmann::json doc = {{"scene", "Helsinki, 7 tiles, reference view, 640x480, OSMesa llvmpipe"},
+                        {"sun_azimuth", 290}, {"rows", rows}};
+  std::ofstream(out) << doc.dump(2) << "\n";
 }
 
 }  // namespace

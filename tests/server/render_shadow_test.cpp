@@ -6,7 +6,6 @@
 // must not flood the picture.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
@@ -16,6 +15,7 @@
 #include "offscreen.h"
 #include "png.h"
 #include "render_test_util.h"
+#include "shadow_bench.h"
 #include "shadow_truth.h"
 
 namespace merian::render {
@@ -218,44 +218,18 @@ TEST_F(ShadowScene, Benchmark) {
   const MeshData volume = shadow_of(scene);
   const FrameCamera cam = oblique(512, 512);
   nlohmann::json rows = nlohmann::json::array();
-  const char* modes[] = {"none", "ground", "volumes", "both"};
   for (double el : {60.0, 30.0, 10.0, 3.0}) {
     const glm::dvec3 sun = sun_dir(60, el);  // as IoUForSunElevations
     test::ShadowTruth truth(triangles(scene));
-    std::vector<uint8_t> ground_px;
-    const auto gt = truth.mask(cam.view, cam.projection, cam.width, cam.height, sun, &ground_px);
-    for (int m = 0; m < 4; ++m) {
-      nlohmann::json style = test::style();
-      style["light"]["direction"] = {sun.x, sun.y, sun.z};
-      style["shadows"] = {{"volumes", m >= 2 ? 1 : 0}, {"ground", (m == 1 || m == 3) ? 1 : 0}};
-      ASSERT_TRUE(gl_->bind(cam.width, cam.height).ok());
-      auto mesh = gl_->mesh("bench/mesh", [&] { return Result<MeshData>::success(scene); });
-      auto sv = gl_->mesh("bench/shadow", [&] { return Result<MeshData>::success(volume); });
-      // passes that a mode does not need are dropped from the frame: none draws no
-      // volume (shadow = nullptr), ground draws no volume either
-      const GpuMesh* shadow = m >= 2 ? *sv.value : nullptr;
-      std::vector<Drawable> ds = {{*mesh.value, glm::dmat4(1.0), shadow}};
-      ASSERT_TRUE(gl_->render(ds, cam, style).ok());  // warm-up
-      const int frames = 5;
-      const auto t0 = std::chrono::steady_clock::now();
-      for (int f = 0; f < frames; ++f) ASSERT_TRUE(gl_->render(ds, cam, style).ok());
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / frames;
-      const auto vol = gl_->runner().read_float("shadow_mask", 4);
-      const auto gnd = gl_->runner().read_float("ground_shadow", 4);
-      const auto col = gl_->runner().read_float("gb_color", 4);
-      size_t inter = 0, uni = 0;
-      for (size_t i = 0; i < gt.size(); ++i) {
-        const bool on_ground = col[4 * i + 3] < 0.5f;
-        bool r = false;
-        if (m >= 2) r = r || vol[4 * i] > 0.5f;
-        if (m == 1 || m == 3) r = r || (on_ground && gnd[4 * i] > 0.5f);
-        inter += r && gt[i];
-        uni += r || gt[i];
-      }
-      const double iou = uni ? double(inter) / double(uni) : 1.0;
-      rows.push_back({{"elevation", el}, {"method", modes[m]}, {"ms_per_frame", ms}, {"iou", iou}});
-      std::printf("el %4.0f  %-8s %7.2f ms  IoU %.4f\n", el, modes[m], ms, iou);
-    }
+    const auto gt = truth.mask(cam.view, cam.projection, cam.width, cam.height, sun);
+    nlohmann::json style = test::style();
+    style["light"]["direction"] = {sun.x, sun.y, sun.z};
+    ASSERT_TRUE(gl_->bind(cam.width, cam.height).ok());
+    auto mesh = gl_->mesh("bench/mesh", [&] { return Result<MeshData>::success(scene); });
+    auto sv = gl_->mesh("bench/shadow", [&] { return Result<MeshData>::success(volume); });
+    const nlohmann::json r = test::shadow_method_rows(*gl_, {{*mesh.value, glm::dmat4(1.0), *sv.value}}, cam, style, gt, el, 5);
+    ASSERT_FALSE(r.is_null());
+    rows.insert(rows.end(), r.begin(), r.end());
   }
   nlohmann::json doc = {{"scene", "3 boxes, oblique camera, 512x512, OSMesa llvmpipe"}, {"rows", rows}};
   std::ofstream(out) << doc.dump(2) << "\n";
