@@ -53,6 +53,7 @@ add_library(merian_tiler_core STATIC
   src/model/heights.cpp
   src/model/building.cpp
   src/model/extrude.cpp
+  src/model/party_walls.cpp
   src/model/roofs.cpp
   src/model/roofs_shapes.cpp
   src/model/roofs_skeleton.cpp

@@ -4,6 +4,9 @@
 // says. Skips when the (licensed, not committed) model is absent.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "../../tiler/src/bench/roof_accuracy.h"
 #include "denhaag_data.h"
 
@@ -21,12 +24,20 @@ TEST(RoofAccuracy, SkeletonBeatsFlatOnDenHaagPitchedRoofs) {
   const auto skeleton = bench::score_method(*data.value, {"skeleton", 0}, opt);
   const auto flat = bench::score_method(*data.value, {"flat", 0}, opt);
   const double s = bench::median_rmse(skeleton, true), f = bench::median_rmse(flat, true);
-  // Measured 2026-12-13 (0.5 m grid, 573 non-flat parts): skeleton 0.885 m,
-  // flat 1.832 m median RMSE (ratio 0.48). Bound with headroom: 0.65 × flat
-  // and 1.1 m. (Most of the skeleton error is the gable ridge: Den Haag's
-  // row houses have it across the longest edge, we put it along.)
-  EXPECT_LT(s, 0.65 * f) << "skeleton " << s << " m vs flat " << f << " m";
-  EXPECT_LT(s, 1.1);
+  // Measured 2026-12-13 (0.5 m grid, 573 non-flat parts), median / p90 RMSE:
+  //   before party walls: skeleton 0.885 / 1.72 m (gabled 1.32 / 1.98 m), flat 1.832 / 2.63 m (ratio 0.48);
+  //   ridge from party walls (1,498 of 1,602 parts have some): skeleton 0.373 / 1.10 m (ratio 0.20),
+  //   gabled (289) 0.052 / 1.12 m.
+  // Bounds with headroom: 0.3 × flat and 0.55 m; gabled median below 0.2 m.
+  EXPECT_LT(s, 0.3 * f) << "skeleton " << s << " m vs flat " << f << " m";
+  EXPECT_LT(s, 0.55);
+  std::vector<double> gabled;
+  for (const auto& b : skeleton.buildings)
+    if (b.ok && b.roof_type == "1030") gabled.push_back(b.rmse);
+  ASSERT_GT(gabled.size(), 250u);
+  std::nth_element(gabled.begin(), gabled.begin() + gabled.size() / 2, gabled.end());
+  EXPECT_LT(gabled[gabled.size() / 2], 0.2) << "gabled roofs: the ridge direction from party walls";
+  EXPECT_GT(data.value->party_walls, 1200);
   // flat roofs of the model are flat at the ridge height: no error either way
   EXPECT_LT(bench::median_rmse(flat, false), 0.01);
   for (const auto& b : flat.buildings) EXPECT_EQ(b.method, "flat") << b.id;

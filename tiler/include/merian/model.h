@@ -88,6 +88,10 @@ struct Roof {
   double direction = -1;     // roof:direction, degrees clockwise from north; -1 if unknown
   std::string orientation;   // roof:orientation: "along", "across" or ""
   std::string colour;        // roof:colour as given
+  // Not a tag: the ridge direction (unit, ENU) from the party walls the footprint
+  // shares with neighbours (src/model/party_walls.cpp), perpendicular to them;
+  // {0, 0} when it shares none.
+  Vec2 party_ridge;
 };
 
 struct Building {

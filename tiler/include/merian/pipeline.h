@@ -74,6 +74,23 @@ Building build_building(const SourceBuilding& src, const Frame& frame,
 // (Simple 3D Buildings: the parts represent them). Returns how many.
 long apply_building_parts(std::vector<Building>& buildings);
 
+// Party walls (src/model/party_walls.cpp): outer footprint edges that are
+// collinear with, overlap and face an edge of another building's footprint
+// (terraced / row houses, semi-detached pairs). Per building, the party walls
+// grouped by direction; the longest group (at least `min_total` metres) gives
+// Roof::party_ridge, perpendicular to it: gabled roofs without
+// roof:direction / roof:orientation run their ridge from party wall to party
+// wall. Uniform grid over the edges; deterministic. Returns how many
+// buildings got a direction.
+struct PartyWallOptions {
+  double distance = 0.3;        // m: the other edge's ends at most this far from the edge's line
+  double angle_degrees = 5;     // anti-parallel within this angle
+  double min_overlap = 1.0;     // m of common length for a pair of edges to count
+  double min_total = 2.0;       // m of party wall in the winning direction
+  double group_degrees = 15;    // party walls within this angle form one direction
+};
+long find_party_walls(std::vector<Building>& buildings, const PartyWallOptions& opt = {});
+
 // Landmarks (--landmarks, src/model/landmarks.cpp): detailed CityJSON LoD2/LoD3
 // buildings that replace generated ones.
 struct Landmark {

@@ -43,6 +43,7 @@ struct Prepared {
   Counters invalid_tags;
   std::size_t parts = 0;
   long represented_by_parts = 0;
+  long party_wall_buildings = 0;  // buildings with Roof::party_ridge (find_party_walls)
   LandmarkStats landmarks;
   double read_ms = 0, repair_ms = 0, partition_ms = 0;
 };

@@ -11,8 +11,9 @@
 //   plausible            roof:shape removed, --default-roof plausible: what
 //                        the tiler guesses from an OSM-like footprint alone;
 //   skeleton_across      diagnostic: the normal chain with roof:orientation=across
-//                        (gable ridges across the longest edge instead of along
-//                        it — Dutch row houses are deep and narrow).
+//                        (gable ridges across the longest edge everywhere, party
+//                        walls or not — Dutch row houses are deep and narrow): how
+//                        close the party-wall rule comes to always turning it.
 // roofType 1130 (combination) and unknown codes give no roof:shape; the
 // skeleton methods then ask for "hipped" (the generic skeleton roof) so they
 // build a pitched roof where the truth has one.
@@ -117,12 +118,22 @@ Result<Dataset> load_truth(const std::string& path, const AccuracyOptions& opt) 
   const Frame frame = make_frame(*src.value);
   Dataset data;
   Counters invalid;
+  // party walls as the tiler finds them: over every footprint the run builds
+  std::vector<Building> built;
+  for (const SourceBuilding& sb : src.value->buildings) {
+    if (opt.parts_only && !sb.is_part) continue;
+    const auto it = objects.find(sb.source_id);
+    if (it == objects.end() || it->second->surfaces.empty()) continue;
+    built.push_back(build_building(sb, frame, RepairOptions{}, HeightOptions{}, invalid));
+  }
+  find_party_walls(built);
+  std::size_t next = 0;  // the same objects in the same order
   for (const SourceBuilding& sb : src.value->buildings) {
     if (opt.parts_only && !sb.is_part) continue;
     const auto it = objects.find(sb.source_id);
     if (it == objects.end() || it->second->surfaces.empty()) continue;  // outlines made of parts
     Truth t;
-    t.building = build_building(sb, frame, RepairOptions{}, HeightOptions{}, invalid);
+    t.building = std::move(built[next++]);
     if (t.building.footprint.empty()) { ++data.no_footprint; continue; }
     if (const std::string* rt = sb.tags.find("roofType")) t.roof_type = *rt;
     // the ground the producer measured the relative heights from, so that a
@@ -162,8 +173,12 @@ Result<Dataset> load_truth(const std::string& path, const AccuracyOptions& opt) 
       f.d = n.x * c.x + n.y * c.y + n.z * c.z;
       t.roof.push_back(std::move(f));
     }
-    if (t.roof.empty()) ++data.no_roof;
-    else data.parts.push_back(std::move(t));
+    if (t.roof.empty()) {
+      ++data.no_roof;
+    } else {
+      data.party_walls += t.building.roof.party_ridge.x != 0 || t.building.roof.party_ridge.y != 0;
+      data.parts.push_back(std::move(t));
+    }
   }
   return Result<Dataset>::success(std::move(data));
 }

@@ -58,6 +58,7 @@ struct Truth {
 };
 struct Dataset {
   std::vector<Truth> parts;
+  long party_walls = 0;  // parts with a party-wall ridge direction (find_party_walls over every part built)
   long no_footprint = 0, no_roof = 0;  // parts left out: footprint repaired away (< 0.5 m²), no non-vertical roof face
 };
 Result<Dataset> load_truth(const std::string& city_json, const AccuracyOptions& opt);

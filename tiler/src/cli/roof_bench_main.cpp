@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   methods.push_back({"skeleton_across", 0});
   json out = {{"input", input}, {"grid_m", opt.grid}, {"skeleton_workers", opt.skeleton_workers},
               {"parts", data.value->parts.size()},
+              {"party_wall_parts", data.value->party_walls},
               {"left_out", {{"no_footprint", data.value->no_footprint}, {"no_roof", data.value->no_roof}}},
               {"methods", json::array()}};
   for (const auto& m : methods) {

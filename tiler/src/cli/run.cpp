@@ -160,6 +160,8 @@ Result<Prepared> prepare(const TilerOptions& opt) {
     p.source_buildings += st.added;  // a landmark of its own is an input building object too
     src.inputs.push_back(path);
   }
+  // after parts and landmarks: the footprints that will be built
+  if (opt.roofs.lod2) p.party_wall_buildings = find_party_walls(p.buildings);
   p.repair_ms = ms_since(t);
 
   t = Clock::now();
@@ -284,6 +286,7 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
                  {"buildings_out", features_out},
                  {"parts", parts},
                  {"represented_by_parts", represented},
+                 {"party_wall_buildings", P.party_wall_buildings},
                  {"incomplete", incomplete.size()},
                  {"tiles", leaves.size()},
                  {"vertices", vertices},

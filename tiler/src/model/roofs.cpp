@@ -6,7 +6,9 @@
 //   flat                         flat cap at the top
 //   skillion                     one plane falling towards roof:direction (else towards the longest edge)
 //   gabled (+ saltbox, gambrel, round)   convex: two planes, ridge along the longest edge
-//                                (roof:orientation=across turns it, roof:direction sets the slopes' facing);
+//                                (roof:orientation=across turns it, roof:direction sets the slopes' facing;
+//                                untagged, a footprint with party walls runs it from party wall to party
+//                                wall: `ridge_from_party_walls`);
 //                                otherwise the skeleton with gable ends
 //   hipped (+ mansard, side_hipped, anything else)   straight skeleton
 //   half-hipped                  skeleton, gable walls up to half the roof height, small hips above
@@ -14,7 +16,7 @@
 // Mapped shapes are noted as fallback `roof_shape_approximated`. Without a
 // roof:shape tag the roof is `RoofOptions::default_shape`: "flat", or
 // "plausible" — small, simple footprints of houses get a gabled (elongated,
-// convex) or hipped roof (fallback `roof_shape_default`).
+// convex, or sharing party walls) or hipped roof (fallback `roof_shape_default`).
 //
 // Roof height: roof:height / roof:levels, else run × tan(roof:angle or the
 // default angle), at most max_roof_fraction of the building; the top stays at
@@ -57,6 +59,7 @@ Shape pick_shape(const Building& b, const RoofOptions& opt, RoofOutcome& o) {
     note(o, "roof_shape_default");
     const Ring& r = b.footprint[0].outer;
     if (!is_convex(r)) return Shape::hipped;
+    if (b.roof.party_ridge.x != 0 || b.roof.party_ridge.y != 0) return Shape::gabled;  // a terraced house
     const Vec2 u = longest_edge_direction(r);
     double lo = 1e300, hi = -1e300, lo2 = 1e300, hi2 = -1e300;
     for (const auto& p : r) {
@@ -148,6 +151,9 @@ bool build_lod2(const Building& b, const Vec3& origin, uint32_t fid, const RoofO
         along = {-d.y, d.x};
       } else if (b.roof.orientation == "across") {
         along = {-along.y, along.x};
+      } else if (b.roof.orientation.empty() && (b.roof.party_ridge.x != 0 || b.roof.party_ridge.y != 0)) {
+        along = b.roof.party_ridge;  // from party wall to party wall (party_walls.cpp)
+        note(o, "ridge_from_party_walls");
       }
       ok = roof_gable_convex(poly, along, b, opt, s) && emit_solid(s, origin, fid, mesh, why), m = "gable";
     }
