@@ -19,6 +19,7 @@ uniform sampler2D u_ground_shadow; // r coverage, g caster height (m)
 
 uniform mat4 u_view;
 uniform mat4 u_inv_projection;
+uniform mat4 u_projection;
 uniform vec3 u_eye;              // root frame
 uniform vec2 u_viewport;
 
@@ -41,7 +42,7 @@ uniform float u_shadow_volumes;    // 0 off, 1 on
 uniform int u_ground_mode;         // 0 none, 1 hard, 2 soft, 3 hatched
 uniform float u_shadow_intensity;  // 0..1
 uniform vec3 u_shadow_color;
-uniform float u_softness;          // penumbra width per metre of caster height
+uniform float u_softness;          // penumbra radius across the light per metre of caster height
 uniform float u_hatch_spacing;     // metres on the ground
 uniform float u_hatch_angle;       // degrees from east
 
@@ -51,9 +52,8 @@ float fogAmount(float dist) {
   return clamp((dist - u_fog_start) / max(u_fog_end - u_fog_start, 1e-3), 0.0, 1.0);
 }
 
-// Ground-shadow amount at pixel p (0..1) for the ground point g (root frame) at
-// distance t from the eye.
-float groundShadow(ivec2 p, vec2 g, float t) {
+// Ground-shadow amount at pixel p (0..1) for the ground point g (root frame).
+float groundShadow(ivec2 p, vec2 g) {
   vec2 cov = texelFetch(u_ground_shadow, p, 0).rg;
   if (u_ground_mode == 1) return step(0.5, cov.r);
   if (u_ground_mode == 3) {
@@ -64,21 +64,33 @@ float groundShadow(ivec2 p, vec2 g, float t) {
     return fract(s) < 0.34 ? 1.0 : 0.25;
   }
   if (u_ground_mode == 2) {
-    // penumbra: average coverage over a disc whose radius grows with the
-    // caster height found nearby (metres → pixels at this distance)
-    float pixel = 2.0 * t * u_inv_projection[1][1] / u_viewport.y;  // metres per pixel
+    // Penumbra of a disc light (after PCSS, Fernando 2005): the hard coverage
+    // averaged over the light's footprint on the ground around g — an ellipse of
+    // radius softness × h across the light and softness × h / sin(elevation)
+    // along it, where h is the height of the caster point (so the penumbra grows
+    // with the distance from the caster: zero at a wall's foot). It equals the
+    // visible fraction of a sun disc of angular radius softness × sin(elevation)
+    // (tests/server/render_shadow_test.cpp "SoftPenumbra").
     float h = cov.g;
     for (int i = 0; i < 8; ++i) {
       float ang = float(i) * 0.7853982;
       h = max(h, texelFetch(u_ground_shadow, p + ivec2(6.0 * vec2(cos(ang), sin(ang))), 0).g);
     }
-    float r = clamp(u_softness * h / max(pixel, 1e-3), 0.0, 12.0);
+    vec3 l = normalize(u_light_dir);
+    float flat_len = length(l.xy);
+    vec2 along = flat_len > 1e-4 ? l.xy / flat_len : vec2(1.0, 0.0);
+    vec2 across = vec2(-along.y, along.x);
+    float r = u_softness * h;
+    float stretch = 1.0 / max(l.z, 0.05);
     float sum = 0.0;
     for (int i = 0; i < 16; ++i) {
-      float ang = float(i) * 2.3999632;     // golden angle spiral
-      float rr = r * sqrt((float(i) + 0.5) / 16.0);
-      ivec2 q = p + ivec2(round(rr * vec2(cos(ang), sin(ang))));
-      sum += step(0.5, texelFetch(u_ground_shadow, q, 0).r);
+      float ang = float(i) * 2.3999632;     // golden angle spiral over the unit disc
+      vec2 o = sqrt((float(i) + 0.5) / 16.0) * vec2(cos(ang), sin(ang));
+      vec2 q = g + r * (along * o.x * stretch + across * o.y);
+      vec4 c = u_projection * (u_view * vec4(q, 0.0, 1.0));
+      ivec2 s = ivec2(floor((c.xy / c.w * 0.5 + 0.5) * u_viewport));
+      bool inside = c.w > 0.0 && all(greaterThanEqual(s, ivec2(0))) && all(lessThan(s, ivec2(u_viewport)));
+      sum += inside ? step(0.5, texelFetch(u_ground_shadow, s, 0).r) : 0.0;
     }
     return sum / 16.0;
   }
@@ -93,7 +105,7 @@ vec3 background(ivec2 p, float volume) {
   if (dir.z < -1e-4 && u_eye.z > 0.0) {
     float t = -u_eye.z / dir.z;
     vec3 g = u_eye + dir * t;
-    float s = max(volume, groundShadow(p, g.xy, t));
+    float s = max(volume, groundShadow(p, g.xy));
     vec3 ground = mix(u_ground_color, u_ground_color * u_shadow_color, u_shadow_intensity * s);
     return mix(ground, u_fog_color, fogAmount(t));
   }

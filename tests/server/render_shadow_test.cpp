@@ -6,6 +6,7 @@
 // must not flood the picture.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
@@ -207,6 +208,74 @@ TEST_F(ShadowScene, OpenVolumeDoesNotFloodThePicture) {
   in.indices.assign(scene.indices.begin() + 6, scene.indices.end());
   Mesh out;
   EXPECT_EQ(derive_shadow_volumes(in, {}, out).left_out, 1);
+}
+
+// Soft ground shadows against a disc light: the visible fraction of a sun disc of
+// angular radius softness × sin(elevation) (what compose.frag's ellipse average
+// models), ray-cast for 64 directions over the disc, on the ground pixels. The
+// soft mode must come much closer to it than the hard one in the penumbra band.
+// Measured (256², 30°, softness 0.05): over the 1,558 band pixels MAE soft 0.048
+// (0.073 with the earlier screen-space disc of the same radius), hard 0.239; over
+// all ground pixels 0.002 vs 0.006.
+TEST_F(ShadowScene, SoftPenumbraMatchesADiscLight) {
+  const MeshData scene = city();
+  const FrameCamera cam = oblique();
+  const double el = 30, softness = 0.05;
+  const glm::dvec3 sun = sun_dir(60, el);
+  auto amounts = [&](int mode, std::vector<uint8_t>* ground) {
+    nlohmann::json style = test::style();
+    style["light"]["direction"] = {sun.x, sun.y, sun.z};
+    style["shadows"] = {{"volumes", 0}, {"ground", mode}, {"intensity", 1}, {"color", {0.2, 0.2, 0.2}},
+                        {"softness", softness}};
+    style["background"]["ground"] = {1, 1, 1};
+    style["fog"] = {{"color", {1, 1, 1}}, {"start", 1e5}, {"end", 2e5}};
+    style["edges"]["strength"] = 0;
+    EXPECT_TRUE(gl_->bind(cam.width, cam.height).ok());
+    auto mesh = gl_->mesh("soft/mesh", [&] { return Result<MeshData>::success(scene); });
+    auto img = gl_->render({{*mesh.value, glm::dmat4(1.0), nullptr}}, cam, style);
+    EXPECT_TRUE(img.ok());
+    const auto col = gl_->runner().read_float("gb_color", 4);
+    std::vector<double> a(col.size() / 4, 0.0);
+    if (ground) ground->assign(a.size(), 0);
+    for (size_t i = 0; i < a.size(); ++i) {
+      // ground colour 1 - 0.8 × amount (intensity 1, colour 0.2)
+      a[i] = std::clamp((1.0 - (*img.value)[4 * i] / 255.0) / 0.8, 0.0, 1.0);
+      if (ground) (*ground)[i] = col[4 * i + 3] < 0.5f;
+    }
+    return a;
+  };
+  std::vector<uint8_t> ground;
+  const auto soft = amounts(2, &ground), hard = amounts(1, nullptr);
+  // the disc light: 64 directions, golden-angle spiral over the disc
+  const double alpha = softness * std::sin(glm::radians(el));
+  const glm::dvec3 u = glm::normalize(glm::cross(sun, glm::dvec3(0, 0, 1))), v = glm::cross(u, sun);
+  test::ShadowTruth truth(triangles(scene));
+  std::vector<double> visible(soft.size(), 0.0);
+  const int n = 64;
+  for (int k = 0; k < n; ++k) {
+    const double rho = alpha * std::sqrt((k + 0.5) / n), th = 2.3999632 * k;
+    const glm::dvec3 d = glm::normalize(sun + rho * (std::cos(th) * u + std::sin(th) * v));
+    const auto m = truth.mask(cam.view, cam.projection, cam.width, cam.height, d);
+    for (size_t i = 0; i < m.size(); ++i) visible[i] += m[i] ? 1.0 / n : 0.0;
+  }
+  double band_soft = 0, band_hard = 0, all_soft = 0, all_hard = 0;
+  size_t band = 0, all = 0;
+  for (size_t i = 0; i < soft.size(); ++i) {
+    if (!ground[i]) continue;
+    ++all;
+    all_soft += std::abs(soft[i] - visible[i]), all_hard += std::abs(hard[i] - visible[i]);
+    if (visible[i] > 0.02 && visible[i] < 0.98) {
+      ++band;
+      band_soft += std::abs(soft[i] - visible[i]), band_hard += std::abs(hard[i] - visible[i]);
+    }
+  }
+  ASSERT_GT(band, 500u) << "the disc light gives a penumbra band";
+  band_soft /= double(band), band_hard /= double(band), all_soft /= double(all), all_hard /= double(all);
+  std::printf("penumbra band %zu px: MAE soft %.3f hard %.3f; all ground %zu px: soft %.3f hard %.3f\n", band,
+              band_soft, band_hard, all, all_soft, all_hard);
+  EXPECT_LT(band_soft, 0.5 * band_hard);
+  EXPECT_LT(band_soft, 0.065);
+  EXPECT_LT(all_soft, all_hard);
 }
 
 // scripts/bench/shadows.sh: ms per frame and IoU per method (none, ground only,
