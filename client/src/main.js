@@ -4,7 +4,7 @@
 // setStyle(s), status(), ready} for tests and embedding.
 import { parseViewerParams } from './core/params.js';
 import { Viewer } from './ui/viewer.js';
-import { createPanel } from './ui/panel.js';
+import { createPanel, instantOf, sunLightAt } from './ui/panel.js';
 import { createInfoBox } from './ui/info.js';
 import { loadDracoDecoder } from './ui/draco.js';
 
@@ -130,6 +130,12 @@ async function main() {
       fetchJson(`/styles/${params.style}.json`, 'style'),
       loadDracoDecoder('/vendor/draco3d/'),
     ]);
+    // time=: the sun over the camera's place lights the view, as on /thumbnail.png
+    if (params.time && params.camera) {
+      const sun = sunLightAt(params.time, params.camera);
+      if (sun) style = { ...style, light: { ...style.light, direction: sun.direction } };
+      else console.warn('merian: the sun is below the horizon at time= over this view; keeping the style light');
+    }
     const { createNprRenderer } = await gpu;
     renderer = await createNprRenderer(gl, { style, shaderBase: '/shaders/' });
   } catch (err) {
@@ -149,7 +155,15 @@ async function main() {
   panel = createPanel(container, style, (s) => {
     const r = viewer.setStyle(s);
     if (!r.ok) console.warn(`merian: style rejected: ${r.error}`);
-  }, { lon: params.lon, lat: params.lat });
+  }, { ...viewer.camera, utc: params.time ? instantOf(params.time) : undefined });
+  if (params.time && !params.camera) {
+    // no camera in the URL: the place is the framed view's
+    const sun = sunLightAt(params.time, viewer.camera);
+    if (sun) {
+      const lit = { ...style, light: { ...style.light, direction: sun.direction } };
+      if (viewer.setStyle(lit).ok) panel.setStyle(lit);
+    }
+  }
   resolveReady(viewer);
 }
 

@@ -51,3 +51,16 @@ test('sun date/time → light direction (SPA; Helsinki midsummer noon is high in
   assert.ok(n.elevation < 0);
   assert.ok(Math.abs(lightToAngles(n.direction).elevation - 0.5) < 1e-9);
 });
+
+test('time= rule: the sun over the place at that instant, null below the horizon', async () => {
+  const { sunLightAt, instantOf } = await import('../../client/src/ui/panel.js');
+  const { parseDateTime } = await import('../../client/src/core/sun.js');
+  const t = parseDateTime('2026-06-21T20:15+03:00');
+  assert.equal(instantOf(t).toISOString(), '2026-06-21T17:15:00.000Z');
+  const s = sunLightAt(t, { lon: 24.9443, lat: 60.1626 });
+  // a midsummer evening in Helsinki: low in the west-north-west
+  assert.ok(s.elevation > 5 && s.elevation < 20, `elevation ${s.elevation}`);
+  assert.ok(s.azimuth > 280 && s.azimuth < 310, `azimuth ${s.azimuth}`);
+  assert.ok(Math.abs(lightToAngles(s.direction).elevation - s.elevation) < 1e-9);
+  assert.equal(sunLightAt(parseDateTime('2026-12-21T00:00Z'), { lon: 24.94, lat: 60.17 }), null);
+});

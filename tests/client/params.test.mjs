@@ -29,6 +29,16 @@ test('bad values are errors naming the parameter', () => {
   assert.match(parseViewerParams('?w=0&h=10').error, /w=0/);
 });
 
+test('time= as the thumbnail takes it; malformed is an error naming it', () => {
+  const r = parseViewerParams('?time=2026-06-21T20:15%2B03:00');
+  assert.ok(r.ok, r.error);
+  assert.deepEqual(r.value.time, { year: 2026, month: 6, day: 21, hour: 20, minute: 15, second: 0, timezone: 3 });
+  assert.equal(parseViewerParams('?time=2026-06-21T17:15Z').value.time.timezone, 0);
+  assert.equal(parseViewerParams('').value.time, null);
+  assert.match(parseViewerParams('?time=21.6.2026').error, /time=21\.6\.2026/);
+  assert.match(parseViewerParams('?time=2026-13-01T10:00').error, /time=/);
+});
+
 import { geodeticToEcefDeg, ecefToGeodeticDeg } from '../../client/src/core/geodesy.js';
 
 test('geodetic ↔ ECEF round trip (WGS84)', () => {

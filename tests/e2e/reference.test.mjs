@@ -19,7 +19,7 @@ const tilesetDir = helsinkiTileset();
 const skip = !(tilesetDir && existsSync(path.join(tilesetDir, 'tileset.json'))) && `no Helsinki tileset at ${tilesetDir} (MERIAN_HELSINKI_TILESET)`;
 
 const query = (view) => new URLSearchParams({
-  tileset: 'helsinki', style: view.style, w: String(view.width), h: String(view.height),
+  tileset: 'helsinki', style: view.style, w: String(view.width), h: String(view.height), ...(view.time ? { time: view.time } : {}),
   ...Object.fromEntries(Object.entries(view.camera).map(([k, v]) => [k, String(v)])),
 }).toString();
 

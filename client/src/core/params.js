@@ -1,9 +1,12 @@
 // Viewer URL parameters (docs/team-brief.md "The viewer URL"):
-//   ?tileset=<name>&lon=&lat=&height=&heading=&pitch=&fov=&style=<name>&w=&h=&maxSse=
-// Returns {ok, value: {tileset, style, camera|null, width|null, height|null, maxSse|null}, warnings}.
+//   ?tileset=<name>&lon=&lat=&height=&heading=&pitch=&fov=&style=<name>&w=&h=&maxSse=&time=
+// Returns {ok, value: {tileset, style, camera|null, width|null, height|null, maxSse|null,
+// time|null}, warnings}. `time` is the thumbnail's (docs/server.md): the sun at that
+// instant lights the view instead of the style's light.
 // A camera is given only when lon, lat and height are all present; heading/pitch/fov
 // default to 0 / -45 / 45.
 import { ok, fail } from './result.js';
+import { parseDateTime } from './sun.js';
 
 const NAME_RE = /^[A-Za-z0-9_.-]+$/;
 
@@ -33,6 +36,11 @@ export function parseViewerParams(search) {
   const style = q.get('style') || 'default';
   if (!NAME_RE.test(tileset)) return fail(`URL parameter tileset=${tileset} is not a plain name`);
   if (!NAME_RE.test(style)) return fail(`URL parameter style=${style} is not a plain name`);
+  let time = null;
+  if (q.has('time') && q.get('time') !== '') {
+    time = parseDateTime(q.get('time'));
+    if (!time) return fail(`URL parameter time=${q.get('time')} must be YYYY-MM-DDTHH:MM[:SS][Z|±HH:MM]`);
+  }
   const v = Object.fromEntries(Object.entries(fields).map(([k, f]) => [k, f.value]));
   let camera = null;
   const given = ['lon', 'lat', 'height'].filter((k) => v[k] !== undefined);
@@ -51,5 +59,6 @@ export function parseViewerParams(search) {
     width: sized ? Math.round(v.w) : null,
     height: sized ? Math.round(v.h) : null,
     maxSse: v.maxSse ?? null,
+    time,
   }, warnings);
 }

@@ -4,10 +4,23 @@
 // Light direction convention: the style's light.direction is a root-frame vector
 // (x east, y north, z up) pointing toward the light; azimuth is clockwise from north.
 
-import { sunPosition } from '../core/sun.js';
+import { sunDirectionEnu, sunPosition } from '../core/sun.js';
 import { addStrokeControls } from './stroke_controls.js';
 
 const DEG = Math.PI / 180;
+
+// The thumbnail's time= rule (docs/server.md): the sun at instant t (parseDateTime's
+// fields) over the place, or null when it is below the horizon there.
+export function sunLightAt(t, place) {
+  const s = sunPosition(t, { lat: place.lat, lon: place.lon });
+  if (!(s.elevation > 0)) return null;
+  return { ...s, direction: sunDirectionEnu(s.azimuth, s.elevation) };
+}
+
+// The UT instant of parseDateTime's fields, as a Date.
+export function instantOf(t) {
+  return new Date(Date.UTC(t.year, t.month - 1, t.day, t.hour, t.minute, Math.floor(t.second)) - t.timezone * 3600e3);
+}
 
 // Light direction of the sun at a place and UT instant (NREL SPA, core/sun.js); the
 // sun below the horizon is clamped to 0.5° (a map keeps a light; its shadows get long).
@@ -51,7 +64,8 @@ export function setToneCount(style, n) {
   return s;
 }
 
-// place: {lon, lat} of the view, for the sun's date/time controls (omitted: none).
+// place: {lon, lat} of the view, for the sun's date/time controls (omitted: none);
+// place.utc (a Date, optional) is the instant they start at (default: now).
 export function createPanel(container, initialStyle, onChange, place = null) {
   let style = structuredClone(initialStyle);
   const root = document.createElement('form');
@@ -83,7 +97,7 @@ export function createPanel(container, initialStyle, onChange, place = null) {
 
   let sunDate = null, sunTime = null, sunLabel = null;
   if (place && Number.isFinite(place.lon) && Number.isFinite(place.lat)) {
-    const now = new Date();
+    const now = place.utc instanceof Date ? place.utc : new Date();
     sunDate = row('Sun date', input('date', { name: 'sun-date', value: now.toISOString().slice(0, 10) }));
     sunTime = row('Time (UTC)', input('range', { name: 'sun-time', min: 0, max: 1439, step: 5,
       value: String(now.getUTCHours() * 60 + now.getUTCMinutes()) }));
