@@ -150,6 +150,12 @@ async function checkViewer(name, query, { minDrawn }) {
     await page.locator('.merian-panel input[name="tone-0"]').fill('#ff0000');
     await whenIdle(page);
     assert.deepEqual(await page.evaluate(() => window.merianViewer.style.tones.colors[0]), [1, 0, 0]);
+    // The sun's date/time: midsummer 10:20 UT over the view is high in the south.
+    await page.locator('.merian-panel input[name="sun-date"]').fill('2026-06-21');
+    await page.locator('.merian-panel input[name="sun-time"]').fill(String(10 * 60 + 20));
+    await whenIdle(page);
+    const sunLit = await page.evaluate(() => window.merianViewer.style.light.direction);
+    assert.ok(sunLit[1] < -0.4 && sunLit[2] > 0.75, `sun direction ${sunLit}`);
 
     // An invalid style is refused with the reasons, the picture stays.
     if (!stubGl) { // the stub renderer does not validate styles
