@@ -57,6 +57,7 @@ add_library(merian_tiler_core STATIC
   src/model/roofs.cpp
   src/model/roofs_shapes.cpp
   src/model/roofs_skeleton.cpp
+  src/model/roofs_curved.cpp
   src/model/roofs_mesh.cpp
   src/model/landmarks.cpp
   src/model/skeleton_pool.cpp

@@ -115,7 +115,7 @@ void generate(const std::string& cat, Rng& g, std::vector<Ring>& outers, std::ve
 }
 
 const char* kCategories[] = {"near_collinear", "mm_edges", "spikes", "combs", "hole_near_shell", "curves", "huge_coordinates", "random"};
-const char* kShapes[] = {"hipped", "gabled", "half-hipped", "pyramidal", "skillion"};
+const char* kShapes[] = {"hipped", "gabled", "half-hipped", "pyramidal", "skillion", "mansard", "gambrel", "dome", "onion"};
 
 bool inside_prism(const std::vector<Polygon>& fp, const Vec2& q, double tol) {
   for (const auto& p : fp) {
@@ -153,7 +153,7 @@ TEST(RoofsFuzz, EveryGeneratedFootprintGivesAClosedSolidInsideItsPrism) {
       if (b.footprint.empty()) continue;  // nothing with area: the tiler emits a row without geometry
       b.height = g.in(4, 40);
       b.min_height = g.next() < 0.2 ? g.in(0, b.height / 2) : 0;
-      b.roof.shape = kShapes[i % 5];
+      b.roof.shape = kShapes[i % (sizeof kShapes / sizeof *kShapes)];
       b.roof.height = g.next() < 0.5 ? g.in(0.5, 8) : 0;
       b.roof.direction = g.next() < 0.3 ? g.in(0, 360) : -1;
       for (const auto& p : b.footprint) b.area += geo2::signed_area(p.outer);

@@ -5,14 +5,18 @@
 //
 //   flat                         flat cap at the top
 //   skillion                     one plane falling towards roof:direction (else towards the longest edge)
-//   gabled (+ saltbox, gambrel, round)   convex: two planes, ridge along the longest edge
+//   gabled (+ saltbox, round)    convex: two planes, ridge along the longest edge
 //                                (roof:orientation=across turns it, roof:direction sets the slopes' facing;
 //                                untagged, a footprint with party walls runs it from party wall to party
 //                                wall: `ridge_from_party_walls`);
 //                                otherwise the skeleton with gable ends
-//   hipped (+ mansard, side_hipped, anything else)   straight skeleton
+//   hipped (+ side_hipped, anything else)   straight skeleton
+//   gambrel, mansard             the gabled / hipped roof with two slopes (roofs_curved.cpp: break at
+//                                0.3 of the run lifted to 0.7 of the roof height); else the one-slope roof
+//   dome, onion                  surface of revolution (roofs_curved.cpp) over a footprint star-shaped
+//                                from its centroid (method "revolution"); else pyramidal, approximated
 //   half-hipped                  skeleton, gable walls up to half the roof height, small hips above
-//   pyramidal (+ dome, onion, cone, tented)   one apex at the centroid; skeleton if not star-shaped
+//   pyramidal (+ cone, tented)   one apex at the centroid; skeleton if not star-shaped
 // Mapped shapes are noted as fallback `roof_shape_approximated`. Without a
 // roof:shape tag the roof is `RoofOptions::default_shape`: "flat", or
 // "plausible" — small, simple footprints of houses get a gabled (elongated,
@@ -41,7 +45,7 @@ void note(RoofOutcome& o, const char* reason) {
   if (std::find(o.fallbacks.begin(), o.fallbacks.end(), reason) == o.fallbacks.end()) o.fallbacks.emplace_back(reason);
 }
 
-enum class Shape { flat, skillion, gabled, hipped, half_hipped, pyramidal };
+enum class Shape { flat, skillion, gabled, hipped, half_hipped, pyramidal, gambrel, mansard, dome, onion };
 
 bool residential(const std::string& b, double area) {
   static constexpr std::array<std::string_view, 12> kinds = {
@@ -74,9 +78,13 @@ Shape pick_shape(const Building& b, const RoofOptions& opt, RoofOutcome& o) {
   if (s == "hipped") return Shape::hipped;
   if (s == "half-hipped") return Shape::half_hipped;
   if (s == "pyramidal") return Shape::pyramidal;
+  if (s == "gambrel") return Shape::gambrel;
+  if (s == "mansard") return Shape::mansard;
+  if (s == "dome") return Shape::dome;
+  if (s == "onion") return Shape::onion;
   note(o, "roof_shape_approximated");
-  if (s == "saltbox" || s == "gambrel" || s == "round") return Shape::gabled;
-  if (s == "dome" || s == "onion" || s == "cone" || s == "tented") return Shape::pyramidal;
+  if (s == "saltbox" || s == "round") return Shape::gabled;
+  if (s == "cone" || s == "tented") return Shape::pyramidal;
   return Shape::hipped;
 }
 
@@ -130,6 +138,17 @@ bool build_lod2(const Building& b, const Vec3& origin, uint32_t fid, const RoofO
     Solid s;
     bool ok = false;
     std::string m;
+    // mansard / gambrel: the constant-slope solid with the break; else that solid, approximated
+    auto emit = [&](Solid& sol) {
+      if (shape == Shape::mansard || shape == Shape::gambrel) {
+        Solid two = sol;
+        std::string w;
+        if (roof_two_slope(two, w) && emit_solid(two, origin, fid, mesh, why)) return true;
+        o.detail = w.empty() ? why : w;
+        note(o, "roof_shape_approximated");
+      }
+      return emit_solid(sol, origin, fid, mesh, why);
+    };
     if (shape == Shape::flat) {
       if (!flat(poly)) { broken = true; break; }
       method = "flat";
@@ -142,9 +161,14 @@ bool build_lod2(const Building& b, const Vec3& origin, uint32_t fid, const RoofO
       }();
       roof_skillion(poly, d, b, opt, s);
       ok = emit_solid(s, origin, fid, mesh, why), m = "skillion";
-    } else if (shape == Shape::pyramidal && roof_pyramid(poly, b, opt, s)) {
+    } else if ((shape == Shape::dome || shape == Shape::onion) &&
+               roof_revolution(poly, shape == Shape::dome ? dome_profile() : onion_profile(), b, opt, s, why)) {
+      ok = emit_solid(s, origin, fid, mesh, why), m = "revolution";
+    } else if ((shape == Shape::pyramidal || shape == Shape::dome || shape == Shape::onion) &&
+               roof_pyramid(poly, b, opt, s)) {
+      if (shape != Shape::pyramidal) o.detail = why, note(o, "roof_shape_approximated");
       ok = emit_solid(s, origin, fid, mesh, why), m = "pyramid";
-    } else if (shape == Shape::gabled && poly.holes.empty() && is_convex(poly.outer)) {
+    } else if ((shape == Shape::gabled || shape == Shape::gambrel) && poly.holes.empty() && is_convex(poly.outer)) {
       Vec2 along = longest_edge_direction(poly.outer);
       if (b.roof.direction >= 0) {
         const Vec2 d = compass(b.roof.direction);
@@ -155,18 +179,19 @@ bool build_lod2(const Building& b, const Vec3& origin, uint32_t fid, const RoofO
         along = b.roof.party_ridge;  // from party wall to party wall (party_walls.cpp)
         note(o, "ridge_from_party_walls");
       }
-      ok = roof_gable_convex(poly, along, b, opt, s) && emit_solid(s, origin, fid, mesh, why), m = "gable";
+      ok = roof_gable_convex(poly, along, b, opt, s) && emit(s), m = "gable";
     }
     if (!ok) {
-      const SkeletonRoof kind = shape == Shape::gabled        ? SkeletonRoof::gabled
+      if (shape == Shape::dome || shape == Shape::onion) o.detail = why, note(o, "roof_shape_approximated");
+      const SkeletonRoof kind = shape == Shape::gabled || shape == Shape::gambrel ? SkeletonRoof::gabled
                                 : shape == Shape::half_hipped ? SkeletonRoof::half_hipped
                                                               : SkeletonRoof::hipped;
-      if (skeleton_solid(poly, kind, b, opt, s, o) && emit_solid(s, origin, fid, mesh, why)) {
+      if (skeleton_solid(poly, kind, b, opt, s, o) && emit(s)) {
         ok = true, m = "skeleton";
       } else {
         Polygon simple{simplify_ring(poly.outer, opt.simplify_tolerance), {}};
         for (const auto& h : poly.holes) simple.holes.push_back(simplify_ring(h, opt.simplify_tolerance));
-        if (skeleton_solid(simple, kind, b, opt, s, o) && emit_solid(s, origin, fid, mesh, why)) {
+        if (skeleton_solid(simple, kind, b, opt, s, o) && emit(s)) {
           ok = true, m = "skeleton_simplified";
           note(o, "roof_simplified");
         }
@@ -179,7 +204,7 @@ bool build_lod2(const Building& b, const Vec3& origin, uint32_t fid, const RoofO
       m = "flat";
     }
     // the building's method: the least exact one any of its polygons took
-    static constexpr std::array<std::string_view, 6> rank = {"flat", "skeleton_simplified", "skeleton", "skillion", "pyramid", "gable"};
+    static constexpr std::array<std::string_view, 7> rank = {"flat", "skeleton_simplified", "skeleton", "skillion", "pyramid", "gable", "revolution"};
     auto r = [&](const std::string& x) { return std::find(rank.begin(), rank.end(), x) - rank.begin(); };
     if (method.empty() || r(m) < r(method)) method = m;
   }

@@ -1,7 +1,8 @@
 // Shared by the LoD2 roof files (roofs.cpp, roofs_shapes.cpp,
-// roofs_skeleton.cpp, roofs_mesh.cpp); not a public interface.
+// roofs_skeleton.cpp, roofs_curved.cpp, roofs_mesh.cpp); not a public interface.
 #pragma once
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "merian/pipeline.h"
@@ -49,6 +50,22 @@ bool roof_gable_convex(const Polygon& p, Vec2 along, const Building& b, const Ro
 bool is_convex(const Ring& r);
 // Direction of the longest edge of the outer ring (unit).
 Vec2 longest_edge_direction(const Ring& r);
+
+// ---- two-slope and curved roofs (roofs_curved.cpp)
+// Mansard / gambrel from a constant-slope roof (hipped skeleton, gabled): every
+// face cut at 0.3 of the rise and lifted piecewise, the break at 0.7 of the roof
+// height (steep below, flat-ish above). False (s untouched) if a face crosses
+// the break more than once.
+bool roof_two_slope(Solid& s, std::string& why);
+// Surface of revolution: `profile` (r, h) from (1, 0) at the eaves to (0, 1) at
+// the apex, r falling; rings of the outer ring scaled by r about its centroid at
+// eaves + h × roof height. Untagged roof height: roof:angle 45° over the largest
+// centroid–edge distance. False for holes or a footprint not star-shaped from
+// its centroid.
+bool roof_revolution(const Polygon& p, const std::vector<std::pair<double, double>>& profile, const Building& b,
+                     const RoofOptions& opt, Solid& s, std::string& why);
+std::vector<std::pair<double, double>> dome_profile();   // quarter circle, 12 rings
+std::vector<std::pair<double, double>> onion_profile();  // bulb with a concave neck to a point
 
 // ---- skeleton (roofs_skeleton.cpp)
 enum class SkeletonRoof { hipped, gabled, half_hipped };
