@@ -11,7 +11,6 @@
 #include <fstream>
 
 #include "offscreen.h"
-#include "png.h"
 #include "render_test_util.h"
 #include "shadow_bench.h"
 #include "shadow_truth.h"
@@ -107,22 +106,15 @@ class HelsinkiShadows : public ::testing::Test {
     const auto m = gl_->runner().read_float("shadow_mask", 4);
     const auto t = truth_->mask(cam.view, cam.projection, cam.width, cam.height, sun);
     size_t inter = 0, uni = 0, r = 0, tt = 0;
-    std::vector<uint8_t> rgba(t.size() * 4, 255);
+    std::vector<uint8_t> rendered(t.size());
     for (size_t i = 0; i < t.size(); ++i) {
       const bool a = m[4 * i] > 0.5f, b = t[i] != 0;
+      rendered[i] = a;
       inter += a && b, uni += a || b, r += a, tt += b;
-      rgba[4 * i] = a ? 0 : 255, rgba[4 * i + 2] = b ? 0 : 255, rgba[4 * i + 1] = (a && b) ? 0 : 255;
     }
     Shot s{uni ? double(inter) / double(uni) : 1.0, double(r) / double(t.size()), double(tt) / double(t.size())};
     std::printf("%-22s IoU %.4f  rendered %.3f  truth %.3f\n", name.c_str(), s.iou, s.rendered, s.truth);
-    if (const char* dump = std::getenv("MERIAN_RENDER_DUMP")) {
-      auto png = encode_png(rgba, cam.width, cam.height);
-      std::ofstream(std::string(dump) + "/helsinki-shadow-" + name + ".png", std::ios::binary)
-          .write(reinterpret_cast<const char*>(png.data()), long(png.size()));
-      auto pic = encode_png(*img.value, cam.width, cam.height);
-      std::ofstream(std::string(dump) + "/helsinki-shadow-" + name + "-picture.png", std::ios::binary)
-          .write(reinterpret_cast<const char*>(pic.data()), long(pic.size()));
-    }
+    test::dump_shadow_comparison("helsinki-shadow-" + name, rendered, t, *img.value, cam.width, cam.height);
     return s;
   }
 

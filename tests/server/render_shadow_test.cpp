@@ -14,7 +14,6 @@
 
 #include "merian/shadow_volume.h"
 #include "offscreen.h"
-#include "png.h"
 #include "render_test_util.h"
 #include "shadow_bench.h"
 #include "shadow_truth.h"
@@ -114,20 +113,7 @@ class ShadowScene : public ::testing::Test {
     s.truth_fraction = double(t) / double(s.mask.size());
     std::printf("%-24s IoU %.4f  rendered %.3f  truth %.3f\n", name.c_str(), s.iou, s.rendered_fraction,
                 s.truth_fraction);
-    if (const char* dump = std::getenv("MERIAN_RENDER_DUMP")) {
-      std::vector<uint8_t> rgba(s.mask.size() * 4, 255);
-      for (size_t i = 0; i < s.mask.size(); ++i) {
-        rgba[4 * i] = s.mask[i] ? 0 : 255;      // rendered: cyan/blue
-        rgba[4 * i + 2] = s.truth[i] ? 0 : 255;  // truth: yellow; both: black-ish green
-        rgba[4 * i + 1] = (s.mask[i] && s.truth[i]) ? 0 : 255;
-      }
-      auto png = encode_png(rgba, cam.width, cam.height);
-      std::ofstream(std::string(dump) + "/shadow-" + name + ".png", std::ios::binary)
-          .write(reinterpret_cast<const char*>(png.data()), long(png.size()));
-      auto pic = encode_png(*img.value, cam.width, cam.height);
-      std::ofstream(std::string(dump) + "/shadow-" + name + "-picture.png", std::ios::binary)
-          .write(reinterpret_cast<const char*>(pic.data()), long(pic.size()));
-    }
+    test::dump_shadow_comparison("shadow-" + name, s.mask, s.truth, *img.value, cam.width, cam.height);
     return s;
   }
 

@@ -1,5 +1,6 @@
 // Shared helpers of the render tests: a cube mesh, the default style, the pass graph.
 #pragma once
+#include <cstdlib>
 #include <fstream>
 #include <string>
 
@@ -8,6 +9,7 @@
 
 #include "pass_graph.h"
 #include "pass_runner.h"
+#include "png.h"
 
 namespace merian::render::test {
 
@@ -50,6 +52,28 @@ inline glm::dvec2 project(const FrameCamera& cam, glm::dvec3 p) {
   glm::dvec4 c = cam.projection * cam.view * glm::dvec4(p, 1.0);
   glm::dvec3 ndc = glm::dvec3(c) / c.w;
   return {(ndc.x * 0.5 + 0.5) * cam.width, (0.5 - ndc.y * 0.5) * cam.height};
+}
+
+// With MERIAN_RENDER_DUMP=<dir> set: <dir>/<name>.png compares a rendered shadow
+// mask with the truth (cyan rendered only, yellow truth only, black both) and
+// <dir>/<name>-picture.png is the picture. Masks: 1 = shadowed, rows top-down.
+inline void dump_shadow_comparison(const std::string& name, const std::vector<uint8_t>& rendered,
+                                   const std::vector<uint8_t>& truth, const std::vector<uint8_t>& picture,
+                                   int width, int height) {
+  const char* dir = std::getenv("MERIAN_RENDER_DUMP");
+  if (!dir) return;
+  std::vector<uint8_t> rgba(rendered.size() * 4, 255);
+  for (size_t i = 0; i < rendered.size(); ++i) {
+    rgba[4 * i] = rendered[i] ? 0 : 255;
+    rgba[4 * i + 1] = (rendered[i] && truth[i]) ? 0 : 255;
+    rgba[4 * i + 2] = truth[i] ? 0 : 255;
+  }
+  using Out = std::pair<std::string, const std::vector<uint8_t>*>;
+  for (const auto& [file, pixels] : {Out{name + ".png", &rgba}, Out{name + "-picture.png", &picture}}) {
+    const auto png = encode_png(*pixels, width, height);
+    std::ofstream(std::string(dir) + "/" + file, std::ios::binary)
+        .write(reinterpret_cast<const char*>(png.data()), long(png.size()));
+  }
 }
 
 }  // namespace merian::render::test
