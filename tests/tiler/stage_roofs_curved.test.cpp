@@ -160,3 +160,31 @@ TEST(RoofsCurved, FootprintsTheShapeCannotTakeFallBack) {
   EXPECT_NE(c.outcome.method, "revolution");
   EXPECT_TRUE(noted(c.outcome, "roof_shape_approximated"));
 }
+
+TEST(RoofsCurved, RoundIsABarrelVaultAlongTheRidge) {
+  const Built r = build(house(rect(12, 6), "round"));
+  EXPECT_EQ(r.outcome.method, "barrel");
+  EXPECT_TRUE(r.outcome.fallbacks.empty());
+  EXPECT_NEAR(r.max_z, 10, 1e-4);
+  EXPECT_NEAR(r.max_wall_z, 10, 1e-4);  // the end walls arch up to the crown
+  EXPECT_EQ(r.roof_planes.size(), 12u);
+  // ridge along the 12 m edge: a half ellipse across the 6 m (3 m half width, 4 m rise)
+  std::size_t half = 0;
+  for (const Vec3& v : r.roof) {
+    const double s = (v.y - 3) / 3;
+    EXPECT_NEAR(v.z, 6 + 4 * std::sqrt(std::max(0.0, 1 - s * s)), 1e-3) << v.y;
+    half += std::fabs(std::fabs(s) - 0.5) < 1e-6;
+  }
+  EXPECT_GT(half, 0u);  // 60°: at half the half width, √3/2 of the rise
+  // across turns the vault
+  Building b = house(rect(12, 6), "round");
+  b.roof.orientation = "across";
+  for (const Vec3& v : build(b).roof) {
+    const double s = (v.x - 6) / 6;
+    EXPECT_NEAR(v.z, 6 + 4 * std::sqrt(std::max(0.0, 1 - s * s)), 1e-3) << v.x;
+  }
+  // concave: the gabled skeleton roof, approximated
+  const Built l = build(house({{{0, 0}, {20, 0}, {20, 8}, {8, 8}, {8, 20}, {0, 20}}, {}}, "round"));
+  EXPECT_EQ(l.outcome.method, "skeleton");
+  EXPECT_TRUE(noted(l.outcome, "roof_shape_approximated"));
+}

@@ -115,7 +115,7 @@ void generate(const std::string& cat, Rng& g, std::vector<Ring>& outers, std::ve
 }
 
 const char* kCategories[] = {"near_collinear", "mm_edges", "spikes", "combs", "hole_near_shell", "curves", "huge_coordinates", "random"};
-const char* kShapes[] = {"hipped", "gabled", "half-hipped", "pyramidal", "skillion", "mansard", "gambrel", "dome", "onion"};
+const char* kShapes[] = {"hipped", "gabled", "half-hipped", "pyramidal", "skillion", "mansard", "gambrel", "dome", "onion", "round"};
 
 bool inside_prism(const std::vector<Polygon>& fp, const Vec2& q, double tol) {
   for (const auto& p : fp) {

@@ -148,7 +148,7 @@ struct RoofOptions {
 };
 // How a building's geometry was made, for the report and the metadata.
 struct RoofOutcome {
-  std::string method;                   // "lod1", "flat", "skeleton", "skeleton_simplified", "skillion", "pyramid", "gable", "revolution"
+  std::string method;                   // "lod1", "flat", "skeleton", "skeleton_simplified", "skillion", "pyramid", "gable", "barrel", "revolution"
   std::vector<std::string> fallbacks;   // reasons taken on the way (docs/tile-format.md)
   std::string detail;                   // the last failure's explanation (debugging, tests)
 };

@@ -5,7 +5,7 @@
 //
 //   flat                         flat cap at the top
 //   skillion                     one plane falling towards roof:direction (else towards the longest edge)
-//   gabled (+ saltbox, round)    convex: two planes, ridge along the longest edge
+//   gabled (+ saltbox)           convex: two planes, ridge along the longest edge
 //                                (roof:orientation=across turns it, roof:direction sets the slopes' facing;
 //                                untagged, a footprint with party walls runs it from party wall to party
 //                                wall: `ridge_from_party_walls`);
@@ -13,6 +13,8 @@
 //   hipped (+ side_hipped, anything else)   straight skeleton
 //   gambrel, mansard             the gabled / hipped roof with two slopes (roofs_curved.cpp: break at
 //                                0.3 of the run lifted to 0.7 of the roof height); else the one-slope roof
+//   round                        barrel vault along the ridge (as gabled) over a convex footprint
+//                                (roofs_curved.cpp, method "barrel"); else gabled, approximated
 //   dome, onion                  surface of revolution (roofs_curved.cpp) over a footprint star-shaped
 //                                from its centroid (method "revolution"); else pyramidal, approximated
 //   half-hipped                  skeleton, gable walls up to half the roof height, small hips above
@@ -45,7 +47,7 @@ void note(RoofOutcome& o, const char* reason) {
   if (std::find(o.fallbacks.begin(), o.fallbacks.end(), reason) == o.fallbacks.end()) o.fallbacks.emplace_back(reason);
 }
 
-enum class Shape { flat, skillion, gabled, hipped, half_hipped, pyramidal, gambrel, mansard, dome, onion };
+enum class Shape { flat, skillion, gabled, hipped, half_hipped, pyramidal, gambrel, mansard, dome, onion, round };
 
 bool residential(const std::string& b, double area) {
   static constexpr std::array<std::string_view, 12> kinds = {
@@ -82,8 +84,9 @@ Shape pick_shape(const Building& b, const RoofOptions& opt, RoofOutcome& o) {
   if (s == "mansard") return Shape::mansard;
   if (s == "dome") return Shape::dome;
   if (s == "onion") return Shape::onion;
+  if (s == "round") return Shape::round;
   note(o, "roof_shape_approximated");
-  if (s == "saltbox" || s == "round") return Shape::gabled;
+  if (s == "saltbox") return Shape::gabled;
   if (s == "cone" || s == "tented") return Shape::pyramidal;
   return Shape::hipped;
 }
@@ -168,7 +171,8 @@ bool build_lod2(const Building& b, const Vec3& origin, uint32_t fid, const RoofO
                roof_pyramid(poly, b, opt, s)) {
       if (shape != Shape::pyramidal) o.detail = why, note(o, "roof_shape_approximated");
       ok = emit_solid(s, origin, fid, mesh, why), m = "pyramid";
-    } else if ((shape == Shape::gabled || shape == Shape::gambrel) && poly.holes.empty() && is_convex(poly.outer)) {
+    } else if ((shape == Shape::gabled || shape == Shape::gambrel || shape == Shape::round) && poly.holes.empty() &&
+               is_convex(poly.outer)) {
       Vec2 along = longest_edge_direction(poly.outer);
       if (b.roof.direction >= 0) {
         const Vec2 d = compass(b.roof.direction);
@@ -179,11 +183,18 @@ bool build_lod2(const Building& b, const Vec3& origin, uint32_t fid, const RoofO
         along = b.roof.party_ridge;  // from party wall to party wall (party_walls.cpp)
         note(o, "ridge_from_party_walls");
       }
-      ok = roof_gable_convex(poly, along, b, opt, s) && emit(s), m = "gable";
+      if (shape == Shape::round) {
+        ok = roof_barrel(poly, along, b, opt, s, why) && emit_solid(s, origin, fid, mesh, why), m = "barrel";
+        if (!ok) o.detail = why, note(o, "roof_shape_approximated");
+      }
+      if (!ok) ok = roof_gable_convex(poly, along, b, opt, s) && emit(s), m = "gable";
     }
     if (!ok) {
-      if (shape == Shape::dome || shape == Shape::onion) o.detail = why, note(o, "roof_shape_approximated");
-      const SkeletonRoof kind = shape == Shape::gabled || shape == Shape::gambrel ? SkeletonRoof::gabled
+      if (shape == Shape::dome || shape == Shape::onion || shape == Shape::round) {
+        if (!why.empty()) o.detail = why;
+        note(o, "roof_shape_approximated");
+      }
+      const SkeletonRoof kind = shape == Shape::gabled || shape == Shape::gambrel || shape == Shape::round ? SkeletonRoof::gabled
                                 : shape == Shape::half_hipped ? SkeletonRoof::half_hipped
                                                               : SkeletonRoof::hipped;
       if (skeleton_solid(poly, kind, b, opt, s, o) && emit(s)) {
@@ -204,7 +215,7 @@ bool build_lod2(const Building& b, const Vec3& origin, uint32_t fid, const RoofO
       m = "flat";
     }
     // the building's method: the least exact one any of its polygons took
-    static constexpr std::array<std::string_view, 7> rank = {"flat", "skeleton_simplified", "skeleton", "skillion", "pyramid", "gable", "revolution"};
+    static constexpr std::array<std::string_view, 8> rank = {"flat", "skeleton_simplified", "skeleton", "skillion", "pyramid", "gable", "barrel", "revolution"};
     auto r = [&](const std::string& x) { return std::find(rank.begin(), rank.end(), x) - rank.begin(); };
     if (method.empty() || r(m) < r(method)) method = m;
   }

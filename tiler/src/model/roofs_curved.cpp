@@ -6,6 +6,9 @@
 //                      over kBreakRun of the run), flat-ish above. Each face is cut
 //                      by the plane z = break of the linear roof (a straight chord,
 //                      z is affine on a planar face), so every piece stays planar.
+//   round              a barrel vault along the ridge over a convex footprint: strips
+//                      between lines parallel to the ridge at a half circle's equal
+//                      angles, each strip one plane (the chord of the arc).
 //   dome, onion        a surface of revolution over a star-shaped footprint: rings
 //                      of the outer ring scaled about its centroid (r) at heights
 //                      (h) along the profile; trapezoids between rings are planar
@@ -126,6 +129,74 @@ bool roof_revolution(const Polygon& p, const std::vector<std::pair<double, doubl
       if (k + 1 == k_apex) s.roof.push_back({{point(k, i), point(k, i + 1), point(k_apex, 0)}, {}});
       else s.roof.push_back({{point(k, i), point(k, i + 1), point(k + 1, i + 1), point(k + 1, i)}, {}});
     }
+  return true;
+}
+
+bool roof_barrel(const Polygon& p, Vec2 along, const Building& b_in, const RoofOptions& opt, Solid& s, std::string& why) {
+  if (!p.holes.empty() || !is_convex(p.outer)) return why = "barrel roof: footprint not convex", false;
+  const Vec2 v{-along.y, along.x};  // across the ridge
+  auto across_of = [&](const Vec2& q) { return q.x * v.x + q.y * v.y; };
+  double lo = 1e300, hi = -1e300;
+  for (const auto& q : p.outer) lo = std::min(lo, across_of(q)), hi = std::max(hi, across_of(q));
+  const double c = 0.5 * (lo + hi), w = 0.5 * (hi - lo);
+  if (!(w > 0.05)) return why = "barrel roof: too narrow", false;
+  Building b = b_in;
+  if (!(b.roof.height > 0) && !(b.roof.angle > 0)) b.roof.angle = 45;  // untagged: a half circle
+  const Levels l = roof_levels(b, w, opt);
+  // the lines across the vault: a half circle in kSteps equal angles
+  constexpr int kSteps = 12;
+  std::vector<double> at(kSteps + 1), z(kSteps + 1);
+  for (int j = 0; j <= kSteps; ++j) {
+    const double t = j * M_PI / kSteps;
+    at[j] = j == 0 ? lo : j == kSteps ? hi : c - w * std::cos(t);
+    z[j] = j == 0 || j == kSteps ? l.eaves : j * 2 == kSteps ? l.top : l.eaves + (l.top - l.eaves) * std::sin(t);
+  }
+  // the ring with every crossing inserted; σ: the across position, exactly at[j] on a line
+  struct V {
+    Vec2 q;
+    double sigma;
+    int line;  // j if on line j, else -1
+  };
+  std::vector<V> ring;
+  const std::size_t n = p.outer.size();
+  auto classify = [&](const Vec2& q) {
+    const double a = across_of(q);
+    for (int j = 0; j <= kSteps; ++j)
+      if (std::fabs(a - at[j]) < 1e-6) return V{q, at[j], j};
+    return V{q, a, -1};
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const V va = classify(p.outer[i]), vb = classify(p.outer[(i + 1) % n]);
+    ring.push_back(va);
+    // crossings strictly between, in order along the edge, from the lower end so both
+    // directions of an edge would give the same points
+    const V& e0 = va.sigma < vb.sigma ? va : vb;
+    const V& e1 = va.sigma < vb.sigma ? vb : va;
+    std::vector<V> cuts;
+    for (int j = 0; j <= kSteps; ++j) {
+      if (!(at[j] > e0.sigma && at[j] < e1.sigma) || j == e0.line || j == e1.line) continue;
+      const double t = (at[j] - e0.sigma) / (e1.sigma - e0.sigma);
+      cuts.push_back({{e0.q.x + t * (e1.q.x - e0.q.x), e0.q.y + t * (e1.q.y - e0.q.y)}, at[j], j});
+    }
+    if (va.sigma > vb.sigma) std::reverse(cuts.begin(), cuts.end());
+    ring.insert(ring.end(), cuts.begin(), cuts.end());
+  }
+  auto height = [&](const V& x) {
+    if (x.line >= 0) return z[x.line];
+    int j = 0;
+    while (j + 1 < kSteps && at[j + 1] < x.sigma) ++j;
+    return z[j] + (x.sigma - at[j]) / (at[j + 1] - at[j]) * (z[j + 1] - z[j]);
+  };
+  s.footprint = p;
+  s.bottom = l.bottom;
+  s.roof.clear();
+  for (int j = 0; j < kSteps; ++j) {
+    RoofFace f;
+    for (const V& x : ring)
+      if (x.sigma >= at[j] && x.sigma <= at[j + 1]) f.outer.push_back({x.q.x, x.q.y, height(x)});
+    if (f.outer.size() < 3) return why = "barrel roof: empty strip", false;
+    s.roof.push_back(std::move(f));
+  }
   return true;
 }
 

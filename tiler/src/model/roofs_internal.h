@@ -64,6 +64,9 @@ bool roof_two_slope(Solid& s, std::string& why);
 // its centroid.
 bool roof_revolution(const Polygon& p, const std::vector<std::pair<double, double>>& profile, const Building& b,
                      const RoofOptions& opt, Solid& s, std::string& why);
+// Barrel vault along `along` (unit) over a convex footprint without holes: a half
+// circle across (12 planar strips); untagged roof height: 45° over the half width.
+bool roof_barrel(const Polygon& p, Vec2 along, const Building& b, const RoofOptions& opt, Solid& s, std::string& why);
 std::vector<std::pair<double, double>> dome_profile();   // quarter circle, 12 rings
 std::vector<std::pair<double, double>> onion_profile();  // bulb with a concave neck to a point
 
