@@ -95,3 +95,14 @@ TEST(Heights, RoofShapeKeptAsGivenInvalidCounted) {
   EXPECT_EQ(o.invalid.get("roof:shape"), 1);
   EXPECT_EQ(heights({{"roof:shape", "gabled"}}).invalid.get("roof:shape"), 0);
 }
+
+TEST(Heights, RoofColourNormalisedUnreadableCounted) {
+  EXPECT_EQ(heights({{"roof:colour", "#A0522D"}}).b.roof.colour, "#a0522d");
+  EXPECT_EQ(heights({{"roof:colour", "#f80"}}).b.roof.colour, "#ff8800");
+  EXPECT_EQ(heights({{"roof:colour", " Grey "}}).b.roof.colour, "#808080");
+  EXPECT_TRUE(heights({{"roof:colour", "#80808"}}).b.roof.colour.empty());
+  const auto o = heights({{"roof:colour", "tiles"}});
+  EXPECT_TRUE(o.b.roof.colour.empty());
+  EXPECT_EQ(o.invalid.get("roof:colour"), 1);
+  EXPECT_TRUE(heights({}).b.roof.colour.empty());
+}

@@ -26,9 +26,10 @@ using namespace merian;
 // 2026-12-13: geometry (main Draco buffer) 182.7, outline 138.8, npr_edges 152.6,
 // shadow (volume Draco buffer) 432.4, properties 66.2, container (JSON chunk, headers,
 // padding) 50.1, surfaces 13.0 — total 1,035.7 (1,022.7 before surface tags, against
-// the old single budget of 1,024).
+// the old single budget of 1,024). With the roof_colour property: properties 70.6,
+// container 52.7 (its schema entry), total 1,043.4.
 constexpr double BUDGET_GEOMETRY = 192, BUDGET_OUTLINE = 146, BUDGET_NPR = 160, BUDGET_SHADOW = 454,
-                 BUDGET_PROPERTIES = 70, BUDGET_CONTAINER = 53, BUDGET_SURFACES = 14;
+                 BUDGET_PROPERTIES = 74, BUDGET_CONTAINER = 56, BUDGET_SURFACES = 14;
 
 namespace {
 
@@ -263,15 +264,15 @@ TEST_F(Helsinki, SurfaceTagsMatchTheFaces) {
       const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
       for (uint32_t k : {a, b, c}) {
         const float ny = p.normals[3 * k + 1];  // glTF y is up
-        if (s == 2) EXPECT_GT(ny, 0.05f) << rel << " roof vertex " << k << " does not face up";
-        if (s == 1) EXPECT_LT(std::fabs(ny), 0.01f) << rel << " wall vertex " << k << " is not vertical";
-        if (s == 0) EXPECT_LT(ny, -0.999f) << rel << " ground vertex " << k << " does not face down";
+        if (s == 2) { EXPECT_GT(ny, 0.05f) << rel << " roof vertex " << k << " does not face up"; }
+        if (s == 1) { EXPECT_LT(std::fabs(ny), 0.01f) << rel << " wall vertex " << k << " is not vertical"; }
+        if (s == 0) { EXPECT_LT(ny, -0.999f) << rel << " ground vertex " << k << " does not face down"; }
       }
       if (len < 0.5) continue;  // below 0.25 m²: quantisation tilts slivers
       const double gy = n[1] / len;
-      if (s == 2) EXPECT_GT(gy, 0.05) << rel << " roof triangle " << i / 3;
-      if (s == 1) EXPECT_LT(std::fabs(gy), 0.01) << rel << " wall triangle " << i / 3;
-      if (s == 0) EXPECT_LT(gy, -0.999) << rel << " ground triangle " << i / 3;
+      if (s == 2) { EXPECT_GT(gy, 0.05) << rel << " roof triangle " << i / 3; }
+      if (s == 1) { EXPECT_LT(std::fabs(gy), 0.01) << rel << " wall triangle " << i / 3; }
+      if (s == 0) { EXPECT_LT(gy, -0.999) << rel << " ground triangle " << i / 3; }
     }
   }
   EXPECT_GT(count[0], 0u);

@@ -1,6 +1,6 @@
 // The picked building's properties, as a definition list; textContent only (OSM
 // tag values are untrusted text).
-const ORDER = ['name', 'source_id', 'building', 'surface', 'height', 'min_height', 'levels', 'roof_shape', 'fallbacks'];
+const ORDER = ['name', 'source_id', 'building', 'surface', 'height', 'min_height', 'levels', 'roof_shape', 'roof_colour', 'fallbacks'];
 
 export function createInfoBox(container) {
   const box = document.createElement('aside');

@@ -87,7 +87,7 @@ struct Roof {
   double angle = -1;         // roof:angle, degrees; -1 if unknown
   double direction = -1;     // roof:direction, degrees clockwise from north; -1 if unknown
   std::string orientation;   // roof:orientation: "along", "across" or ""
-  std::string colour;        // roof:colour as given
+  std::string colour;        // roof:colour as "#rrggbb", "" if none or unreadable
   // Not a tag: the ridge direction (unit, ENU) from the party walls the footprint
   // shares with neighbours (src/model/party_walls.cpp), perpendicular to them;
   // {0, 0} when it shares none.
@@ -176,7 +176,7 @@ struct TileNode {
 
 // One row of the property table (docs/tile-format.md).
 struct FeatureRow {
-  std::string source_id, name, building, roof_shape, fallbacks;
+  std::string source_id, name, building, roof_shape, roof_colour, fallbacks;
   float height = 0, min_height = 0;
   int16_t levels = -1;
 };

@@ -113,6 +113,7 @@ TileContent leaf_content(TileNode& leaf, const std::vector<Building>& bs, const 
     row.name = b.name;
     row.building = b.building;
     row.roof_shape = b.roof.shape;
+    row.roof_colour = b.roof.colour;
     std::vector<std::string> fb = b.fallbacks;
     fb.insert(fb.end(), roof.fallbacks.begin(), roof.fallbacks.end());
     if (!extra.empty()) fb.push_back(extra);

@@ -23,6 +23,10 @@
 namespace merian {
 namespace {
 
+// roof:colour as "#rrggbb" (lower case): "#rgb", "#rrggbb" or a colour name of
+// the OSM wiki's Key:colour list (the common CSS names). Empty when unreadable.
+std::string normalise_colour(std::string_view raw);
+
 std::string_view trim(std::string_view s) {
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
@@ -143,11 +147,37 @@ void resolve_heights(const Tags& tags, const HeightOptions& opt, Building& b, Co
     if (*o == "along" || *o == "across") b.roof.orientation = *o;
     else invalid.add("roof:orientation");
   }
-  if (const std::string* c = tags.find("roof:colour")) b.roof.colour = *c;
+  if (const std::string* c = tags.find("roof:colour")) {
+    b.roof.colour = normalise_colour(*c);
+    if (b.roof.colour.empty()) invalid.add("roof:colour");
+  }
   if (const std::string* shape = tags.find("roof:shape")) {
     b.roof.shape = *shape;
     if (std::find(kRoofShapes.begin(), kRoofShapes.end(), *shape) == kRoofShapes.end()) invalid.add("roof:shape");
   }
 }
 
+namespace {
+
+std::string normalise_colour(std::string_view raw) {
+  std::string v(trim(raw));
+  for (char& ch : v) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  static constexpr std::array<std::pair<std::string_view, std::string_view>, 24> names = {{
+      {"black", "#000000"},  {"white", "#ffffff"},  {"grey", "#808080"},   {"gray", "#808080"},
+      {"silver", "#c0c0c0"}, {"maroon", "#800000"}, {"red", "#ff0000"},    {"olive", "#808000"},
+      {"yellow", "#ffff00"}, {"green", "#008000"},  {"lime", "#00ff00"},   {"teal", "#008080"},
+      {"aqua", "#00ffff"},   {"navy", "#000080"},   {"blue", "#0000ff"},   {"purple", "#800080"},
+      {"fuchsia", "#ff00ff"}, {"brown", "#a52a2a"}, {"orange", "#ffa500"}, {"beige", "#f5f5dc"},
+      {"darkgray", "#a9a9a9"}, {"darkgrey", "#a9a9a9"}, {"lightgrey", "#d3d3d3"}, {"lightgray", "#d3d3d3"}}};
+  for (const auto& [name, hex] : names)
+    if (v == name) return std::string(hex);
+  const auto hex_digits = [&](size_t from) {
+    return std::all_of(v.begin() + long(from), v.end(), [](char ch) { return std::isxdigit(static_cast<unsigned char>(ch)); });
+  };
+  if (v.size() == 7 && v[0] == '#' && hex_digits(1)) return v;
+  if (v.size() == 4 && v[0] == '#' && hex_digits(1)) return std::string{'#', v[1], v[1], v[2], v[2], v[3], v[3]};
+  return {};
+}
+
+}  // namespace
 }  // namespace merian

@@ -232,6 +232,7 @@ json schema() {
                 {"levels", {{"type", "SCALAR"}, {"componentType", "INT16"}, {"noData", -1}}},
                 {"building", str},
                 {"roof_shape", str},
+                {"roof_colour", str},
                 {"fallbacks", str}}}}}}}};
 }
 
@@ -378,6 +379,7 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   props["name"] = string_property(views, bin, c.features, &FeatureRow::name);
   props["building"] = string_property(views, bin, c.features, &FeatureRow::building);
   props["roof_shape"] = string_property(views, bin, c.features, &FeatureRow::roof_shape);
+  props["roof_colour"] = string_property(views, bin, c.features, &FeatureRow::roof_colour);
   props["fallbacks"] = string_property(views, bin, c.features, &FeatureRow::fallbacks);
   props["height"] = scalar_property<float>(views, bin, c.features, [](const FeatureRow& r) { return r.height; });
   props["min_height"] = scalar_property<float>(views, bin, c.features, [](const FeatureRow& r) { return r.min_height; });
