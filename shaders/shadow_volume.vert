@@ -33,11 +33,16 @@ void main() {
     float t = rise > 0.0 ? min((height + kBelowGround) / rise, kMaxExtrusion) : kMaxExtrusion;
     gl_Position = u_projection * vec4(p.xyz - l * max(t, 0.0), 1.0);
   } else {
-    // Lit faces are the near cap: moved into the solid by more than the depth
-    // buffer's step at this distance, so they never shadow themselves.
-    float d = max(-p.z, 1.0);
+    // Lit faces are the near cap: pushed away from the eye, along the view ray,
+    // by more than the depth buffer's step at this distance, so they never
+    // shadow the surface they lie on. The push depends on the position only:
+    // the copies of a corner in its faces (one per face normal) stay one point,
+    // so the volume stays closed there — pushing each face along its own normal
+    // opened a thin slit from every such corner to the extruded one, and rays
+    // through it drew dotted lines of false shadow.
+    float d = max(length(p.xyz), 1.0);
     float near = u_projection[3][2] / (u_projection[2][2] - 1.0);
     float bias = 0.02 + 8.0 * d * d / (near * 16777216.0);
-    gl_Position = u_projection * vec4(p.xyz - n * bias, 1.0);
+    gl_Position = u_projection * vec4(p.xyz * (1.0 + bias / d), 1.0);
   }
 }

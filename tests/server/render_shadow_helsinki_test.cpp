@@ -130,10 +130,12 @@ Tiles* HelsinkiShadows::tiles_ = nullptr;
 Offscreen* HelsinkiShadows::gl_ = nullptr;
 test::ShadowTruth* HelsinkiShadows::truth_ = nullptr;
 
-// Measured (OSMesa llvmpipe, 320×240, 7 tiles, 572 buildings): IoU 0.987, 0.990,
-// 0.992, 0.992 for 60°, 30°, 10°, 3°; the misses are shadow borders. With the
-// volumes extruded to infinity (w = 0) the same shots gave 0.40, 0.63, 0.87, 0.96:
-// lines of false shadow along the light from every building.
+// Measured (OSMesa llvmpipe, 320×240, 7 tiles, 572 buildings): IoU 0.985, 0.994,
+// 0.998, 0.999 for 60°, 30°, 10°, 3°; the misses are shadow borders, 5-13 pixels
+// are false shadow. With the volumes extruded to infinity (w = 0) the same shots
+// gave 0.40, 0.63, 0.87, 0.96 (lines of false shadow along the light from every
+// building); with the near cap pushed along each face's normal, 0.987, 0.990,
+// 0.992, 0.992 (about 100 false-shadow dots along slits from the corners).
 TEST_F(HelsinkiShadows, IoUForSunElevations) {
   const FrameCamera cam = camera(24.9445, 60.1655, 300, 10, -60, 320, 240);
   for (const auto& [el, bound] : {std::pair{60.0, 0.975}, {30.0, 0.975}, {10.0, 0.975}, {3.0, 0.975}}) {
@@ -144,12 +146,13 @@ TEST_F(HelsinkiShadows, IoUForSunElevations) {
 }
 
 // From 700 m up, looking over the whole extract to the horizon: a depth step is
-// metres wide at the far end. Measured 0.904 (0.319 before the fix); far away a
-// building's shadow is a few pixels, so borders weigh more.
+// metres wide at the far end. Measured 0.940 (0.319 with volumes to infinity, 0.904
+// with per-face near-cap offsets); far away a shadow is a few pixels wide, so its
+// borders weigh more.
 TEST_F(HelsinkiShadows, FarAwayOverview) {
   const FrameCamera cam = camera(24.9445, 60.1605, 700, 10, -35, 320, 200);
   const Shot s = shoot("overview", cam, sun_dir(290, 25));
-  EXPECT_GE(s.iou, 0.88);
+  EXPECT_GE(s.iou, 0.92);
   EXPECT_LT(s.rendered, s.truth * 1.05);  // no false shadow streaks
 }
 

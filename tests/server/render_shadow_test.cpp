@@ -129,8 +129,9 @@ class ShadowScene : public ::testing::Test {
 Offscreen* ShadowScene::gl_ = nullptr;
 
 // Bounds from measurements on this scene at 256×256 (printed IoUs, OSMesa
-// llvmpipe): 0.9965, 0.998, 0.9985, 0.998 for 60°, 30°, 10°, 3° (volumes ending
-// below the ground; 0.988-0.998 when they went to infinity). The misses are
+// llvmpipe): 0.997, 0.999, 0.9998, 0.9996 for 60°, 30°, 10°, 3° (volumes ending
+// below the ground, near cap pushed along the view ray; 0.988-0.998 when they went
+// to infinity). The misses are
 // pixels along shadow borders (the mask and the ray at the pixel centre differ
 // by at most a pixel) and the lit caps' inward bias (2 cm + depth steps).
 TEST_F(ShadowScene, IoUForSunElevations) {
@@ -154,7 +155,7 @@ TEST_F(ShadowScene, CameraInsideAShadowVolume) {
   const FrameCamera cam = camera_at(eye, 30, -20, 60, 256, 256);
   const Shot s = shoot("inside", scene, volume, cam, sun);
   EXPECT_GT(s.truth_fraction, 0.2);  // the camera really is in shadow: the ground near it is dark
-  EXPECT_GE(s.iou, 0.995);  // measured 0.9998
+  EXPECT_GE(s.iou, 0.995);  // measured 0.9999
 }
 
 TEST_F(ShadowScene, SunParallelToWalls) {
@@ -162,7 +163,7 @@ TEST_F(ShadowScene, SunParallelToWalls) {
   const MeshData volume = shadow_of(scene);
   for (double az : {270.0, 180.0}) {  // light along x (walls facing ±y), then along y
     const Shot s = shoot("parallel" + std::to_string(int(az)), scene, volume, oblique(), sun_dir(az, 25));
-    EXPECT_GE(s.iou, 0.99) << "azimuth " << az;  // measured 0.9964, 0.9966
+    EXPECT_GE(s.iou, 0.99) << "azimuth " << az;  // measured 0.998, 0.999
   }
 }
 
