@@ -52,16 +52,33 @@ float fogAmount(float dist) {
   return clamp((dist - u_fog_start) / max(u_fog_end - u_fog_start, 1e-3), 0.0, 1.0);
 }
 
-// Ground-shadow amount at pixel p (0..1) for the ground point g (root frame).
-float groundShadow(ivec2 p, vec2 g) {
+// Window coordinates (pixels) of a point of the ground plane z = 0.
+vec2 groundToScreen(vec2 g) {
+  vec4 c = u_projection * (u_view * vec4(g, 0.0, 1.0));
+  return (c.xy / max(c.w, 1e-6) * 0.5 + 0.5) * u_viewport;
+}
+
+// Ground-shadow amount at pixel p (0..1) for the ground point g (root frame);
+// `volume` is the shadow-volume mask there (hatching draws it hatched too).
+float groundShadow(ivec2 p, vec2 g, float volume) {
   vec2 cov = texelFetch(u_ground_shadow, p, 0).rg;
   if (u_ground_mode == 1) return step(0.5, cov.r);
   if (u_ground_mode == 3) {
-    if (cov.r < 0.5) return 0.0;
+    if (cov.r < 0.5 && volume < 0.5) return 0.0;
+    // Lines fixed to the ground (world space), a third of the spacing wide. Where
+    // they would come closer than 4 pixels on screen, every other line fades
+    // out, level by level (the spacing doubles, as in tonal art maps, Praun et
+    // al. 2001), so the hatching neither shimmers nor turns grey far away.
     float a = radians(u_hatch_angle);
-    float s = dot(g, vec2(-sin(a), cos(a))) / max(u_hatch_spacing, 1e-3);
-    // lines of a third of the spacing, fixed to the ground (world space)
-    return fract(s) < 0.34 ? 1.0 : 0.25;
+    vec2 across = vec2(-sin(a), cos(a));
+    float spacing = max(u_hatch_spacing, 1e-3);
+    float px = length(groundToScreen(g + across * spacing) - groundToScreen(g));  // pixels per spacing
+    float level = log2(max(4.0 / max(px, 1e-6), 1.0));
+    float k = floor(level), f = level - k;
+    float s = dot(g, across) / spacing;
+    float fine = fract(s / exp2(k)) < 0.34 ? 1.0 : 0.0;
+    float coarse = fract(s / exp2(k + 1.0)) < 0.34 ? 1.0 : 0.0;
+    return 0.25 + 0.75 * mix(fine, coarse, f);
   }
   if (u_ground_mode == 2) {
     // Penumbra of a disc light (after PCSS, Fernando 2005): the hard coverage
@@ -88,7 +105,7 @@ float groundShadow(ivec2 p, vec2 g) {
       vec2 o = sqrt((float(i) + 0.5) / 16.0) * vec2(cos(ang), sin(ang));
       vec2 q = g + r * (along * o.x * stretch + across * o.y);
       vec4 c = u_projection * (u_view * vec4(q, 0.0, 1.0));
-      ivec2 s = ivec2(floor((c.xy / c.w * 0.5 + 0.5) * u_viewport));
+      ivec2 s = ivec2(floor(groundToScreen(q)));
       bool inside = c.w > 0.0 && all(greaterThanEqual(s, ivec2(0))) && all(lessThan(s, ivec2(u_viewport)));
       sum += inside ? step(0.5, texelFetch(u_ground_shadow, s, 0).r) : 0.0;
     }
@@ -105,7 +122,7 @@ vec3 background(ivec2 p, float volume) {
   if (dir.z < -1e-4 && u_eye.z > 0.0) {
     float t = -u_eye.z / dir.z;
     vec3 g = u_eye + dir * t;
-    float s = max(volume, groundShadow(p, g.xy));
+    float s = u_ground_mode == 3 ? groundShadow(p, g.xy, volume) : max(volume, groundShadow(p, g.xy, volume));
     vec3 ground = mix(u_ground_color, u_ground_color * u_shadow_color, u_shadow_intensity * s);
     return mix(ground, u_fog_color, fogAmount(t));
   }

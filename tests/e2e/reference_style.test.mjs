@@ -21,7 +21,7 @@ function mergePatch(target, patch) {
 }
 
 test('shipped styles are valid', () => {
-  for (const name of ['default', 'two-tone', 'strokes']) assert.deepEqual(validateStyle(read(`config/styles/${name}.json`)), [], name);
+  for (const name of ['default', 'two-tone', 'strokes', 'shadows', 'hatched']) assert.deepEqual(validateStyle(read(`config/styles/${name}.json`)), [], name);
 });
 
 test('bad styles are rejected naming the field, as in C++', () => {

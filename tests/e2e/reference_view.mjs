@@ -9,6 +9,7 @@ export const REFERENCE_VIEWS = [
   // shadow volumes and soft ground shadows (the style's light), looking north
   { name: 'shadows-north', style: 'shadows', camera: REFERENCE_CAMERA, ...REFERENCE_SIZE },
   // the sun of a midsummer evening (time=: NREL SPA in JS and in C++), long shadows
+  { name: 'hatched-north', style: 'hatched', camera: REFERENCE_CAMERA, ...REFERENCE_SIZE },
   { name: 'shadows-evening', style: 'shadows', camera: REFERENCE_CAMERA, time: '2026-06-21T20:15+03:00', ...REFERENCE_SIZE },
   { name: 'two-tone-south', style: 'two-tone', camera: { lon: 24.9455, lat: 60.1775, height: 600, heading: 185, pitch: -50, fov: 50 }, width: 480, height: 360 },
 ];

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <fstream>
+#include <tuple>
 
 #include "merian/shadow_volume.h"
 #include "offscreen.h"
@@ -263,6 +264,59 @@ TEST_F(ShadowScene, SoftPenumbraMatchesADiscLight) {
   EXPECT_LT(band_soft, 0.5 * band_hard);
   EXPECT_LT(band_soft, 0.065);
   EXPECT_LT(all_soft, all_hard);
+}
+
+// Hatched ground shadows in motion: a camera sliding by a third of a pixel must
+// not make the hatching shimmer. Far away the lines would be closer than a pixel;
+// compose.frag fades every other line out level by level instead, so the lines
+// stay ≥ 4 pixels apart. Flip rate = hatched shadow pixels changing line/gap
+// state between the two frames. Measured (256², shift 0.37 px): near 0.042, far
+// (lines would be 0.5 px apart) 0.002 — 0.060 without the fading levels.
+TEST_F(ShadowScene, HatchingIsStableInMotionFarAway) {
+  const MeshData scene = test::box({-150, -150, 0}, {150, 150, 120}, 0);
+  const glm::dvec3 sun = sun_dir(30, 35), target(-60, -250, 0);  // the shadow falls towards the camera
+  auto frame = [&](const glm::dvec3& eye) {
+    const glm::dvec3 d = target - eye;
+    const FrameCamera cam = camera_at(eye, glm::degrees(std::atan2(d.x, d.y)),
+                                      glm::degrees(std::atan2(d.z, std::hypot(d.x, d.y))), 45, 256, 256);
+    nlohmann::json style = test::style();
+    style["light"]["direction"] = {sun.x, sun.y, sun.z};
+    style["shadows"] = {{"volumes", 0}, {"ground", 3}, {"intensity", 1}, {"color", {0.2, 0.2, 0.2}},
+                        {"hatch_spacing", 3}, {"hatch_angle", 45}};
+    style["background"]["ground"] = {1, 1, 1};
+    style["fog"] = {{"color", {1, 1, 1}}, {"start", 1e5}, {"end", 2e5}};
+    style["edges"]["strength"] = 0;
+    EXPECT_TRUE(gl_->bind(cam.width, cam.height).ok());
+    auto mesh = gl_->mesh("hatch/mesh", [&] { return Result<MeshData>::success(scene); });
+    auto img = gl_->render({{*mesh.value, glm::dmat4(1.0), nullptr}}, cam, style);
+    EXPECT_TRUE(img.ok());
+    const auto cov = gl_->runner().read_float("ground_shadow", 4);
+    const auto col = gl_->runner().read_float("gb_color", 4);
+    std::vector<int> state(cov.size() / 4, -1);  // -1: not hatched ground, 1 line, 0 gap
+    for (size_t i = 0; i < state.size(); ++i)
+      if (cov[4 * i] > 0.5f && col[4 * i + 3] < 0.5f) state[i] = (*img.value)[4 * i] < 128 ? 1 : 0;
+    return state;
+  };
+  auto flips = [&](const glm::dvec3& eye, double shift) {
+    const auto a = frame(eye), b = frame(eye + glm::dvec3(shift, 0, 0));
+    size_t n = 0, f = 0, line = 0;
+    for (size_t i = 0; i < a.size(); ++i)
+      if (a[i] >= 0 && b[i] >= 0) ++n, f += a[i] != b[i], line += a[i];
+    return std::tuple{n ? double(f) / double(n) : 0.0, n ? double(line) / double(n) : 0.0, n};
+  };
+  // near: 3 m lines are ~6 px apart; 12× farther they would be ~0.5 px apart
+  const glm::dvec3 near_eye = target + glm::dvec3(-40, -170, 120), far_eye = target + 12.0 * (near_eye - target);
+  const double near_px = 2 * glm::length(near_eye - target) * std::tan(glm::radians(22.5)) / 256;  // m per pixel, roughly
+  const auto [near_flip, near_line, near_n] = flips(near_eye, 0.37 * near_px);
+  const auto [far_flip, far_line, far_n] = flips(far_eye, 0.37 * 12 * near_px);
+  std::printf("hatching flip rate near %.3f (%zu px, lines %.2f), far %.3f (%zu px, lines %.2f)\n", near_flip, near_n,
+              near_line, far_flip, far_n, far_line);
+  ASSERT_GT(near_n, 2000u);
+  ASSERT_GT(far_n, 100u);
+  EXPECT_LT(near_flip, 0.1);
+  EXPECT_LT(far_flip, 0.02);
+  EXPECT_GT(far_line, 0.15);  // still lines, not one grey
+  EXPECT_LT(far_line, 0.75);
 }
 
 // scripts/bench/shadows.sh: ms per frame and IoU per method (none, ground only,
