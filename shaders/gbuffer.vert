@@ -1,9 +1,12 @@
 #version 300 es
 // G-buffer pass, vertex stage. Attribute locations are part of the drawable
-// contract (client/src/gl/README.md): 0 position, 1 normal, 2 feature id.
+// contract (client/src/gl/README.md): 0 position, 1 normal, 2 feature id,
+// 3 roof colour (RGBA8 normalized: the feature's roof_colour on roof vertices,
+// alpha 1 there, else 0; docs/rendering.md "Roof colours").
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in float a_feature_id;
+layout(location = 3) in vec4 a_roof_colour;
 
 uniform mat4 u_model_view;   // tile → root frame → view, composed in double on the CPU
 uniform mat4 u_projection;
@@ -11,6 +14,7 @@ uniform mat4 u_projection;
 out vec3 v_normal;           // view space
 out float v_depth;           // linear view depth, metres
 flat out uint v_feature;
+out vec4 v_roof_colour;
 
 void main() {
   vec4 p = u_model_view * vec4(a_position, 1.0);
@@ -19,5 +23,6 @@ void main() {
   v_normal = mat3(u_model_view) * a_normal;
   v_depth = -p.z;
   v_feature = uint(a_feature_id + 0.5);
+  v_roof_colour = a_roof_colour;
   gl_Position = u_projection * p;
 }

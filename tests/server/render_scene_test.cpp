@@ -10,6 +10,7 @@
 #include "offscreen.h"
 #include "png.h"
 #include "render_test_util.h"
+#include "tile_mesh.h"
 
 namespace merian::render {
 namespace {
@@ -22,6 +23,7 @@ struct Scene {
   FrameCamera cam;
   nlohmann::json style = test::style();
   std::vector<uint8_t> rgba;
+  MeshData mesh_data = box({-10, -10, 0}, {10, 10, 20}, 0);
 
   void render(int w = 256, int h = 256) {
     auto graph = load_pass_graph(test::source_dir() + "/shaders");
@@ -39,7 +41,7 @@ struct Scene {
     const double pitch = glm::degrees(std::atan2(d.z, std::hypot(d.x, d.y)));
     cam = camera_at(eye, heading, pitch, 45, w, h);
     ASSERT_TRUE(gl->bind(w, h).ok());
-    auto mesh = gl->mesh("box", [] { return Result<MeshData>::success(box({-10, -10, 0}, {10, 10, 20}, 0)); });
+    auto mesh = gl->mesh("box", [&] { return Result<MeshData>::success(mesh_data); });
     ASSERT_TRUE(mesh.ok());
     auto img = gl->render({{*mesh.value, glm::dmat4(1.0)}}, cam, style);
     ASSERT_TRUE(img.ok()) << img.errors[0];
@@ -90,6 +92,37 @@ TEST(RenderScene, BoxCoversItsProjectionAndNothingElse) {
   // Face centres are covered, the top-left corner is not.
   EXPECT_GT(alpha[(size_t(s.px({0, 0, 20}).y) * size_t(w) + size_t(s.px({0, 0, 20}).x)) * 4 + 3], 0.5f);
   EXPECT_LT(alpha[3], 0.5f);
+}
+
+// Thematic roof colour (docs/rendering.md "Roof colours"): the box's top tagged
+// roof with roof_colour #ff0000 takes it by the style's weight; walls keep the
+// palette.
+TEST(RenderScene, RoofColourWeightedIntoTheBaseColour) {
+  for (double weight : {1.0, 0.0}) {
+    Scene s;
+    std::vector<uint8_t> surfaces;
+    std::vector<uint32_t> fids;
+    for (size_t v = 0; v < s.mesh_data.feature_ids.size(); ++v) {
+      surfaces.push_back(s.mesh_data.normals[3 * v + 2] > 0.5f ? 2 : s.mesh_data.normals[3 * v + 2] < -0.5f ? 0 : 1);
+      fids.push_back(0);
+    }
+    append_roof_colours(fids.size(), surfaces, fids, nlohmann::json::array({"#ff0000"}), s.mesh_data.roof_colours);
+    s.style["thematic"] = {{"roof_colour", weight}};
+    s.render();
+    if (HasFatalFailure()) return;
+    const auto col = s.gl->runner().read_float("gb_color", 4);
+    auto at = [&](glm::dvec3 p) {
+      const glm::ivec2 q = s.px(p);
+      const size_t i = (size_t(q.y) * size_t(s.cam.width) + size_t(q.x)) * 4;
+      return glm::dvec3(col[i], col[i + 1], col[i + 2]);
+    };
+    const auto base = s.style["base_colors"][0];
+    const glm::dvec3 palette(base[0].get<double>(), base[1].get<double>(), base[2].get<double>());
+    const glm::dvec3 top = at({0, 0, 20}), west = at({-10, 0, 10});
+    const glm::dvec3 want = weight > 0 ? glm::dvec3(1, 0, 0) : palette;
+    EXPECT_LT(glm::length(top - want), 0.02) << "weight " << weight;
+    EXPECT_LT(glm::length(west - palette), 0.02) << "weight " << weight << ": walls keep the palette";
+  }
 }
 
 TEST(RenderScene, ThreeToneBandsByNdotL) {

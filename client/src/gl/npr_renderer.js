@@ -29,6 +29,9 @@ class NprRenderer {
       throw new Error('passes.json: expected {targets: {...}, passes: [...]}');
     }
     this.gl = gl;
+    // a drawable without a roof-colour array reads this constant: no roof colour
+    // (the GL default, (0, 0, 0, 1), would paint it black)
+    gl.vertexAttrib4f(3, 0, 0, 0, 0);
     this.graph = passGraph;
     this.style = checkedStyle(style);
     this.targets = new Targets(gl, passGraph.targets);

@@ -33,7 +33,7 @@ export function validateStyle(s) {
     v.forEach((c, i) => color(c, `${path}[${i}]`));
   };
 
-  if (!object(s, '', ['tones', 'base_colors', 'edges', 'light', 'background', 'fog', 'strokes'], ['name', 'description', 'max_sse', 'shadows'])) {
+  if (!object(s, '', ['tones', 'base_colors', 'edges', 'light', 'background', 'fog', 'strokes'], ['name', 'description', 'max_sse', 'shadows', 'thematic'])) {
     return ['style: expected a JSON object'];
   }
   if ('name' in s && typeof s.name !== 'string') fail('name', 'expected a string');
@@ -129,6 +129,10 @@ export function validateStyle(s) {
     if ('softness' in h) number(h.softness, 'shadows.softness', 0, 1);
     if ('hatch_spacing' in h) number(h.hatch_spacing, 'shadows.hatch_spacing', 0, Infinity, true);
     if ('hatch_angle' in h) number(h.hatch_angle, 'shadows.hatch_angle', -360, 360);
+  }
+  // thematic (optional): weights of data-driven graphics parameters
+  if ('thematic' in s && object(s.thematic, 'thematic', [], ['roof_colour'])) {
+    if ('roof_colour' in s.thematic) number(s.thematic.roof_colour, 'thematic.roof_colour', 0, 1);
   }
   return errors;
 }

@@ -1,5 +1,7 @@
 // Upload of a decoded primitive (client/src/core/glb.js parseGlb output) into the
-// drawable format of README.md: attribute locations 0 position, 1 normal, 2 feature id.
+// drawable format of README.md: attribute locations 0 position, 1 normal, 2 feature id,
+// 3 roof colour (RGBA8 normalized; core/roof_colours.js; zeros when the tile has none).
+import { roofColourAttribute } from '../core/roof_colours.js';
 
 export function uploadPrimitive(gl, prim, { id = 0, matrix = null } = {}) {
   const n = prim.positions ? prim.positions.length / 3 : 0;
@@ -22,6 +24,15 @@ export function uploadPrimitive(gl, prim, { id = 0, matrix = null } = {}) {
   attrib(0, prim.positions, 3);
   attrib(1, prim.normals, 3);
   attrib(2, fids, 1);
+  {
+    const colours = roofColourAttribute(prim) || new Uint8Array(4 * n);
+    const b = gl.createBuffer();
+    gl.bindBuffer(gl.ARRAY_BUFFER, b);
+    gl.bufferData(gl.ARRAY_BUFFER, colours, gl.STATIC_DRAW);
+    gl.enableVertexAttribArray(3);
+    gl.vertexAttribPointer(3, 4, gl.UNSIGNED_BYTE, true, 0, 0);
+    buffers.push(b);
+  }
   const ibo = gl.createBuffer();
   gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, ibo);
   gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, prim.indices instanceof Uint32Array ? prim.indices : Uint32Array.from(prim.indices), gl.STATIC_DRAW);
@@ -46,7 +57,7 @@ export function uploadPrimitive(gl, prim, { id = 0, matrix = null } = {}) {
     buffers,
     edgeVao: edges ? edges.vao : null,
     edgeCount: edges ? edges.count : 0,
-    byteLength: n * 28 + prim.indices.length * 4 + (edges ? edges.count * 52 : 0) + (shadow ? shadow.byteLength : 0),
+    byteLength: n * 32 + prim.indices.length * 4 + (edges ? edges.count * 52 : 0) + (shadow ? shadow.byteLength : 0),
   };
 }
 

@@ -66,7 +66,7 @@ constexpr double kInf = INFINITY;
 std::vector<std::string> validate_style(const json& s) {
   Checker c;
   if (!c.object(s, "", {"tones", "base_colors", "edges", "light", "background", "fog", "strokes"},
-                {"name", "description", "max_sse", "shadows"})) {
+                {"name", "description", "max_sse", "shadows", "thematic"})) {
     c.errors = {"style: expected a JSON object"};
     return c.errors;
   }
@@ -189,6 +189,10 @@ std::vector<std::string> validate_style(const json& s) {
     if (h.contains("softness")) c.number(h["softness"], "shadows.softness", 0, 1);
     if (h.contains("hatch_spacing")) c.number(h["hatch_spacing"], "shadows.hatch_spacing", 0, kInf, true);
     if (h.contains("hatch_angle")) c.number(h["hatch_angle"], "shadows.hatch_angle", -360, 360);
+  }
+  // thematic (optional): weights of data-driven graphics parameters
+  if (s.contains("thematic") && c.object(s["thematic"], "thematic", {}, {"roof_colour"})) {
+    if (s["thematic"].contains("roof_colour")) c.number(s["thematic"]["roof_colour"], "thematic.roof_colour", 0, 1);
   }
   return c.errors;
 }

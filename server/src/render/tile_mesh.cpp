@@ -24,8 +24,38 @@ void append_edges(const DecodedPrimitive& p, std::vector<float>& out) {
 }
 #endif
 
+// "#rrggbb" → true and the bytes.
+bool hex_colour(const nlohmann::json& v, uint8_t rgb[3]) {
+  if (!v.is_string()) return false;
+  const std::string& s = v.get_ref<const std::string&>();
+  if (s.size() != 7 || s[0] != '#') return false;
+  for (int k = 0; k < 3; ++k) {
+    unsigned x = 0;
+    for (int j = 1 + 2 * k; j < 3 + 2 * k; ++j) {
+      const char c = s[size_t(j)];
+      const int d = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
+      if (d < 0) return false;
+      x = x * 16 + unsigned(d);
+    }
+    rgb[k] = uint8_t(x);
+  }
+  return true;
+}
 
 }  // namespace
+
+void append_roof_colours(size_t vertices, const std::vector<uint8_t>& surfaces, const std::vector<uint32_t>& feature_ids,
+                         const nlohmann::json& roof_colour, std::vector<uint8_t>& out) {
+  const size_t n = vertices, at = out.size();
+  out.resize(at + 4 * n, 0);
+  if (surfaces.size() != n || feature_ids.size() != n || !roof_colour.is_array()) return;
+  for (size_t i = 0; i < n; ++i) {
+    uint8_t rgb[3];
+    if (surfaces[i] != 2 || feature_ids[i] >= roof_colour.size() || !hex_colour(roof_colour[feature_ids[i]], rgb)) continue;
+    std::copy(rgb, rgb + 3, &out[at + 4 * i]);
+    out[at + 4 * i + 3] = 255;
+  }
+}
 
 Result<MeshData> load_tile_mesh(const std::string& path, bool shadow) {
 #ifdef MERIAN_HAVE_TILES_IO
@@ -53,6 +83,13 @@ Result<MeshData> load_tile_mesh(const std::string& path, bool shadow) {
       m.indices.push_back(base + i);
     }
     append_edges(p, m.edges);
+    if (!shadow) {
+      const nlohmann::json none;
+      const auto& props = tile.value->properties;
+      const nlohmann::json& colours = props.is_object() && props.contains("properties") && props["properties"].contains("roof_colour")
+                                          ? props["properties"]["roof_colour"] : none;
+      append_roof_colours(n, p.surfaces, p.feature_ids, colours, m.roof_colours);
+    }
   }
   return Result<MeshData>::success(std::move(m));
 #else
