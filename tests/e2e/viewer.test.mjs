@@ -11,8 +11,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { launchBrowser, collectPageErrors } from '../support/browser.mjs';
 import { startServer } from '../support/server.mjs';
-import { serverBin, repoRoot } from '../support/paths.mjs';
-import { STUB_RENDERER_SOURCE } from './viewer_stub_renderer.mjs';
+import { serverBin } from '../support/paths.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const fixtures = path.join(here, '..', 'client', 'fixtures', 'tilesets');
@@ -20,18 +19,8 @@ const helsinki = process.env.MERIAN_HELSINKI_TILESET;
 const haveHelsinki = Boolean(helsinki && existsSync(path.join(helsinki, 'tileset.json')));
 const skip = !existsSync(serverBin) ? `merian-server not built (${serverBin})` : false;
 const W = 800, H = 600;
-// Until RENDER's client/src/gl exists (or with MERIAN_VIEWER_STUB_GL=1) the page
-// gets a minimal stand-in renderer, so the viewer's own logic is still tested.
-const GL_ENTRY = path.join(repoRoot, 'client', 'src', 'gl', 'index.js');
-const stubGl = process.env.MERIAN_VIEWER_STUB_GL === '1' || !existsSync(GL_ENTRY);
-if (stubGl) console.log('# viewer tests use the stub renderer (client/src/gl/index.js missing or MERIAN_VIEWER_STUB_GL=1)');
-
 async function newPage() {
-  const page = await browser.newPage();
-  if (stubGl) {
-    await page.route('**/src/gl/index.js', (route) => route.fulfill({ status: 200, contentType: 'text/javascript', body: STUB_RENDERER_SOURCE }));
-  }
-  return page;
+  return browser.newPage();
 }
 
 let server;
@@ -146,7 +135,7 @@ async function checkViewer(name, query, { minDrawn }) {
     await page.locator('.merian-panel input[name="edge-strength"]').fill('0');
     await whenIdle(page);
     assert.equal(await page.evaluate(() => window.merianViewer.style.edges.strength), 0);
-    if (!stubGl) assert.notEqual((await canvasStats(page)).hash, lit.hash, 'edge strength change changes the picture');
+    assert.notEqual((await canvasStats(page)).hash, lit.hash, 'edge strength change changes the picture');
     await page.locator('.merian-panel input[name="tone-0"]').fill('#ff0000');
     await whenIdle(page);
     assert.deepEqual(await page.evaluate(() => window.merianViewer.style.tones.colors[0]), [1, 0, 0]);
@@ -158,12 +147,10 @@ async function checkViewer(name, query, { minDrawn }) {
     assert.ok(sunLit[1] < -0.4 && sunLit[2] > 0.75, `sun direction ${sunLit}`);
 
     // An invalid style is refused with the reasons, the picture stays.
-    if (!stubGl) { // the stub renderer does not validate styles
-      const refused = await page.evaluate(() => { const s = window.merianViewer.style; s.tones.colors = []; return window.merianViewer.setStyle(s); });
-      assert.equal(refused.ok, false);
-      assert.match(refused.error, /tones/);
-      assert.equal(await page.evaluate(() => window.merianViewer.style.tones.colors.length), 2);
-    }
+    const refused = await page.evaluate(() => { const s = window.merianViewer.style; s.tones.colors = []; return window.merianViewer.setStyle(s); });
+    assert.equal(refused.ok, false);
+    assert.match(refused.error, /tones/);
+    assert.equal(await page.evaluate(() => window.merianViewer.style.tones.colors.length), 2);
 
     assert.deepEqual(errors, [], 'no console errors');
     const frameMs = await page.evaluate(() => window.merianViewer.measureFrames(5));
@@ -287,7 +274,6 @@ test('w/h fix the canvas size whatever the device pixel ratio', { skip, timeout:
   const hiDpi = await launchBrowser({ deviceScaleFactor: 2, viewport: { width: 700, height: 500 } });
   try {
     const page = await hiDpi.newPage();
-    if (stubGl) await page.route('**/src/gl/index.js', (route) => route.fulfill({ status: 200, contentType: 'text/javascript', body: STUB_RENDERER_SOURCE }));
     await page.goto(`${server.url}/?tileset=fixture&w=321&h=123`);
     await whenIdle(page);
     const size = await page.evaluate(() => { const c = document.getElementById('merian-canvas'); return [devicePixelRatio, c.width, c.height, c.clientWidth, c.clientHeight]; });
