@@ -83,8 +83,6 @@ Built build(const Building& b, RoofOptions opt = {}) {
   return r;
 }
 
-double area(const Building& b) { return b.area; }
-
 }  // namespace
 
 TEST(Roofs, FlatIsThePrism) {

@@ -101,13 +101,8 @@ bool roof_revolution(const Polygon& p, const std::vector<std::pair<double, doubl
   const Vec2 c = geo2::centroid(p.outer);
   const std::size_t n = p.outer.size();
   double run = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2& a = p.outer[i];
-    const Vec2& q = p.outer[(i + 1) % n];
-    const double len = std::hypot(q.x - a.x, q.y - a.y);
-    if (geo2::cross(a, q, c) / len < std::max(0.05 * len, 0.5)) return why = "revolution roof: footprint not star-shaped from its centroid", false;
-    run = std::max(run, std::sqrt(geo2::point_segment_distance2(c, a, q)));
-  }
+  if (!star_shaped_from(p.outer, c, true, run))
+    return why = "revolution roof: footprint not star-shaped from its centroid", false;
   Building b = b_in;
   if (!(b.roof.height > 0) && !(b.roof.angle > 0)) b.roof.angle = 45;  // untagged: as high as it is wide
   const Levels l = roof_levels(b, run, opt);

@@ -48,6 +48,10 @@ bool roof_pyramid(const Polygon& p, const Building& b, const RoofOptions& opt, S
 bool roof_gable_convex(const Polygon& p, Vec2 along, const Building& b, const RoofOptions& opt, Solid& s);
 
 bool is_convex(const Ring& r);
+// Star-shaped from c with a margin — every edge's line at least min(5 % of its
+// length, 0.5 m) from c, or with `strict` max of the two — and `run` the largest
+// distance from c to an edge (the pyramid's and the revolution roofs' rise run).
+bool star_shaped_from(const Ring& r, const Vec2& c, bool strict, double& run);
 // Direction of the longest edge of the outer ring (unit).
 Vec2 longest_edge_direction(const Ring& r);
 

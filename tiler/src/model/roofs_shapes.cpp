@@ -71,20 +71,27 @@ void roof_skillion(const Polygon& p, Vec2 down, const Building& b, const RoofOpt
   s.roof = {std::move(f)};
 }
 
+bool star_shaped_from(const Ring& r, const Vec2& c, bool strict, double& run) {
+  run = 0;
+  const std::size_t n = r.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& a = r[i];
+    const Vec2& q = r[(i + 1) % n];
+    const double len = std::hypot(q.x - a.x, q.y - a.y);
+    const double dist = geo2::cross(a, q, c) / len;  // distance of c from the edge's line, > 0 inside
+    const double margin = strict ? std::max(0.05 * len, 0.5) : std::min(0.05 * len, 0.5);
+    if (dist < margin) return false;
+    run = std::max(run, std::sqrt(geo2::point_segment_distance2(c, a, q)));
+  }
+  return true;
+}
+
 bool roof_pyramid(const Polygon& p, const Building& b, const RoofOptions& opt, Solid& s) {
   if (!p.holes.empty()) return false;
   const Vec2 c = geo2::centroid(p.outer);
   const std::size_t n = p.outer.size();
   double run = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    // star-shaped from c, with margin: every edge seen at a real angle
-    const Vec2& a = p.outer[i];
-    const Vec2& q = p.outer[(i + 1) % n];
-    const double len = std::hypot(q.x - a.x, q.y - a.y);
-    const double dist = geo2::cross(a, q, c) / len;  // distance of c from the edge's line, > 0 inside
-    if (dist < 0.05 * len && dist < 0.5) return false;
-    run = std::max(run, std::sqrt(geo2::point_segment_distance2(c, a, q)));
-  }
+  if (!star_shaped_from(p.outer, c, false, run)) return false;
   const Levels l = roof_levels(b, run, opt);
   s.footprint = p;
   s.bottom = l.bottom;
