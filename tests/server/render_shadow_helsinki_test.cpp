@@ -43,17 +43,16 @@ class HelsinkiShadows : public ::testing::Test {
     for (size_t i = 0; i < tiles_->tileset.nodes.size(); ++i) {
       const TileNode& n = tiles_->tileset.nodes[i];
       if (n.content.empty()) continue;
-      auto m = load_tile_mesh(n.content);
-      auto s = load_tile_mesh(n.content, true);
-      ASSERT_TRUE(m.ok() && s.ok()) << n.content;
+      auto t = load_tile_meshes(n.content);
+      ASSERT_TRUE(t.ok()) << n.content;
+      const MeshData& m = t.value->mesh;
       const glm::dmat4 model = n.transform * y_up_to_z_up();
-      for (uint32_t v : m.value->indices) {
-        const glm::dvec4 p = model * glm::dvec4(m.value->positions[3 * v], m.value->positions[3 * v + 1],
-                                                m.value->positions[3 * v + 2], 1.0);
+      for (uint32_t v : m.indices) {
+        const glm::dvec4 p = model * glm::dvec4(m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2], 1.0);
         tiles_->triangles.insert(tiles_->triangles.end(), {float(p.x), float(p.y), float(p.z)});
       }
-      tiles_->meshes.push_back(std::move(*m.value));
-      tiles_->shadows.push_back(std::move(*s.value));
+      tiles_->meshes.push_back(std::move(t.value->mesh));
+      tiles_->shadows.push_back(std::move(t.value->shadow));
       tiles_->nodes.push_back(int(i));
     }
     auto graph = load_pass_graph(test::source_dir() + "/shaders");

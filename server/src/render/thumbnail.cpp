@@ -5,6 +5,7 @@
 #include <condition_variable>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "offscreen.h"
@@ -62,12 +63,21 @@ class OsmesaRenderer final : public Renderer {
     R result;
     for (int i : selected) {
       const TileNode& n = tiles.nodes[size_t(i)];
-      auto mesh = o.mesh(file_key(n.content), [&] { return load_tile_mesh(n.content); });
+      // Mesh and shadow volume are cached apart but come from one decode of the
+      // file, done only if either is missing.
+      const std::string key = file_key(n.content);
+      std::optional<Result<TileMeshes>> decoded;
+      auto part = [&](MeshData TileMeshes::*which) {
+        if (!decoded) decoded = load_tile_meshes(n.content);
+        if (!decoded->ok()) return Result<MeshData>::failure(decoded->errors[0]);
+        return Result<MeshData>::success(std::move((*decoded->value).*which));
+      };
+      auto mesh = o.mesh(key, [&] { return part(&TileMeshes::mesh); });
       if (!mesh.ok()) {
         result.errors = mesh.errors;
         break;
       }
-      auto shadow = o.mesh(file_key(n.content) + "|shadow", [&] { return load_tile_mesh(n.content, true); });
+      auto shadow = o.mesh(key + "|shadow", [&] { return part(&TileMeshes::shadow); });
       if (!shadow.ok()) {
         result.errors = shadow.errors;
         break;

@@ -57,18 +57,13 @@ void append_roof_colours(size_t vertices, const std::vector<uint8_t>& surfaces, 
   }
 }
 
-Result<MeshData> load_tile_mesh(const std::string& path, bool shadow) {
 #ifdef MERIAN_HAVE_TILES_IO
-  auto tile = read_glb_file(path);
-  if (!tile.ok()) {
-    Result<MeshData> r;
-    r.errors = tile.errors;
-    if (r.errors.empty()) r.errors.push_back(path + ": cannot decode");
-    return r;
-  }
+namespace {
+
+// Primitives merged into one mesh; with `colours` (the property table's
+// roof_colour array) the roof colour attribute too.
+Result<MeshData> merge(const std::string& path, const std::vector<DecodedPrimitive>& prims, const nlohmann::json* colours) {
   MeshData m;
-  std::vector<DecodedPrimitive> prims = tile.value->primitives;
-  if (shadow) prims = {tile.value->shadow_volume};
   for (const auto& p : prims) {
     const uint32_t base = uint32_t(m.positions.size() / 3);
     const size_t n = p.positions.size() / 3;
@@ -83,17 +78,34 @@ Result<MeshData> load_tile_mesh(const std::string& path, bool shadow) {
       m.indices.push_back(base + i);
     }
     append_edges(p, m.edges);
-    if (!shadow) {
-      const nlohmann::json none;
-      const auto& props = tile.value->properties;
-      const nlohmann::json& colours = props.is_object() && props.contains("properties") && props["properties"].contains("roof_colour")
-                                          ? props["properties"]["roof_colour"] : none;
-      append_roof_colours(n, p.surfaces, p.feature_ids, colours, m.roof_colours);
-    }
+    if (colours) append_roof_colours(n, p.surfaces, p.feature_ids, *colours, m.roof_colours);
   }
   return Result<MeshData>::success(std::move(m));
+}
+
+}  // namespace
+#endif
+
+Result<TileMeshes> load_tile_meshes(const std::string& path) {
+#ifdef MERIAN_HAVE_TILES_IO
+  auto tile = read_glb_file(path);
+  if (!tile.ok()) {
+    Result<TileMeshes> r;
+    r.errors = tile.errors;
+    if (r.errors.empty()) r.errors.push_back(path + ": cannot decode");
+    return r;
+  }
+  const nlohmann::json none;
+  const auto& props = tile.value->properties;
+  const nlohmann::json& colours = props.is_object() && props.contains("properties") && props["properties"].contains("roof_colour")
+                                      ? props["properties"]["roof_colour"] : none;
+  auto mesh = merge(path, tile.value->primitives, &colours);
+  if (!mesh.ok()) return Result<TileMeshes>::failure(mesh.errors[0]);
+  auto shadow = merge(path, {tile.value->shadow_volume}, nullptr);
+  if (!shadow.ok()) return Result<TileMeshes>::failure(shadow.errors[0]);
+  return Result<TileMeshes>::success(TileMeshes{std::move(*mesh.value), std::move(*shadow.value)});
 #else
-  return Result<MeshData>::failure(path + ": built without merian_tiles_io, cannot decode tiles");
+  return Result<TileMeshes>::failure(path + ": built without merian_tiles_io, cannot decode tiles");
 #endif
 }
 

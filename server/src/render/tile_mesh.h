@@ -10,9 +10,13 @@
 
 namespace merian::render {
 
-// The tile's drawn primitives merged into one mesh (tile frame, glTF y up), or
-// with `shadow` its MERIAN_shadow_volume primitive (docs/tile-format.md).
-Result<MeshData> load_tile_mesh(const std::string& path, bool shadow = false);
+// A tile decoded once: its drawn primitives merged into one mesh (tile frame,
+// glTF y up) and its MERIAN_shadow_volume primitive (docs/tile-format.md; empty
+// when the tile has none).
+struct TileMeshes {
+  MeshData mesh, shadow;
+};
+Result<TileMeshes> load_tile_meshes(const std::string& path);
 
 // Roof colours (docs/rendering.md "Roof colours"; client/src/core/roof_colours.js):
 // appends 4 bytes for each of `vertices` — the feature's roof_colour ("#rrggbb", from the
