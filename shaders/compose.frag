@@ -58,11 +58,12 @@ vec2 groundToScreen(vec2 g) {
   return (c.xy / max(c.w, 1e-6) * 0.5 + 0.5) * u_viewport;
 }
 
-// Ground-shadow amount at pixel p (0..1) for the ground point g (root frame);
-// `volume` is the shadow-volume mask there (hatching draws it hatched too).
+// Shadow amount (0..1) of the ground at pixel p, ground point g (root frame):
+// the shadow-volume mask `volume` with the style's ground shadows — hard and
+// soft add to it, hatching draws both hatched.
 float groundShadow(ivec2 p, vec2 g, float volume) {
   vec2 cov = texelFetch(u_ground_shadow, p, 0).rg;
-  if (u_ground_mode == 1) return step(0.5, cov.r);
+  if (u_ground_mode == 1) return max(volume, step(0.5, cov.r));
   if (u_ground_mode == 3) {
     if (cov.r < 0.5 && volume < 0.5) return 0.0;
     // Lines fixed to the ground (world space), a third of the spacing wide. Where
@@ -109,9 +110,9 @@ float groundShadow(ivec2 p, vec2 g, float volume) {
       bool inside = c.w > 0.0 && all(greaterThanEqual(s, ivec2(0))) && all(lessThan(s, ivec2(u_viewport)));
       sum += inside ? step(0.5, texelFetch(u_ground_shadow, s, 0).r) : 0.0;
     }
-    return sum / 16.0;
+    return max(volume, sum / 16.0);
   }
-  return 0.0;
+  return volume;
 }
 
 vec3 background(ivec2 p, float volume) {
@@ -122,7 +123,7 @@ vec3 background(ivec2 p, float volume) {
   if (dir.z < -1e-4 && u_eye.z > 0.0) {
     float t = -u_eye.z / dir.z;
     vec3 g = u_eye + dir * t;
-    float s = u_ground_mode == 3 ? groundShadow(p, g.xy, volume) : max(volume, groundShadow(p, g.xy, volume));
+    float s = groundShadow(p, g.xy, volume);
     vec3 ground = mix(u_ground_color, u_ground_color * u_shadow_color, u_shadow_intensity * s);
     return mix(ground, u_fog_color, fogAmount(t));
   }

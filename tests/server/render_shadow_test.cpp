@@ -198,6 +198,18 @@ TEST_F(ShadowScene, OpenVolumeDoesNotFloodThePicture) {
   EXPECT_EQ(derive_shadow_volumes(in, {}, out).left_out, 1);
 }
 
+// Ground shadows only, read off the picture: white ground, shadow colour 0.2 at
+// full intensity (ground = 1 - 0.8 × amount), no fog, no edge lines.
+nlohmann::json ground_shadow_style(const glm::dvec3& sun, int mode) {
+  nlohmann::json style = test::style();
+  style["light"]["direction"] = {sun.x, sun.y, sun.z};
+  style["shadows"] = {{"volumes", 0}, {"ground", mode}, {"intensity", 1}, {"color", {0.2, 0.2, 0.2}}};
+  style["background"]["ground"] = {1, 1, 1};
+  style["fog"] = {{"color", {1, 1, 1}}, {"start", 1e5}, {"end", 2e5}};
+  style["edges"]["strength"] = 0;
+  return style;
+}
+
 // Soft ground shadows against a disc light: the visible fraction of a sun disc of
 // angular radius softness × sin(elevation) (what compose.frag's ellipse average
 // models), ray-cast for 64 directions over the disc, on the ground pixels. The
@@ -211,13 +223,8 @@ TEST_F(ShadowScene, SoftPenumbraMatchesADiscLight) {
   const double el = 30, softness = 0.05;
   const glm::dvec3 sun = sun_dir(60, el);
   auto amounts = [&](int mode, std::vector<uint8_t>* ground) {
-    nlohmann::json style = test::style();
-    style["light"]["direction"] = {sun.x, sun.y, sun.z};
-    style["shadows"] = {{"volumes", 0}, {"ground", mode}, {"intensity", 1}, {"color", {0.2, 0.2, 0.2}},
-                        {"softness", softness}};
-    style["background"]["ground"] = {1, 1, 1};
-    style["fog"] = {{"color", {1, 1, 1}}, {"start", 1e5}, {"end", 2e5}};
-    style["edges"]["strength"] = 0;
+    nlohmann::json style = ground_shadow_style(sun, mode);
+    style["shadows"]["softness"] = softness;
     EXPECT_TRUE(gl_->bind(cam.width, cam.height).ok());
     auto mesh = gl_->mesh("soft/mesh", [&] { return Result<MeshData>::success(scene); });
     auto img = gl_->render({{*mesh.value, glm::dmat4(1.0), nullptr}}, cam, style);
@@ -279,13 +286,9 @@ TEST_F(ShadowScene, HatchingIsStableInMotionFarAway) {
     const glm::dvec3 d = target - eye;
     const FrameCamera cam = camera_at(eye, glm::degrees(std::atan2(d.x, d.y)),
                                       glm::degrees(std::atan2(d.z, std::hypot(d.x, d.y))), 45, 256, 256);
-    nlohmann::json style = test::style();
-    style["light"]["direction"] = {sun.x, sun.y, sun.z};
-    style["shadows"] = {{"volumes", 0}, {"ground", 3}, {"intensity", 1}, {"color", {0.2, 0.2, 0.2}},
-                        {"hatch_spacing", 3}, {"hatch_angle", 45}};
-    style["background"]["ground"] = {1, 1, 1};
-    style["fog"] = {{"color", {1, 1, 1}}, {"start", 1e5}, {"end", 2e5}};
-    style["edges"]["strength"] = 0;
+    nlohmann::json style = ground_shadow_style(sun, 3);
+    style["shadows"]["hatch_spacing"] = 3;
+    style["shadows"]["hatch_angle"] = 45;
     EXPECT_TRUE(gl_->bind(cam.width, cam.height).ok());
     auto mesh = gl_->mesh("hatch/mesh", [&] { return Result<MeshData>::success(scene); });
     auto img = gl_->render({{*mesh.value, glm::dmat4(1.0), nullptr}}, cam, style);

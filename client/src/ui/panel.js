@@ -38,10 +38,8 @@ export function lightToAngles(dir) {
   return { azimuth: az, elevation: Math.asin(z / len) / DEG };
 }
 
-export function anglesToLight(azimuth, elevation) {
-  const a = azimuth * DEG, e = elevation * DEG;
-  return [Math.sin(a) * Math.cos(e), Math.cos(a) * Math.cos(e), Math.sin(e)];
-}
+// Azimuth (clockwise from north) and elevation, degrees → unit vector towards the light.
+export const anglesToLight = sunDirectionEnu;
 
 const toHex = (c) => '#' + c.map((v) => Math.round(Math.min(1, Math.max(0, v)) * 255).toString(16).padStart(2, '0')).join('');
 const fromHex = (h) => [1, 3, 5].map((i) => parseInt(h.slice(i, i + 2), 16) / 255);
