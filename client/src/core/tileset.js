@@ -1,151 +1,43 @@
-// 3D Tiles 1.1 tileset: tileset.json parsing, explicit tile load states,
-// screen-space-error traversal (docs/rendering.md "Tile selection"), frustum
-// culling, a bounded-concurrency request queue and an LRU cache of loaded tiles.
-// No GL: content parsing and GL upload/disposal are callbacks. Failures are
-// values and events, never exceptions escaping to the page.
+// A 3D Tiles 1.1 tileset in the viewer: the tile tree (tileset_json.js), selection
+// per view (traversal.js), the request queue (priority_queue.js), content loading
+// (tile_loader.js) and the LRU cache (tile_cache.js), tied together with events.
+// No GL: content parsing and GL upload/disposal are callbacks. Failures are values
+// and events, never exceptions escaping to the page.
 import { ok, fail } from './result.js';
-import { identity, fromArray, multiply, invert, frustumPlanes, Y_UP_TO_Z_UP } from './mat4.js';
-import { orientedBox, distanceToBox, boxIntersectsFrustum, boxRadius } from './bounds.js';
-import { LruCache } from './lru.js';
+import { boxRadius } from './bounds.js';
+import { TileState } from './tile_state.js';
+import { fetchTilesetJson, parseTilesetJson } from './tileset_json.js';
+import { selectTiles, DEFAULT_MAX_SSE } from './traversal.js';
+import { PriorityQueue } from './priority_queue.js';
+import { TileCache } from './tile_cache.js';
+import { loadTileContent } from './tile_loader.js';
 
-export const TileState = Object.freeze({
-  UNLOADED: 'UNLOADED',
-  QUEUED: 'QUEUED',
-  LOADING: 'LOADING',
-  PARSING: 'PARSING',
-  LOADED: 'LOADED',
-  FAILED: 'FAILED',
-});
-
-export const DEFAULT_MAX_SSE = 16;
+export { TileState, DEFAULT_MAX_SSE };
 
 // Fetches and validates tileset.json. Returns Result<Tileset>.
 export async function loadTileset(url, options = {}) {
-  const doFetch = options.fetch || globalThis.fetch;
-  let absolute;
-  try {
-    absolute = new URL(url, options.baseUrl || (globalThis.location && globalThis.location.href)).href;
-  } catch {
-    return fail(`tileset ${url}: not a valid URL`);
-  }
-  let json;
-  try {
-    const res = await doFetch(absolute);
-    if (!res.ok) return fail(`tileset ${url}: HTTP ${res.status}`);
-    const text = await res.text();
-    try {
-      json = JSON.parse(text);
-    } catch (err) {
-      return fail(`tileset ${url}: tileset.json does not parse: ${err.message}`);
-    }
-  } catch (err) {
-    return fail(`tileset ${url}: request failed: ${err && err.message ? err.message : err}`);
-  }
-  return createTileset(json, absolute, options);
+  const fetched = await fetchTilesetJson(url, options);
+  if (!fetched.ok) return fetched;
+  return createTileset(fetched.value.json, fetched.value.url, options);
 }
 
 // Builds a Tileset from parsed JSON. baseUrl: the tileset.json URL (content URIs
 // are relative to it).
 export function createTileset(json, baseUrl, options = {}) {
+  const tree = parseTilesetJson(json, baseUrl);
+  if (!tree.ok) return tree;
   try {
-    return buildTileset(json, baseUrl, options);
+    return ok(new Tileset(json, baseUrl, tree.value, options), tree.warnings);
   } catch (err) {
     return fail(`tileset ${baseUrl}: ${err && err.message ? err.message : err}`);
   }
 }
 
-function buildTileset(json, baseUrl, options) {
-  const name = `tileset ${baseUrl}`;
-  if (!json || typeof json !== 'object' || Array.isArray(json)) return fail(`${name}: not a JSON object`);
-  if (!json.asset || typeof json.asset.version !== 'string') return fail(`${name}: asset.version missing`);
-  if (!['1.0', '1.1'].includes(json.asset.version)) return fail(`${name}: asset.version ${json.asset.version} unsupported (1.0 or 1.1)`);
-  if (!Number.isFinite(json.geometricError) || json.geometricError < 0) return fail(`${name}: geometricError missing or negative`);
-  if (!json.root || typeof json.root !== 'object') return fail(`${name}: root tile missing`);
-  const warnings = [];
-  const required = json.extensionsRequired || [];
-  if (required.length > 0) return fail(`${name}: required extension ${required[0]} is not supported`);
-
-  // The root frame: root.transform maps it to ECEF; everything the renderer draws
-  // is in the root frame (docs/tile-format.md "Frames").
-  let rootTransform = identity();
-  if (json.root.transform !== undefined) {
-    rootTransform = fromArray(json.root.transform);
-    if (!rootTransform) return fail(`${name}: root.transform must be 16 finite numbers`);
-  }
-  const rootInverse = invert(rootTransform);
-  if (!rootInverse) return fail(`${name}: root.transform is not invertible`);
-
-  const tiles = [];
-  const build = (tj, parent, path) => {
-    const what = `${name} tile ${path}`;
-    if (!tj || typeof tj !== 'object') return fail(`${what}: not an object`);
-    if (!Number.isFinite(tj.geometricError) || tj.geometricError < 0) return fail(`${what}: geometricError missing or negative`);
-    let local = identity();
-    if (parent && tj.transform !== undefined) {
-      local = fromArray(tj.transform);
-      if (!local) return fail(`${what}: transform must be 16 finite numbers`);
-    }
-    // Root frame coordinates: the root's own transform is the frame itself.
-    const toRoot = parent ? multiply(parent.toRoot, local) : identity();
-    const box = orientedBox(tj.boundingVolume, toRoot, rootInverse, what);
-    if (!box.ok) return box;
-    let refine = tj.refine !== undefined ? String(tj.refine).toUpperCase() : parent ? parent.refine : undefined;
-    if (refine === undefined) {
-      warnings.push(`${what}: root has no refine, using REPLACE`);
-      refine = 'REPLACE';
-    }
-    if (refine !== 'ADD' && refine !== 'REPLACE') return fail(`${what}: refine ${tj.refine} is neither ADD nor REPLACE`);
-    let contentUrl = null;
-    let contentUri = null;
-    if (tj.content !== undefined) {
-      contentUri = tj.content.uri ?? tj.content.url; // url: 3D Tiles 1.0 pre-release name
-      if (typeof contentUri !== 'string' || !contentUri) return fail(`${what}: content without uri`);
-      try {
-        contentUrl = new URL(contentUri, baseUrl).href;
-      } catch {
-        return fail(`${what}: content uri ${contentUri} is not a valid URL`);
-      }
-    }
-    if (tj.contents !== undefined) warnings.push(`${what}: multiple contents are not supported, ignored`);
-    const tile = {
-      id: tiles.length,
-      path,
-      parent,
-      children: [],
-      depth: parent ? parent.depth + 1 : 0,
-      geometricError: tj.geometricError,
-      refine,
-      toRoot,
-      // model matrix for content: glTF y-up → tile frame → root frame.
-      contentMatrix: multiply(toRoot, Y_UP_TO_Z_UP),
-      box: box.value,
-      contentUri,
-      contentUrl,
-      state: TileState.UNLOADED,
-      content: null,
-      error: null,
-      byteLength: 0,
-      lastSelectedFrame: -1,
-      sse: 0,
-      distance: 0,
-    };
-    tiles.push(tile);
-    const children = tj.children ?? [];
-    if (!Array.isArray(children)) return fail(`${what}: children is not an array`);
-    for (let i = 0; i < children.length; i++) {
-      const child = build(children[i], tile, `${path}/${i}`);
-      if (!child.ok) return child;
-      tile.children.push(child.value);
-    }
-    return ok(tile);
-  };
-  const root = build(json.root, null, 'root');
-  if (!root.ok) return root;
-  return ok(new Tileset(json, baseUrl, root.value, tiles, rootTransform, rootInverse, options), warnings);
-}
+// Request order: largest screen-space error first, then nearest, then tree order.
+const byPriority = (a, b) => b.sse - a.sse || a.distance - b.distance || a.id - b.id;
 
 export class Tileset {
-  constructor(json, url, root, tiles, rootTransform, rootInverse, options) {
+  constructor(json, url, { root, tiles, rootTransform, rootInverse }, options) {
     this.json = json;
     this.url = url;
     this.root = root;
@@ -155,21 +47,20 @@ export class Tileset {
     this.geometricError = json.geometricError;
     // Called unbound: window.fetch throws "Illegal invocation" with another `this`.
     const f = options.fetch || ((...a) => globalThis.fetch(...a));
-    this.fetch = (url) => f(url);
+    this.fetch = (u) => f(u);
     this.parseContent = options.parseContent || (async (buffer) => ok({ byteLength: buffer.byteLength }));
     this.disposeContent = options.disposeContent || (() => {});
-    this.maxConcurrent = options.maxConcurrent ?? 4;
-    this.maxCachedTiles = options.maxCachedTiles ?? 512;
-    this.maxCacheBytes = options.maxCacheBytes ?? 512 * 1024 * 1024;
-    this.queue = [];
-    this.inFlight = 0;
+    this.queue = new PriorityQueue({ maxJobs: options.maxConcurrent ?? 4, compare: byPriority });
+    this.cache = new TileCache({ maxTiles: options.maxCachedTiles, maxBytes: options.maxCacheBytes });
     this.frame = 0;
     this.selected = [];
-    this.cache = new LruCache();
-    this.cacheBytes = 0;
     this.listeners = new Map();
     this.stats = { requested: 0, loaded: 0, failed: 0, unloaded: 0, bytes: 0 };
     this.destroyed = false;
+  }
+
+  get cacheBytes() {
+    return this.cache.bytes;
   }
 
   on(event, fn) {
@@ -194,68 +85,28 @@ export class Tileset {
     return { ...this.root.box, radius: boxRadius(this.root.box) };
   }
 
-  // Selects tiles for one view and schedules their loading.
-  // view: {eye: [x, y, z] root frame, clip: proj * view (root frame, column-major),
-  //        viewportHeight (px), fovY (radians), maxSse (px, default 16)}
-  // Returns {selected (tiles with content to draw), pending, failed, idle, visited}.
+  // Selects tiles for one view (see traversal.js for `view`) and schedules their
+  // loading. Returns {selected (tiles with content to draw), pending, failed, idle,
+  // visited, frame}.
   update(view) {
     this.frame += 1;
     const frame = this.frame;
-    const maxSse = view.maxSse ?? DEFAULT_MAX_SSE;
-    const planes = view.clip ? frustumPlanes(view.clip) : null;
-    const k = view.viewportHeight / (2 * Math.tan(view.fovY / 2));
-    const selected = [];
-    let visited = 0;
-    const visit = (tile) => {
-      if (planes && !boxIntersectsFrustum(tile.box, planes)) return;
-      visited += 1;
-      const d = distanceToBox(tile.box, view.eye);
-      tile.distance = d;
-      // sse = geometricError * viewportHeight / (2 d tan(fov/2)); inside the box → refine.
-      tile.sse = d > 0 ? (tile.geometricError * k) / d : Infinity;
-      const refine = tile.children.length > 0 && tile.sse > maxSse;
-      if (tile.contentUrl) {
-        if (!refine || tile.refine === 'ADD' || !this.childrenReady(tile, view, planes, maxSse, k)) select(tile);
-      }
-      if (refine) for (const child of tile.children) visit(child);
-    };
-    const select = (tile) => {
-      tile.lastSelectedFrame = frame;
-      selected.push(tile);
-      if (tile.state === TileState.LOADED) this.cache.touch(tile.id);
-    };
-    visit(this.root);
+    const { selected, visited } = selectTiles(this.root, view, frame);
+    for (const t of selected) if (t.state === TileState.LOADED) this.cache.touch(t);
 
-    // Requests: newly selected unloaded tiles queue, by screen-space error (largest
-    // first), then distance; queued tiles no longer selected are dropped.
-    this.queue = this.queue.filter((t) => {
-      if (t.lastSelectedFrame === frame) return true;
-      t.state = TileState.UNLOADED;
-      return false;
-    });
+    // Queued tiles no longer selected go back to UNLOADED; newly selected ones queue.
+    for (const t of this.queue.retain((q) => q.lastSelectedFrame === frame)) t.state = TileState.UNLOADED;
     for (const t of selected) {
       if (t.state === TileState.UNLOADED) {
         t.state = TileState.QUEUED;
-        this.queue.push(t);
+        this.queue.add(t);
       }
     }
-    this.queue.sort((a, b) => b.sse - a.sse || a.distance - b.distance || a.id - b.id);
+    this.queue.sort();
     this.pump();
-    this.evict(frame);
+    this.cache.evict(frame, (t) => this.unloadTile(t));
     this.selected = selected;
     return this.status(visited);
-  }
-
-  // For REPLACE: children can replace the parent only when all their selected
-  // contents are loaded (otherwise the parent stays drawn: no holes).
-  childrenReady(tile, view, planes, maxSse, k) {
-    const check = (t) => {
-      if (planes && !boxIntersectsFrustum(t.box, planes)) return true;
-      if (t.contentUrl && t.state !== TileState.LOADED && t.state !== TileState.FAILED) return false;
-      if (!t.contentUrl) return t.children.length === 0 ? true : t.children.every(check);
-      return true;
-    };
-    return tile.children.every(check);
   }
 
   status(visited = 0) {
@@ -271,48 +122,26 @@ export class Tileset {
   }
 
   pump() {
-    while (!this.destroyed && this.inFlight < this.maxConcurrent && this.queue.length > 0) {
-      const tile = this.queue.shift();
-      this.requestTile(tile);
-    }
+    if (this.destroyed) return;
+    for (let tile = this.queue.next(); tile; tile = this.destroyed ? undefined : this.queue.next()) this.requestTile(tile);
   }
 
   async requestTile(tile) {
     tile.state = TileState.LOADING;
-    this.inFlight += 1;
     this.stats.requested += 1;
     this.emit('tilerequested', { tile });
-    const what = `tile ${tile.contentUri}`;
-    let result;
-    try {
-      if (/\.json(\?|$)/i.test(tile.contentUri)) {
-        result = fail(`${what}: external tilesets are not supported`);
-      } else {
-        const res = await this.fetch(tile.contentUrl);
-        if (!res.ok) {
-          result = fail(`${what}: HTTP ${res.status}`);
-        } else {
-          const buffer = await res.arrayBuffer();
-          if (this.destroyed) return;
-          tile.state = TileState.PARSING;
-          tile.byteLength = buffer.byteLength;
-          result = await this.parseContent(buffer, tile);
-          if (!result || typeof result.ok !== 'boolean') result = fail(`${what}: parser returned no result`);
-          else if (!result.ok) result = fail(`${what}: ${result.error}`, result.warnings);
-        }
-      }
-    } catch (err) {
-      result = fail(`${what}: ${err && err.message ? err.message : err}`);
-    } finally {
-      this.inFlight -= 1;
-    }
-    if (this.destroyed) return;
+    const result = await loadTileContent(tile, {
+      fetch: this.fetch,
+      parseContent: this.parseContent,
+      destroyed: () => this.destroyed,
+    });
+    this.queue.done();
+    if (this.destroyed || result === null) return;
     if (result.ok) {
       tile.state = TileState.LOADED;
       tile.content = result.value;
       tile.error = null;
-      this.cache.touch(tile.id);
-      this.cacheBytes += tile.byteLength;
+      this.cache.add(tile);
       this.stats.loaded += 1;
       this.stats.bytes += tile.byteLength;
       this.emit('tileloaded', { tile, warnings: result.warnings });
@@ -324,24 +153,13 @@ export class Tileset {
       this.emit('tilefailed', { tile, error: result.error });
     }
     this.emit('change', { tile });
-    this.evict(this.frame);
+    this.cache.evict(this.frame, (t) => this.unloadTile(t));
     this.pump();
-  }
-
-  // LRU eviction of loaded tiles not selected in the current frame.
-  evict(frame) {
-    for (const id of [...this.cache.oldest()]) {
-      if (this.cache.size <= this.maxCachedTiles && this.cacheBytes <= this.maxCacheBytes) break;
-      const tile = this.tiles[id];
-      if (tile.lastSelectedFrame === frame) continue;
-      this.unloadTile(tile);
-    }
   }
 
   unloadTile(tile) {
     if (tile.state !== TileState.LOADED) return;
-    this.cache.delete(tile.id);
-    this.cacheBytes -= tile.byteLength;
+    this.cache.remove(tile);
     try {
       this.disposeContent(tile);
     } catch (err) {
@@ -356,7 +174,7 @@ export class Tileset {
   destroy() {
     for (const t of this.tiles) this.unloadTile(t);
     this.destroyed = true;
-    this.queue = [];
+    this.queue.clear();
     this.listeners.clear();
   }
 }
