@@ -1,7 +1,7 @@
 // Reference pictures: the WebGL2 viewer (headless Chromium, SwiftShader) and the
 // OSMesa thumbnail endpoint draw the same camera over the served Helsinki tileset
 // with the same shaders/ and passes.json; the pictures must agree
-// (DESIGN.md: pixelmatch threshold 0.1, anti-aliased pixels counted, MSAA off,
+// (docs/rendering.md "Reference pictures": pixelmatch threshold 0.1, anti-aliased pixels counted, MSAA off,
 // ≤ 1 % differing pixels) and must show the city (not blank).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';

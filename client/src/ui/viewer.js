@@ -1,5 +1,5 @@
 // The browser viewer: wires the tileset (client/src/core/tileset.js), the glb
-// reader, the controls and RENDER's NPR runner (client/src/gl). Renders on demand:
+// reader, the controls and the NPR pass runner (client/src/gl). Renders on demand:
 // only when the camera, the style or the set of loaded tiles changes.
 import { loadTileset, TileState } from '../core/tileset.js';
 import { parseGlb, featureProperties } from '../core/glb.js';
