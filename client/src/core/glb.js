@@ -7,7 +7,7 @@
 // Never throws: every failure is a value {ok: false, error} naming object and reason.
 import { ok, fail } from './result.js';
 import { decodePropertyTable } from './metadata.js';
-import { bufferViewBytes } from './buffers.js';
+import { bufferViewBytes, readAccessor } from './buffers.js';
 import { decodeNprEdges } from './npr_edges.js';
 
 export { bufferViewBytes };
@@ -15,17 +15,6 @@ export { bufferViewBytes };
 const GLB_MAGIC = 0x46546c67; // 'glTF'
 const CHUNK_JSON = 0x4e4f534a; // 'JSON'
 const CHUNK_BIN = 0x004e4942; // 'BIN\0'
-
-// glTF accessor componentType → typed array constructor (glTF §3.6.2.2).
-const COMPONENT_ARRAYS = {
-  5120: Int8Array,
-  5121: Uint8Array,
-  5122: Int16Array,
-  5123: Uint16Array,
-  5125: Uint32Array,
-  5126: Float32Array,
-};
-const TYPE_SIZES = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4, MAT2: 4, MAT3: 9, MAT4: 16 };
 
 // Splits a GLB into {json, bin}. bin is a Uint8Array view (possibly null).
 export function readGlbChunks(buffer, name = 'glb') {
@@ -73,48 +62,6 @@ function toBytes(buffer) {
   if (ArrayBuffer.isView(buffer)) return new Uint8Array(buffer.buffer, buffer.byteOffset, buffer.byteLength);
   return null;
 }
-
-// Reads a non-compressed accessor into a fresh typed array (count * components).
-export function readAccessor(json, bin, index, what) {
-  const accessors = json.accessors;
-  if (!Number.isInteger(index) || !Array.isArray(accessors) || index < 0 || index >= accessors.length) {
-    return fail(`${what}: accessor ${index} does not exist`);
-  }
-  const acc = accessors[index];
-  const Ctor = COMPONENT_ARRAYS[acc.componentType];
-  const comps = TYPE_SIZES[acc.type];
-  if (!Ctor || !comps) return fail(`${what}: accessor ${index} has unsupported componentType ${acc.componentType} / type ${acc.type}`);
-  const count = acc.count;
-  if (!Number.isInteger(count) || count < 0) return fail(`${what}: accessor ${index} count ${count} is not a non-negative integer`);
-  if (acc.bufferView === undefined) return fail(`${what}: accessor ${index} has no bufferView`);
-  if (acc.sparse) return fail(`${what}: accessor ${index} is sparse (unsupported)`);
-  const view = bufferViewBytes(json, bin, acc.bufferView, `${what} accessor ${index}`);
-  if (!view.ok) return view;
-  const elemSize = Ctor.BYTES_PER_ELEMENT * comps;
-  const stride = view.value.byteStride || elemSize;
-  const start = acc.byteOffset ?? 0;
-  const bytes = view.value.bytes;
-  if (count > 0 && start + stride * (count - 1) + elemSize > bytes.byteLength) {
-    return fail(`${what}: accessor ${index} (${count} × ${acc.type}) overruns bufferView ${acc.bufferView}`);
-  }
-  const out = new Ctor(count * comps);
-  const dv = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
-  const getter = DATA_VIEW_GETTERS[acc.componentType];
-  for (let i = 0; i < count; i++) {
-    const base = start + i * stride;
-    for (let c = 0; c < comps; c++) out[i * comps + c] = getter(dv, base + c * Ctor.BYTES_PER_ELEMENT);
-  }
-  return ok(out);
-}
-
-const DATA_VIEW_GETTERS = {
-  5120: (dv, o) => dv.getInt8(o),
-  5121: (dv, o) => dv.getUint8(o),
-  5122: (dv, o) => dv.getInt16(o, true),
-  5123: (dv, o) => dv.getUint16(o, true),
-  5125: (dv, o) => dv.getUint32(o, true),
-  5126: (dv, o) => dv.getFloat32(o, true),
-};
 
 // Decodes a Draco mesh: indices (Uint32Array) and the named attributes as Float32Arrays.
 // attributeIds: {POSITION: uniqueId, ...} from KHR_draco_mesh_compression.attributes.

@@ -3,7 +3,7 @@
 // adjacent face normals, class and seed. No GL; the twin of tile_reader.cpp's
 // read_npr_edges.
 import { ok, fail } from './result.js';
-import { readAccessor } from './glb.js';
+import { readAccessor } from './buffers.js';
 
 export const EDGE_CLASSES = ['ridge', 'hip', 'valley', 'eave', 'wall_corner', 'footprint', 'border', 'verge'];
 
