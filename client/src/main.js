@@ -65,6 +65,13 @@ function die(message) {
   rejectReady(new Error(message));
 }
 
+async function onlyTileset() {
+  const names = (await fetchJson('/tilesets/', 'tileset list')).tilesets ?? [];
+  if (names.length === 1) return names[0];
+  throw new Error(names.length === 0 ? 'this server serves no tileset'
+    : `give tileset= in the URL: this server serves ${names.join(', ')}`);
+}
+
 async function fetchJson(url, what) {
   let res;
   try {
@@ -98,8 +105,14 @@ function scheduleUrlUpdate() {
 async function main() {
   const p = parseViewerParams(location.search);
   if (!p.ok) return die(p.error);
-  for (const w of p.warnings) console.warn(`merian: ${w}`);
   const params = p.value;
+  // Without tileset= / style= the server's choice: its only tileset, its default style.
+  try {
+    if (!params.tileset) params.tileset = await onlyTileset();
+    if (!params.style) params.style = (await fetchJson('/styles/', 'style list')).default;
+  } catch (err) {
+    return die(err.message);
+  }
 
   // Canvas size: exactly w × h with both given (tests), else the window at the device pixel ratio.
   if (params.width) {

@@ -1,51 +1,60 @@
+// client/src/core/params.js against the shared case file tests/data/params/cases.json
+// (docs/server.md "Parameters"); tests/server/params_cases_test.cpp runs the same
+// cases through the thumbnail's parser.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
 import { parseViewerParams } from '../../client/src/core/params.js';
 
-test('full camera and fixed size', () => {
-  const r = parseViewerParams('?tileset=helsinki&lon=24.94&lat=60.17&height=800&heading=30&pitch=-50&fov=40&style=two-tone&w=640&h=480');
-  assert.ok(r.ok, r.error);
-  assert.deepEqual(r.value.camera, { lon: 24.94, lat: 60.17, height: 800, heading: 30, pitch: -50, fov: 40 });
-  assert.equal(r.value.style, 'two-tone');
-  assert.equal(r.value.width, 640);
-  assert.equal(r.value.height, 480);
-});
+const { cases } = JSON.parse(readFileSync(fileURLToPath(new URL('../data/params/cases.json', import.meta.url)), 'utf8'));
 
-test('defaults and partial cameras', () => {
-  const r = parseViewerParams('');
-  assert.equal(r.value.tileset, 'helsinki');
-  assert.equal(r.value.camera, null);
-  assert.equal(r.value.width, null);
-  const p = parseViewerParams('?lon=24&lat=60');
-  assert.equal(p.value.camera, null);
-  assert.equal(p.warnings.length, 1);
-  assert.equal(parseViewerParams('?lon=24&lat=60&height=100').value.camera.pitch, -45);
-});
+// The viewer's result in the case file's terms.
+function canonical(v) {
+  const { camera } = v;
+  return {
+    tileset: v.tileset,
+    style: v.style,
+    camera: camera && { lon: camera.lon, lat: camera.lat, height: camera.height, heading: camera.heading, pitch: camera.pitch },
+    bbox: null,
+    fov: v.fov,
+    time: v.time,
+    size: v.width === null ? null : [v.width, v.height],
+    maxSse: v.maxSse,
+  };
+}
 
-test('bad values are errors naming the parameter', () => {
-  assert.match(parseViewerParams('?lon=abc').error, /lon=abc/);
-  assert.match(parseViewerParams('?lat=95').error, /lat=95/);
-  assert.match(parseViewerParams('?tileset=../etc').error, /tileset/);
-  assert.match(parseViewerParams('?w=0&h=10').error, /w=0/);
-});
+// What a case expects of one use: {error} or {expect}.
+function expectation(c, use) {
+  const o = c[use] ?? {};
+  if (o.error !== undefined) return { error: o.error };
+  if (c.error !== undefined && Object.keys(o).length === 0) return { error: c.error };
+  return { expect: { ...(c.expect ?? {}), ...o } };
+}
 
-test('time= as the thumbnail takes it; malformed is an error naming it', () => {
-  const r = parseViewerParams('?time=2026-06-21T20:15%2B03:00');
-  assert.ok(r.ok, r.error);
-  assert.deepEqual(r.value.time, { year: 2026, month: 6, day: 21, hour: 20, minute: 15, second: 0, timezone: 3 });
-  assert.equal(parseViewerParams('?time=2026-06-21T17:15Z').value.time.timezone, 0);
-  assert.equal(parseViewerParams('').value.time, null);
-  assert.match(parseViewerParams('?time=21.6.2026').error, /time=21\.6\.2026/);
-  assert.match(parseViewerParams('?time=2026-13-01T10:00').error, /time=/);
-});
-
-import { geodeticToEcefDeg, ecefToGeodeticDeg } from '../../client/src/core/geodesy.js';
-
-test('geodetic ↔ ECEF round trip (WGS84)', () => {
-  for (const [lon, lat, h] of [[24.94, 60.17, 800], [4.3, 52.07, 12.5], [-70, -33, 3000], [0, 0, 0], [179.9, 89.5, 100]]) {
-    const g = ecefToGeodeticDeg(geodeticToEcefDeg(lon, lat, h));
-    assert.ok(Math.abs(g.lon - lon) < 1e-9 && Math.abs(g.lat - lat) < 1e-9 && Math.abs(g.height - h) < 1e-4, JSON.stringify(g));
+test('the shared cases: the viewer parses each query as the case file says', () => {
+  assert.ok(cases.length > 50);
+  for (const c of cases) {
+    const want = expectation(c, 'viewer');
+    const r = parseViewerParams(`?${new URLSearchParams(c.params)}`);
+    if (want.error !== undefined) {
+      assert.equal(r.ok, false, `${c.name}: accepted`);
+      assert.equal(r.error, want.error, c.name);
+      continue;
+    }
+    assert.ok(r.ok, `${c.name}: ${r.error}`);
+    const got = canonical(r.value);
+    for (const [k, v] of Object.entries(want.expect)) assert.deepEqual(got[k], v, `${c.name}: ${k}`);
   }
-  // Equator, prime meridian: x = semi-major axis.
-  assert.ok(Math.abs(geodeticToEcefDeg(0, 0, 0)[0] - 6378137) < 1e-6);
+});
+
+test('the camera carries the fov the viewer frames with', () => {
+  const r = parseViewerParams('?tileset=h&lon=24.94&lat=60.17&height=800&fov=40');
+  assert.deepEqual(r.value.camera, { lon: 24.94, lat: 60.17, height: 800, heading: 0, pitch: -45, fov: 40 });
+  assert.equal(r.value.fov, 40);
+});
+
+test('a query string with or without its "?" is the same', () => {
+  assert.deepEqual(parseViewerParams('tileset=h&w=3&h=4'), parseViewerParams('?tileset=h&w=3&h=4'));
+  assert.deepEqual(parseViewerParams('').value, parseViewerParams('?').value);
 });

@@ -239,7 +239,8 @@ test('a tileset with a broken tile loads the rest and reports the failure', { sk
 });
 
 test('an unreadable tileset.json fails visibly in the page', { skip, timeout: 60000 }, async () => {
-  for (const q of ['tileset=notjson', 'tileset=nosuchtileset', 'lon=abc']) {
+  // '': no tileset= and several served — the page asks for one.
+  for (const q of ['tileset=notjson', 'tileset=nosuchtileset', 'lon=abc', '']) {
     const { page } = await open(q);
     try {
       const err = await page.evaluate(() => window.merianViewer.whenIdle().then(() => null, (e) => e.message));

@@ -5,6 +5,7 @@ if(TARGET merian_http)
     paths_test.cpp
     options_test.cpp
     thumbnail_params_test.cpp
+    params_cases_test.cpp
     http_util_test.cpp)
   target_link_libraries(merian_server_tests PRIVATE merian_http GTest::gtest_main)
   target_compile_definitions(merian_server_tests PRIVATE MERIAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,64 +1,92 @@
-// Viewer URL parameters (docs/team-brief.md "The viewer URL"):
-//   ?tileset=<name>&lon=&lat=&height=&heading=&pitch=&fov=&style=<name>&w=&h=&maxSse=&time=
-// Returns {ok, value: {tileset, style, camera|null, width|null, height|null, maxSse|null,
-// time|null}, warnings}. `time` is the thumbnail's (docs/server.md): the sun at that
-// instant lights the view instead of the style's light.
-// A camera is given only when lon, lat and height are all present; heading/pitch/fov
-// default to 0 / -45 / 45.
+// Viewer URL parameters: the rules of docs/server.md "Parameters", which the
+// thumbnail endpoint follows too (server/src/http/thumbnail_params.cpp); both run
+// tests/data/params/cases.json. search: location.search (or any query string).
+// Returns Result<{tileset|null, style|null, camera|null, fov, width|null, height|null,
+// maxSse|null, time|null}>: tileset null → the viewer opens the only served tileset;
+// style null → the default style; camera null → the view frames the tileset.
 import { ok, fail } from './result.js';
-import { parseDateTime } from './sun.js';
+import { readDateTime } from './sun.js';
 
-const NAME_RE = /^[A-Za-z0-9_.-]+$/;
+// In the order the rules check them (the first failing one is reported).
+const NUMBERS = [
+  ['lon', -180, 180],
+  ['lat', -90, 90],
+  ['height', -1000, 1e7],
+  ['heading', -360, 360],
+  ['pitch', -90, 90],
+  ['fov', 1, 150],
+  ['maxSse', 0.1, 1e4],
+];
+const CAMERA = ['lon', 'lat', 'height', 'heading', 'pitch'];
+const KNOWN = ['tileset', 'style', ...NUMBERS.map((n) => n[0]), 'w', 'h', 'time'];
+// The canvas: at least a pixel, at most WebGL2's MAX_TEXTURE_SIZE under SwiftShader.
+export const VIEWER_SIZE = { min: 1, max: 8192 };
+
+const NAME_RE = /^[A-Za-z0-9_-][A-Za-z0-9_.-]*$/;
+const NUMBER_RE = /^-?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
+const INTEGER_RE = /^-?\d{1,9}$/;
 
 export function parseViewerParams(search) {
-  const q = new URLSearchParams(search);
-  const warnings = [];
-  const num = (key, { min = -Infinity, max = Infinity } = {}) => {
-    if (!q.has(key) || q.get(key) === '') return { value: undefined };
-    const v = Number(q.get(key));
-    if (!Number.isFinite(v)) return { error: `URL parameter ${key}=${q.get(key)} is not a number` };
-    if (v < min || v > max) return { error: `URL parameter ${key}=${v} outside [${min}, ${max}]` };
-    return { value: v };
-  };
-  const fields = {
-    lon: num('lon', { min: -180, max: 180 }),
-    lat: num('lat', { min: -90, max: 90 }),
-    height: num('height', { min: -1e4, max: 1e8 }),
-    heading: num('heading'),
-    pitch: num('pitch', { min: -90, max: 90 }),
-    fov: num('fov', { min: 1, max: 170 }),
-    w: num('w', { min: 1, max: 8192 }),
-    h: num('h', { min: 1, max: 8192 }),
-    maxSse: num('maxSse', { min: 0.1, max: 1e4 }),
-  };
-  for (const f of Object.values(fields)) if (f.error) return fail(f.error);
-  const tileset = q.get('tileset') || 'helsinki';
-  const style = q.get('style') || 'default';
-  if (!NAME_RE.test(tileset)) return fail(`URL parameter tileset=${tileset} is not a plain name`);
-  if (!NAME_RE.test(style)) return fail(`URL parameter style=${style} is not a plain name`);
-  let time = null;
-  if (q.has('time') && q.get('time') !== '') {
-    time = parseDateTime(q.get('time'));
-    if (!time) return fail(`URL parameter time=${q.get('time')} must be YYYY-MM-DDTHH:MM[:SS][Z|±HH:MM]`);
+  const pairs = [...new URLSearchParams(search)];
+  const err = (why) => fail(why);
+  const unknown = pairs.map(([k]) => k).filter((k) => !KNOWN.includes(k)).sort();
+  if (unknown.length > 0) {
+    const k = unknown[0];
+    return err(`unknown parameter '${k}'${k === 'width' ? " (the image size is w and h; height is the camera's)" : ''}`);
   }
-  const v = Object.fromEntries(Object.entries(fields).map(([k, f]) => [k, f.value]));
+  const given = new Map();
+  for (const k of KNOWN) {
+    const values = pairs.filter(([name]) => name === k).map(([, v]) => v);
+    if (values.length > 1) return err(`parameter '${k}' given more than once`);
+    if (values.length === 1) given.set(k, values[0]);
+  }
+  for (const k of KNOWN) if (given.get(k) === '') return err(`parameter '${k}' is empty`);
+
+  for (const k of ['tileset', 'style']) {
+    const v = given.get(k);
+    if (v !== undefined && !NAME_RE.test(v)) return err(`parameter '${k}' must be a plain name (letters, digits, _ . -), got '${v}'`);
+  }
+  const num = {};
+  for (const [k, lo, hi] of NUMBERS) {
+    const v = given.get(k);
+    if (v === undefined) continue;
+    const x = Number(v);
+    if (!NUMBER_RE.test(v) || !Number.isFinite(x)) return err(`parameter '${k}' must be a finite number, got '${v}'`);
+    if (x < lo || x > hi) return err(`parameter '${k}' must be in [${lo}, ${hi}], got ${v}`);
+    num[k] = x;
+  }
   let camera = null;
-  const given = ['lon', 'lat', 'height'].filter((k) => v[k] !== undefined);
-  if (given.length === 3) {
-    camera = { lon: v.lon, lat: v.lat, height: v.height, heading: v.heading ?? 0, pitch: v.pitch ?? -45, fov: v.fov ?? 45 };
-  } else if (given.length > 0) {
-    warnings.push(`camera needs lon, lat and height; got only ${given.join(', ')} — framing the tileset instead`);
+  if (CAMERA.some((k) => k in num)) {
+    for (const k of ['lon', 'lat', 'height']) {
+      if (!(k in num)) return err(`parameter '${k}' is required for a camera (lon, lat and height)`);
+    }
+    camera = { lon: num.lon, lat: num.lat, height: num.height, heading: num.heading ?? 0, pitch: num.pitch ?? -45, fov: num.fov ?? 45 };
   }
-  if ((v.w === undefined) !== (v.h === undefined)) warnings.push('w and h must be given together; ignoring the one given');
-  const sized = v.w !== undefined && v.h !== undefined;
+  let time = null;
+  if (given.has('time')) {
+    const t = readDateTime(given.get('time'));
+    if (!t.ok) return err(`parameter 'time' ${t.error}, got '${given.get('time')}'`);
+    time = t.value;
+  }
+  const size = {};
+  for (const k of ['w', 'h']) {
+    const v = given.get(k);
+    if (v === undefined) continue;
+    if (!INTEGER_RE.test(v)) return err(`parameter '${k}' must be an integer, got '${v}'`);
+    const x = Number(v);
+    if (x < VIEWER_SIZE.min || x > VIEWER_SIZE.max) return err(`parameter '${k}' must be in [${VIEWER_SIZE.min}, ${VIEWER_SIZE.max}], got ${v}`);
+    size[k] = x;
+  }
+  // The canvas fits the window unless both are given (docs/server.md "Parameters").
+  if (('w' in size) !== ('h' in size)) return err('give both w and h, or neither');
   return ok({
-    tileset,
-    style,
+    tileset: given.get('tileset') ?? null,
+    style: given.get('style') ?? null,
     camera,
-    fov: v.fov ?? 45,
-    width: sized ? Math.round(v.w) : null,
-    height: sized ? Math.round(v.h) : null,
-    maxSse: v.maxSse ?? null,
+    fov: num.fov ?? 45,
+    width: size.w ?? null,
+    height: size.h ?? null,
+    maxSse: num.maxSse ?? null,
     time,
-  }, warnings);
+  });
 }

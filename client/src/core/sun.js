@@ -6,6 +6,7 @@
 // 3.1-3.15). Stated uncertainty ±0.0003° for years -2000..6000.
 // Written from the report; the C++ twin is tiler/src/geo/sun.cpp and
 // tests/client/sun.test.mjs checks that both agree.
+import { ok, fail } from './result.js';
 
 // Table A4.2: rows of [A, B, C] → A cos(B + C·JME), per power of JME.
 const L_TERMS = [
@@ -259,19 +260,39 @@ export function sunDirectionEnu(azimuthDeg, elevationDeg) {
   return [Math.sin(a) * Math.cos(e), Math.cos(a) * Math.cos(e), Math.sin(e)];
 }
 
-// ISO 8601 date-time with offset ("2026-06-21T12:00:00+03:00", "...Z") → the
-// {year, month, day, hour, minute, second, timezone} sunPosition takes.
-export function parseDateTime(s) {
-  const m = /^(\d{4})-(\d\d)-(\d\d)[T ](\d\d):(\d\d)(?::(\d\d(?:\.\d+)?))?(Z|[+-]\d\d:?\d\d)?$/.exec(String(s).trim());
-  if (!m) return null;
+// "YYYY-MM-DDTHH:MM[:SS[.s]][Z|±HH[:]MM]" (ISO 8601, no offset: UTC) → Result of the
+// {year, month, day, hour, minute, second, timezone} sunPosition takes; the error is
+// phrased to follow a parameter name ("must be …" or "is not a real date and time: …").
+// Calendar dates are checked (Gregorian leap years); 24:00:00 is the end of a day;
+// offsets lie within ±14:00. docs/server.md "Parameters"; the twin of read_date_time
+// in tiler/src/geo/sun.cpp (tests/data/params/cases.json runs both).
+export function readDateTime(s) {
+  const m = /^\s*(\d{4})-(\d\d)-(\d\d)[T ](\d\d):(\d\d)(?::(\d\d(?:\.\d+)?))?(Z|[+-]\d\d:?\d\d)?\s*$/.exec(String(s));
+  if (!m) return fail('must be YYYY-MM-DDTHH:MM[:SS][Z|±HH:MM]');
+  const bad = 'is not a real date and time: ';
   const [, y, mo, d, h, mi, sec, tz] = m;
   let timezone = 0;
+  let offsetMinutes = 0;
   if (tz && tz !== 'Z') {
     const sign = tz[0] === '-' ? -1 : 1;
     const digits = tz.slice(1).replace(':', '');
-    timezone = sign * (Number(digits.slice(0, 2)) + Number(digits.slice(2)) / 60);
+    offsetMinutes = Number(digits.slice(2));
+    timezone = sign * (Number(digits.slice(0, 2)) + offsetMinutes / 60);
   }
   const t = { year: +y, month: +mo, day: +d, hour: +h, minute: +mi, second: sec ? +sec : 0, timezone };
-  if (t.month < 1 || t.month > 12 || t.day < 1 || t.day > 31 || t.hour > 24 || t.minute > 59 || t.second >= 61) return null;
-  return t;
+  if (t.month < 1 || t.month > 12) return fail(`${bad}month ${mo} does not exist`);
+  const leap = t.year % 4 === 0 && (t.year % 100 !== 0 || t.year % 400 === 0);
+  const monthDays = [31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31][t.month - 1] + (t.month === 2 && leap ? 1 : 0);
+  if (t.day < 1 || t.day > monthDays) return fail(`${bad}day ${d} does not exist in ${y}-${mo}`);
+  if (t.hour > 24 || (t.hour === 24 && (t.minute > 0 || t.second > 0))) return fail(`${bad}hour ${h} does not exist (24 only as 24:00:00)`);
+  if (t.minute > 59) return fail(`${bad}minute ${mi} does not exist`);
+  if (t.second >= 61) return fail(`${bad}second ${sec} does not exist`); // 60: a leap second
+  if (offsetMinutes > 59 || Math.abs(timezone) > 14) return fail(`${bad}UTC offset ${tz} does not exist (±14:00 at most)`);
+  return ok(t);
+}
+
+// readDateTime's value, or null.
+export function parseDateTime(s) {
+  const r = readDateTime(s);
+  return r.ok ? r.value : null;
 }

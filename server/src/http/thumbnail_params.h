@@ -1,7 +1,9 @@
-// Validation of /thumbnail.png query parameters (docs/server.md). Everything is
-// checked before the renderer sees it: unknown or repeated names, numbers that are
-// not finite, ranges, image size and pixel count. Existence of the tileset and the
-// style is the route's business (404 / 400).
+// Validation of /thumbnail.png query parameters: the rules of docs/server.md
+// "Parameters", which the viewer URL follows too (client/src/core/params.js); both
+// run tests/data/params/cases.json. Everything is checked before the renderer sees
+// it: unknown, repeated or empty names, numbers that are not finite, ranges, calendar
+// dates, image size and pixel count. Existence of the tileset and the style is the
+// route's business (404 / 400).
 #pragma once
 #include <map>
 #include <optional>

@@ -6,6 +6,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <variant>
 
 namespace merian {
 
@@ -39,7 +40,13 @@ double estimate_delta_t(double year);
 SunPosition sun_position(const SunTime& t, const SunPlace& p);
 // Unit vector towards the sun in local east-north-up.
 std::array<double, 3> sun_direction_enu(double azimuth_deg, double elevation_deg);
-// "YYYY-MM-DDTHH:MM[:SS[.s]][Z|±HH[:]MM]" → SunTime; nullopt if malformed.
+// "YYYY-MM-DDTHH:MM[:SS[.s]][Z|±HH[:]MM]" (ISO 8601, no offset: UTC) → SunTime, or
+// why not, phrased to follow a parameter name ("must be …" or "is not a real date
+// and time: day 31 does not exist in 2026-02"). Calendar dates are checked (Gregorian
+// leap years); 24:00:00 is the end of a day; offsets lie within ±14:00. The rule of
+// docs/server.md "Parameters", shared with client/src/core/sun.js readDateTime.
+std::variant<SunTime, std::string> read_date_time(const std::string& s);
+// read_date_time's value, or nullopt.
 std::optional<SunTime> parse_date_time(const std::string& s);
 
 }  // namespace merian

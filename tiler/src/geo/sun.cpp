@@ -275,10 +275,11 @@ std::array<double, 3> sun_direction_enu(double azimuth_deg, double elevation_deg
   return {std::sin(a) * std::cos(e), std::cos(a) * std::cos(e), std::sin(e)};
 }
 
-std::optional<SunTime> parse_date_time(const std::string& text) {
+std::variant<SunTime, std::string> read_date_time(const std::string& text) {
   static const std::regex re(R"(^\s*(\d{4})-(\d\d)-(\d\d)[T ](\d\d):(\d\d)(?::(\d\d(?:\.\d+)?))?(Z|[+-]\d\d:?\d\d)?\s*$)");
   std::smatch m;
-  if (!std::regex_match(text, m, re)) return std::nullopt;
+  if (!std::regex_match(text, m, re)) return std::string("must be YYYY-MM-DDTHH:MM[:SS][Z|±HH:MM]");
+  const std::string bad = "is not a real date and time: ";
   SunTime t;
   t.year = std::stoi(m[1]);
   t.month = std::stoi(m[2]);
@@ -286,17 +287,34 @@ std::optional<SunTime> parse_date_time(const std::string& text) {
   t.hour = std::stoi(m[4]);
   t.minute = std::stoi(m[5]);
   t.second = m[6].matched ? std::stod(m[6]) : 0;
+  int offset_minutes = 0;
   if (m[7].matched && m[7] != "Z") {
     std::string tz = m[7];
     const double sign = tz[0] == '-' ? -1 : 1;
     tz.erase(0, 1);
     if (auto colon = tz.find(':'); colon != std::string::npos) tz.erase(colon, 1);
-    t.timezone = sign * (std::stoi(tz.substr(0, 2)) + std::stoi(tz.substr(2)) / 60.0);
+    offset_minutes = std::stoi(tz.substr(2));
+    t.timezone = sign * (std::stoi(tz.substr(0, 2)) + offset_minutes / 60.0);
   }
-  if (t.month < 1 || t.month > 12 || t.day < 1 || t.day > 31 || t.hour > 24 || t.minute > 59 || t.second >= 61 ||
-      std::abs(t.timezone) > 14)  // no zone is further than UTC±14
-    return std::nullopt;
+  if (t.month < 1 || t.month > 12) return bad + "month " + m[2].str() + " does not exist";
+  const bool leap = t.year % 4 == 0 && (t.year % 100 != 0 || t.year % 400 == 0);
+  static const int days[12] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  const int month_days = days[t.month - 1] + (t.month == 2 && leap ? 1 : 0);
+  if (t.day < 1 || t.day > month_days)
+    return bad + "day " + m[3].str() + " does not exist in " + m[1].str() + "-" + m[2].str();
+  if (t.hour > 24 || (t.hour == 24 && (t.minute > 0 || t.second > 0)))
+    return bad + "hour " + m[4].str() + " does not exist (24 only as 24:00:00)";
+  if (t.minute > 59) return bad + "minute " + m[5].str() + " does not exist";
+  if (t.second >= 61) return bad + "second " + m[6].str() + " does not exist";  // 60: a leap second
+  if (offset_minutes > 59 || std::abs(t.timezone) > 14)  // no zone is further than UTC±14
+    return bad + "UTC offset " + m[7].str() + " does not exist (±14:00 at most)";
   return t;
+}
+
+std::optional<SunTime> parse_date_time(const std::string& text) {
+  auto r = read_date_time(text);
+  if (auto* t = std::get_if<SunTime>(&r)) return *t;
+  return std::nullopt;
 }
 
 }  // namespace merian
