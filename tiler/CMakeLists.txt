@@ -62,11 +62,15 @@ add_library(merian_tiler_core STATIC
   src/model/landmarks.cpp
   src/model/skeleton_pool.cpp
   src/derive/edges.cpp
+  src/derive/edge_records.cpp
   src/derive/shadow_volumes.cpp
   src/tiles/partition.cpp
   src/tiles/tileset_writer.cpp
-  src/cli/output_dir.cpp
-  src/cli/run.cpp)
+  src/pipeline/prepare.cpp
+  src/pipeline/build_tile.cpp
+  src/pipeline/report.cpp
+  src/pipeline/output_dir.cpp
+  src/pipeline/run.cpp)
 target_include_directories(merian_tiler_core PUBLIC include)
 target_include_directories(merian_tiler_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_compile_definitions(merian_tiler_core PUBLIC MERIAN_VERSION="${PROJECT_VERSION}")

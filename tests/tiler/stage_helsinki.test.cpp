@@ -189,7 +189,7 @@ void add_parts(const std::vector<uint8_t>& glb, GlbParts& p) {
 }  // namespace
 
 // Bytes per building, per part of the glb, on this extract with default options. Each
-// tile is encoded as the run does (leaf_content, shadow volumes, write_glb) and once
+// tile is encoded as the run does (build_tile, write_glb) and once
 // more without surface tags: that difference is what `_FEATURE_ID_1` costs (its share
 // of the Draco buffer plus its accessor and featureIds entry in the JSON); every other
 // part is measured on the tile without tags, i.e. as before surface tags.
@@ -200,18 +200,10 @@ TEST_F(Helsinki, BytesPerBuildingPerPartWithinBudget) {
   auto prepared = prepare(opt);
   ASSERT_TRUE(prepared.ok()) << prepared.errors.front();
   Prepared& P = *prepared.value;
-  std::vector<TileNode*> leaves;
-  std::function<void(TileNode&)> collect = [&](TileNode& n) {
-    if (n.leaf()) leaves.push_back(&n);
-    for (auto& k : n.children) collect(k);
-  };
-  collect(P.root);
   GlbParts parts;
   double total = 0;
-  for (TileNode* leaf : leaves) {
-    std::vector<std::pair<uint32_t, std::string>> extra;
-    TileContent c = leaf_content(*leaf, P.buildings, opt, extra);
-    derive_shadow_volumes(c.mesh, ShadowOptions{}, c.shadow);
+  for (TileNode* leaf : tile_leaves(P.root)) {
+    TileContent c = build_tile(*leaf, P.buildings, opt).content;
     ASSERT_EQ(c.mesh.surfaces.size(), c.mesh.vertex_count()) << "every building tags its surfaces";
     auto with = write_glb(c, opt.encode);
     c.mesh.surfaces.clear();

@@ -16,7 +16,10 @@ using namespace merian;
 
 namespace {
 
-DecodedPrimitive decode(const TileContent& c) {
+// Derives the edge records of `c` as build_tile does (after any edit of the
+// mesh, edges or source ids), then encodes and decodes.
+DecodedPrimitive decode(TileContent c) {
+  c.edge_records = derive_edge_records(c);
   auto glb = write_glb(c, {});
   EXPECT_TRUE(glb.ok()) << (glb.errors.empty() ? "" : glb.errors.front());
   auto t = read_glb_bytes(*glb.value);

@@ -3,6 +3,8 @@
 #include <set>
 #include <utility>
 
+#include "merian/pipeline.h"
+
 namespace merian::test {
 
 TileContent boxes(int n, float s, float spacing) {
@@ -49,6 +51,7 @@ TileContent boxes(int n, float s, float spacing) {
     row.fallbacks = b == 1 ? "default_height" : "";
     c.features.push_back(row);
   }
+  c.edge_records = derive_edge_records(c);
   return c;
 }
 

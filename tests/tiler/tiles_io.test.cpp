@@ -177,3 +177,15 @@ TEST(TilesIo, BadSurfaceTagIsAnError) {
   c.mesh.surfaces[3] = 7;
   EXPECT_FALSE(write_glb(c, {}).ok());
 }
+
+TEST(TilesIo, ContentWithoutEdgeRecordsIsAnError) {
+  // write_glb only encodes: the records come from derive_edge_records (build_tile)
+  TileContent c = test::boxes(2);
+  c.edge_records = {};
+  auto glb = write_glb(c, {});
+  ASSERT_FALSE(glb.ok());
+  EXPECT_NE(glb.errors.front().find("edge records"), std::string::npos) << glb.errors.front();
+  c = test::boxes(2);
+  c.edge_records.info.pop_back();
+  EXPECT_FALSE(write_glb(c, {}).ok());
+}

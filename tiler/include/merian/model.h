@@ -1,4 +1,4 @@
-// Plain data passed between the tiler's stages (DESIGN.md "Data flow"). No
+// Plain data passed between the tiler's stages (pipeline.h). No
 // behaviour here: every stage in pipeline.h is a free function from these
 // structs to these structs, so each can be tested alone.
 #pragma once
@@ -147,6 +147,23 @@ struct EdgeSet {
   std::vector<EdgeClass> classes;  // one per pair
 };
 
+// Edge classes of MERIAN_npr_edges `info` bits 0-2 (docs/tile-format.md).
+enum class NprEdgeClass : uint8_t {
+  ridge = 0, hip = 1, valley = 2, eave = 3, wall_corner = 4, footprint = 5, border = 6, verge = 7
+};
+
+// What stylized strokes need per principal edge beside the outline pair
+// (derive_edge_records, MERIAN_npr_edges): the two faces' normals, a class
+// from the geometry and a stable seed, plus the smooth seams (below the
+// crease angle) that can only be drawn as silhouettes.
+struct EdgeRecords {
+  EdgeSet smooth;                  // smooth seams: vertex pairs into the mesh (not outline edges)
+  // Per edge, outline edges first (same order), then `smooth`:
+  std::vector<float> normal_a;     // xyz, the face whose triangle holds the pair
+  std::vector<float> normal_b;     // xyz, the other face (= normal_a for borders)
+  std::vector<uint16_t> info;      // class | smooth << 3 | seed << 4
+};
+
 // ---------------------------------------------------------------- tiles ---
 
 struct Box {
@@ -181,9 +198,11 @@ struct FeatureRow {
   int16_t levels = -1;
 };
 
+// What write_glb encodes: everything derived, nothing left to compute.
 struct TileContent {
   Mesh mesh;
-  EdgeSet edges;
+  EdgeSet edges;                     // outline (CESIUM_primitive_outline)
+  EdgeRecords edge_records;          // MERIAN_npr_edges, of `edges` then the smooth seams
   std::vector<FeatureRow> features;  // feature id i = row i
   Mesh shadow;  // light-independent shadow volumes (shadow_volume.h); empty: none
 };

@@ -15,6 +15,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include "exit_codes.h"
 #include "merian/tile_reader.h"
 #include "merian/tiler.h"
 
@@ -28,11 +29,6 @@ double cpu_ms() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) / 1e3;
-}
-
-void leaves_of(TileNode& n, std::vector<TileNode*>& out) {
-  if (n.leaf()) out.push_back(&n);
-  for (auto& k : n.children) leaves_of(k, out);
 }
 
 // Largest and RMS distance from each decoded vertex to the nearest exact
@@ -65,7 +61,7 @@ int main(int argc, char** argv) {
   }
   if (opt.inputs.empty()) {
     std::cerr << "usage: merian-tiler-bench [--runs N] INPUT...\n";
-    return 101;
+    return exit_code::args;
   }
   json out;
 
@@ -80,7 +76,7 @@ int main(int argc, char** argv) {
     cpu.push_back(cpu_ms() - c0);
     if (!res.errors.empty()) {
       std::cerr << "merian-tiler-bench: " << res.errors.front() << "\n";
-      return 102;
+      return exit_code::read;
     }
     reports.push_back(res.value->report);
   }
@@ -108,31 +104,44 @@ int main(int argc, char** argv) {
 
   // ---- sweeps over the same tile contents
   auto prep = prepare(opt);
-  if (!prep.ok()) return 102;
-  std::vector<TileNode*> leaves;
-  leaves_of(prep.value->root, leaves);
+  if (!prep.ok()) return exit_code::read;
+  // the contents the run encodes (build_tile: model, edges, records, shadow volumes)
   std::vector<TileContent> contents;
-  std::vector<std::pair<uint32_t, std::string>> extra;
-  for (TileNode* l : leaves) contents.push_back(leaf_content(*l, prep.value->buildings, opt, extra));
+  for (TileNode* l : tile_leaves(prep.value->root)) contents.push_back(build_tile(*l, prep.value->buildings, opt).content);
 
   // where the bytes go, at the default options: JSON chunk, Draco geometry,
-  // outline indices, property table (views after the first two)
+  // outline indices, MERIAN_npr_edges, shadow volumes, property table
   {
-    double json_b = 0, draco_b = 0, outline_b = 0, props_b = 0;
+    double json_b = 0, draco_b = 0, outline_b = 0, npr_b = 0, shadow_b = 0, props_b = 0;
     for (const auto& c : contents) {
       auto glb = write_glb(c, opt.encode);
+      if (!glb.ok()) return exit_code::encode;
       auto d = read_glb_bytes(*glb.value);
-      const auto& views = d.value->gltf["bufferViews"];
+      const json& g = d.value->gltf;
+      const auto& views = g["bufferViews"];
+      const json& prim = g["meshes"][0]["primitives"][0];
+      std::vector<int> npr_views;
+      for (const auto& [k, acc] : prim["extensions"]["MERIAN_npr_edges"].items())
+        if (k != "indices") npr_views.push_back(g["accessors"][acc.get<int>()]["bufferView"].get<int>());
+      const int shadow_view =
+          g["meshes"].size() > 1 ? g["meshes"][1]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["bufferView"].get<int>() : -1;
       json_b += glb.value->size() - 28.0;  // minus headers; the BIN part is subtracted below
       for (std::size_t v = 0; v < views.size(); ++v) {
         const double n = views[v]["byteLength"].get<double>();
         json_b -= n;
-        (v == 0 ? draco_b : v == 1 ? outline_b : props_b) += n;
+        const int vi = static_cast<int>(v);
+        (v == 0 ? draco_b
+         : v == 1 ? outline_b
+         : vi == shadow_view ? shadow_b
+         : std::count(npr_views.begin(), npr_views.end(), vi) ? npr_b
+                                                               : props_b) += n;
       }
     }
     out["bytes_per_building_by_part"] = {{"json_and_padding", json_b / buildings},
                                          {"draco_geometry", draco_b / buildings},
                                          {"outline_indices", outline_b / buildings},
+                                         {"npr_edges", npr_b / buildings},
+                                         {"shadow_volumes", shadow_b / buildings},
                                          {"property_table", props_b / buildings}};
   }
 
@@ -144,10 +153,10 @@ int main(int argc, char** argv) {
     double max_err = 0, sum2 = 0;
     for (const auto& c : contents) {
       auto glb = write_glb(c, e);
-      if (!glb.ok()) return 110;
+      if (!glb.ok()) return exit_code::encode;
       bytes += glb.value->size();
       auto d = read_glb_bytes(*glb.value);
-      if (!d.ok()) return 110;
+      if (!d.ok()) return exit_code::encode;
       vertex_error(c, d.value->primitives[0], max_err, sum2, n);
     }
     sweep.push_back({{"position_bits", bits},

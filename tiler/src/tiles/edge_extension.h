@@ -1,8 +1,7 @@
-// MERIAN_npr_edges (docs/tile-format.md): what stylized strokes need per
-// principal edge beside the CESIUM_primitive_outline pair — the other face's
-// normal, an edge class from the geometry, a stable seed — plus the smooth
-// seams (below the crease angle) that can only be drawn as silhouettes.
-// Internal to merian_tiles_io (gltf_writer.cpp calls it).
+// Encoding of MERIAN_npr_edges (docs/tile-format.md): the records come from
+// derive_edge_records (pipeline.h); this is how the writer stores their
+// other-face normals and how the reader decodes them. Internal to
+// merian_tiles_io.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -12,24 +11,6 @@
 #include "merian/model.h"
 
 namespace merian {
-
-// Edge classes of MERIAN_npr_edges `info` bits 0-2.
-enum class NprEdgeClass : uint8_t {
-  ridge = 0, hip = 1, valley = 2, eave = 3, wall_corner = 4, footprint = 5, border = 6, verge = 7
-};
-
-struct EdgeRecords {
-  EdgeSet smooth;                  // smooth seams: vertex pairs into the mesh (not outline edges)
-  // Per edge, outline edges first (same order), then `smooth`:
-  std::vector<float> normal_a;     // xyz, the face whose triangle holds the pair
-  std::vector<float> normal_b;     // xyz, the other face (= normal_a for borders)
-  std::vector<uint16_t> info;      // class | smooth << 3 | seed << 4
-};
-
-// Seams whose dihedral angle is at least `smooth_min_degrees` (below that they
-// are triangulation diagonals and can never be seen as silhouettes) become
-// `smooth` edges.
-EdgeRecords derive_edge_records(const TileContent& c, double smooth_min_degrees = 1.0);
 
 // The other-face normal of each edge as int8 octahedral pairs (VEC2 BYTE
 // normalized), choosing per edge the one that is NOT the normal of the decoded

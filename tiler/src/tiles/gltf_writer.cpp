@@ -17,6 +17,7 @@
 #include <draco/mesh/mesh.h>
 
 #include "edge_extension.h"
+#include "gltf_enums.h"
 #include "merian/pipeline.h"
 #include "merian/shadow_volume.h"
 
@@ -254,6 +255,13 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   if (has_surfaces)
     for (uint8_t s : m.surfaces)
       if (s > static_cast<uint8_t>(Surface::roof)) return Result<std::vector<uint8_t>>::failure("surface tag " + std::to_string(s) + " is not 0, 1 or 2");
+  // The edge records are derived (derive_edge_records), not computed here: one
+  // per outline pair, then one per smooth seam.
+  const EdgeRecords& er = c.edge_records;
+  const std::size_t n_records = (c.edges.lines.size() + er.smooth.lines.size()) / 2;
+  if (er.info.size() != n_records || er.normal_a.size() != 3 * n_records || er.normal_b.size() != 3 * n_records)
+    return Result<std::vector<uint8_t>>::failure(std::to_string(er.info.size()) + " edge records for " + std::to_string(n_records) +
+                                                 " outline and smooth edges (derive_edge_records not run on this content?)");
 
   // --- Draco mesh. Attribute values are deduplicated here (sorting bit
   // patterns is cheaper than Draco's hashing): positions shared by walls and
@@ -337,7 +345,7 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   const std::size_t failed = remap_outline(m, c.edges, d, grid, outline);
   if (failed) return Result<std::vector<uint8_t>>::failure(std::to_string(failed) + " outline edges not found after Draco");
   // MERIAN_npr_edges: outline edges, then the smooth seams, remapped the same way.
-  const EdgeRecords records = derive_edge_records(c);
+  const EdgeRecords& records = c.edge_records;
   std::vector<uint32_t> smooth;
   if (const std::size_t sf = remap_outline(m, records.smooth, d, grid, smooth))
     return Result<std::vector<uint8_t>>::failure(std::to_string(sf) + " smooth edges not found after Draco");
@@ -358,7 +366,7 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   json views = json::array();
   const int draco_view = add_view(views, bin, eb.data(), eb.size());
   const bool short_idx = np <= 65535;
-  const int idx_type = short_idx ? 5123 : 5125;
+  const int idx_type = short_idx ? gltf_enum::component_u16 : gltf_enum::component_u32;
   int outline_view;
   if (short_idx) {
     std::vector<uint16_t> o16(outline.begin(), outline.end());
@@ -366,7 +374,7 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   } else {
     outline_view = add_view(views, bin, outline.data(), outline.size() * 4);
   }
-  views[outline_view]["target"] = 34963;
+  views[outline_view]["target"] = gltf_enum::target_element_array_buffer;
   const int smooth_view = smooth.empty() ? -1
                           : short_idx ? [&] { std::vector<uint16_t> s16(smooth.begin(), smooth.end());
                                               return add_view(views, bin, s16.data(), s16.size() * 2); }()
@@ -388,13 +396,13 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
 
   auto minmax = [](const float* a) { return json::array({a[0], a[1], a[2]}); };
   json accessors = json::array({
-      {{"componentType", 5126}, {"count", np}, {"type", "VEC3"}, {"min", minmax(dlo)}, {"max", minmax(dhi)}},
-      {{"componentType", 5126}, {"count", np}, {"type", "VEC3"}},
-      {{"componentType", 5126}, {"count", np}, {"type", "SCALAR"}},
+      {{"componentType", gltf_enum::component_f32}, {"count", np}, {"type", "VEC3"}, {"min", minmax(dlo)}, {"max", minmax(dhi)}},
+      {{"componentType", gltf_enum::component_f32}, {"count", np}, {"type", "VEC3"}},
+      {{"componentType", gltf_enum::component_f32}, {"count", np}, {"type", "SCALAR"}},
       {{"componentType", idx_type}, {"count", d.tri.size()}, {"type", "SCALAR"}},
       {{"bufferView", outline_view}, {"componentType", idx_type}, {"count", outline.size()}, {"type", "SCALAR"}},
-      {{"bufferView", npr_normals_view}, {"componentType", 5120}, {"normalized", true}, {"count", records.info.size()}, {"type", "VEC2"}},
-      {{"bufferView", npr_info_view}, {"componentType", 5123}, {"count", records.info.size()}, {"type", "SCALAR"}},
+      {{"bufferView", npr_normals_view}, {"componentType", gltf_enum::component_i8}, {"normalized", true}, {"count", records.info.size()}, {"type", "VEC2"}},
+      {{"bufferView", npr_info_view}, {"componentType", gltf_enum::component_u16}, {"count", records.info.size()}, {"type", "SCALAR"}},
   });
   json npr = {{"indices", 4}, {"normals", 5}, {"info", 6}};
   if (smooth_view >= 0) {
@@ -408,7 +416,7 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   json feature_ids = json::array({{{"featureCount", c.features.size()}, {"attribute", 0}, {"propertyTable", 0}}});
   if (has_surfaces) {
     // docs/tile-format.md "Surface tags": the second feature id set, no property table.
-    accessors.push_back({{"componentType", 5126}, {"count", np}, {"type", "SCALAR"}});
+    accessors.push_back({{"componentType", gltf_enum::component_f32}, {"count", np}, {"type", "SCALAR"}});
     attributes["_FEATURE_ID_1"] = accessors.size() - 1;
     draco_attributes["_FEATURE_ID_1"] = dm.attribute(srf_id)->unique_id();
     feature_ids.push_back({{"featureCount", 3}, {"attribute", 1}, {"label", "surface"}});
@@ -417,7 +425,7 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
       {"attributes", attributes},
       {"indices", 3},
       {"material", 0},
-      {"mode", 4},
+      {"mode", gltf_enum::mode_triangles},
       {"extensions",
        {{"KHR_draco_mesh_compression",
          {{"bufferView", draco_view}, {"attributes", draco_attributes}}},

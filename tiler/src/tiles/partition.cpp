@@ -73,4 +73,16 @@ TileNode partition(const std::vector<Building>& bs, const PartitionOptions& opt)
   return root;
 }
 
+std::vector<TileNode*> tile_leaves(TileNode& root) {
+  std::vector<TileNode*> out;
+  std::vector<TileNode*> stack{&root};
+  while (!stack.empty()) {
+    TileNode* n = stack.back();
+    stack.pop_back();
+    if (n->leaf() && !n->buildings.empty()) out.push_back(n);
+    for (auto k = n->children.rbegin(); k != n->children.rend(); ++k) stack.push_back(&*k);
+  }
+  return out;
+}
+
 }  // namespace merian

@@ -7,6 +7,7 @@
 #include <draco/compression/encode.h>
 #include <draco/mesh/mesh.h>
 
+#include "gltf_enums.h"
 #include "merian/shadow_volume.h"
 
 namespace merian {
@@ -72,14 +73,14 @@ nlohmann::json write_shadow_primitive(const Mesh& s, int position_bits, int norm
   }
   const std::size_t np = d.num_points();
   const int a0 = static_cast<int>(accessors.size());
-  accessors.push_back({{"componentType", 5126}, {"count", np}, {"type", "VEC3"},
+  accessors.push_back({{"componentType", gltf_enum::component_f32}, {"count", np}, {"type", "VEC3"},
                        {"min", {lo[0], lo[1], lo[2]}}, {"max", {hi[0], hi[1], hi[2]}}});
-  accessors.push_back({{"componentType", 5126}, {"count", np}, {"type", "VEC3"}});
-  accessors.push_back({{"componentType", 5126}, {"count", np}, {"type", "SCALAR"}});
-  accessors.push_back({{"componentType", np <= 65535 ? 5123 : 5125}, {"count", 3 * d.num_faces()}, {"type", "SCALAR"}});
+  accessors.push_back({{"componentType", gltf_enum::component_f32}, {"count", np}, {"type", "VEC3"}});
+  accessors.push_back({{"componentType", gltf_enum::component_f32}, {"count", np}, {"type", "SCALAR"}});
+  accessors.push_back({{"componentType", np <= 65535 ? gltf_enum::component_u16 : gltf_enum::component_u32}, {"count", 3 * d.num_faces()}, {"type", "SCALAR"}});
   return {{"attributes", {{"POSITION", a0}, {"NORMAL", a0 + 1}, {"_FEATURE_ID_0", a0 + 2}}},
           {"indices", a0 + 3},
-          {"mode", 4},
+          {"mode", gltf_enum::mode_triangles},
           {"extensions",
            {{"KHR_draco_mesh_compression",
              {{"bufferView", view},

@@ -58,8 +58,16 @@ std::string tile_uri(const TileNode& n) {
 }
 
 json make_tileset(const TileNode& root, const Frame& frame, const std::string& generator) {
-  json r = tile(root);
-  if (root.leaf()) {
+  json r;
+  if (root.leaf() && root.buildings.empty() && root.bounds.empty()) {
+    // nothing to draw: still a valid tileset, a root without content (a unit
+    // box at the origin of the frame), so that consumers need no special case
+    Box unit;
+    unit.add(Vec3{-0.5, -0.5, 0});
+    unit.add(Vec3{0.5, 0.5, 1});
+    r = {{"transform", frame.enu_to_ecef}, {"boundingVolume", {{"box", box(unit, {})}}}, {"geometricError", 0.0}, {"refine", "ADD"}};
+  } else if (root.leaf()) {
+    r = tile(root);
     // the root's own transform is the ENU→ECEF one; fold the leaf's
     // translation into it
     std::array<double, 16> m = frame.enu_to_ecef;
@@ -67,6 +75,7 @@ json make_tileset(const TileNode& root, const Frame& frame, const std::string& g
       m[12 + row] += m[row] * root.centre.x + m[4 + row] * root.centre.y + m[8 + row] * root.centre.z;
     r["transform"] = m;
   } else {
+    r = tile(root);
     r["transform"] = frame.enu_to_ecef;
   }
   return {{"asset", {{"version", "1.1"}, {"generator", generator}}},

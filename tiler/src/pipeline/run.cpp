@@ -1,0 +1,186 @@
+// One tiler run: the stages of pipeline.h chained in order, timed, counted,
+// and written atomically (output_dir.h). Leaves are built and encoded on a
+// small thread pool; results are written in leaf order, so the output does
+// not depend on scheduling.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "merian/tiler.h"
+#include "output_dir.h"
+
+namespace merian {
+namespace {
+
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+// A leaf after stages 9 and 10: its encoded bytes (or why not) and what the
+// tileset and the report need; the mesh itself is dropped once encoded.
+struct LeafOut {
+  std::vector<uint8_t> glb;
+  std::string error;
+  double encode_ms = 0;
+  Box bounds;
+  Vec3 centre;
+  double max_height = 0;
+  std::vector<std::pair<uint32_t, std::string>> extra_fallbacks;  // building, reason
+  TileStats stats;
+};
+
+LeafOut build_and_encode(const TileNode& leaf, const std::vector<Building>& bs, const TilerOptions& opt) {
+  BuiltTile t = build_tile(leaf, bs, opt);
+  LeafOut out;
+  const auto t0 = Clock::now();
+  auto glb = write_glb(t.content, opt.encode);
+  out.encode_ms = ms_since(t0);
+  if (!glb.ok()) out.error = tile_uri(leaf) + ": " + glb.errors.front();
+  else out.glb = std::move(*glb.value);
+  out.bounds = t.bounds;
+  out.centre = t.centre;
+  out.max_height = t.max_height;
+  out.extra_fallbacks = std::move(t.extra_fallbacks);
+  out.stats = t.stats;
+  return out;
+}
+
+// Stages 9-10 for every leaf; threads pick leaves in turn.
+std::vector<LeafOut> build_leaves(const std::vector<TileNode*>& leaves, const std::vector<Building>& buildings,
+                                  const TilerOptions& opt, const Progress& progress) {
+  std::vector<LeafOut> outs(leaves.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  unsigned nthreads = opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
+  nthreads = std::min<unsigned>(nthreads, std::max<std::size_t>(1, leaves.size()));
+  std::mutex progress_mutex;
+  // largest leaves first, so no thread is left with a big one at the end;
+  // results land by leaf index, so the order of work never shows in the output
+  std::vector<std::size_t> order(leaves.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return leaves[a]->buildings.size() > leaves[b]->buildings.size();
+  });
+  auto worker = [&] {
+    for (std::size_t k; (k = next++) < leaves.size();) {
+      const std::size_t i = order[k];
+      outs[i] = build_and_encode(*leaves[i], buildings, opt);
+      const std::size_t d = ++done;
+      if (progress) {
+        std::lock_guard lock(progress_mutex);
+        progress("tiles", d, leaves.size());
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned k = 1; k < nthreads; ++k) pool.emplace_back(worker);
+  worker();
+  for (auto& th : pool) th.join();
+  return outs;
+}
+
+}  // namespace
+
+Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) {
+  Result<RunOutcome> res;
+  res.value = RunOutcome{};
+  auto fail = [&](RunError e, std::string why) {
+    res.value->error = e;
+    res.errors.push_back(std::move(why));
+    return res;
+  };
+  const auto t_start = Clock::now();
+  json timings;
+
+  // ---- 1-8: read ... partition
+  auto prep = prepare(opt);
+  if (!prep.ok()) return fail(RunError::read, prep.errors.front());
+  Prepared& P = *prep.value;
+  const std::vector<Building>& buildings = P.buildings;
+  timings["read"] = P.read_ms;
+  timings["repair"] = P.repair_ms;
+  double tile_ms = P.partition_ms;
+
+  // ---- 9-10: build_tile and encode, per leaf
+  const std::vector<TileNode*> leaves = tile_leaves(P.root);
+  const auto t_leaves = Clock::now();
+  std::vector<LeafOut> outs = build_leaves(leaves, buildings, opt, progress);
+  const double leaves_wall = ms_since(t_leaves);
+
+  // ---- write the tiles (staging dir, swapped in at the end)
+  auto t = Clock::now();
+  auto dir = OutputDir::begin(opt.output);
+  if (!dir.ok()) return fail(RunError::write, dir.errors.front());
+  double model_ms = 0, derive_ms = 0, encode_ms = 0;
+  RunCounts counts;
+  std::vector<Incomplete> incomplete = P.source.incomplete;
+  std::map<uint32_t, std::vector<std::string>> extra;
+  for (std::size_t i = 0; i < leaves.size(); ++i) {
+    LeafOut& o = outs[i];
+    TileNode& leaf = *leaves[i];
+    leaf.bounds = o.bounds;
+    leaf.centre = o.centre;
+    leaf.max_height = o.max_height;
+    model_ms += o.stats.model_ms, derive_ms += o.stats.derive_ms, encode_ms += o.encode_ms;
+    for (auto& [b, why] : o.extra_fallbacks) extra[b].push_back(why);
+    if (!o.error.empty()) {
+      // a tile that cannot be encoded: its buildings are reported, not lost;
+      // the leaf keeps its place in the tileset without content
+      for (uint32_t b : leaf.buildings) incomplete.push_back({buildings[b].source_id, "tile encoding failed: " + o.error});
+      res.warnings.push_back(o.error);
+      leaf.buildings.clear();
+      continue;
+    }
+    counts.vertices += o.stats.vertices, counts.triangles += o.stats.triangles, counts.outline_edges += o.stats.edges;
+    counts.glb_bytes += o.glb.size();
+    counts.shadow.casters += o.stats.shadow.casters, counts.shadow.repaired += o.stats.shadow.repaired;
+    counts.shadow.left_out += o.stats.shadow.left_out, counts.shadow.quads += o.stats.shadow.quads;
+    counts.buildings_out += leaf.buildings.size();
+    if (auto w = dir.value->write(tile_uri(leaf), o.glb.data(), o.glb.size()); !w.ok())
+      return fail(RunError::write, w.errors.front());
+    std::vector<uint8_t>().swap(o.glb);
+  }
+  Counters fallbacks;
+  for (uint32_t i = 0; i < buildings.size(); ++i) {
+    for (const auto& f : buildings[i].fallbacks) fallbacks.add(f);
+    if (auto it = extra.find(i); it != extra.end())
+      for (const auto& why : it->second) fallbacks.add(why);
+  }
+  std::sort(incomplete.begin(), incomplete.end(), [](const Incomplete& a, const Incomplete& b) { return a.id < b.id; });
+
+  // ---- 11: tileset
+  if (leaves.empty()) res.warnings.push_back("no buildings with geometry: the tileset is empty");
+  finish_bounds(P.root);
+  const json tileset = make_tileset(P.root, P.frame, "merian-tiler " MERIAN_VERSION);
+  if (auto w = dir.value->write("tileset.json", canonical_json(tileset)); !w.ok()) return fail(RunError::write, w.errors.front());
+  tile_ms += ms_since(t);
+
+  // ---- 12: report
+  counts.buildings_in = P.source_buildings + P.source.incomplete.size();
+  counts.parts = P.parts;
+  counts.represented_by_parts = P.represented_by_parts;
+  counts.party_wall_buildings = P.party_wall_buildings;
+  counts.incomplete = incomplete.size();
+  counts.tiles = leaves.size();
+  counts.landmarks = P.landmarks;
+  // stage times: model/derive/encode are summed over the worker threads;
+  // `tiles_wall` is the wall time of that parallel part.
+  timings["model"] = model_ms;
+  timings["derive"] = derive_ms;
+  timings["encode"] = encode_ms;
+  timings["tiles_wall"] = leaves_wall;
+  timings["tile"] = tile_ms;
+  timings["total"] = ms_since(t_start);
+  json report = make_report(opt, P.source.inputs, P.frame, counts, fallbacks, incomplete, P.invalid_tags, timings);
+  if (auto w = dir.value->write("report.json", canonical_json(report)); !w.ok()) return fail(RunError::write, w.errors.front());
+  if (auto c = dir.value->commit(); !c.ok()) return fail(RunError::write, c.errors.front());
+  res.value->report = std::move(report);
+  return res;
+}
+
+}  // namespace merian
