@@ -1,4 +1,8 @@
-// Fetches shaders/passes.json and every shader file it names (served at /shaders/).
+// Fetches shaders/passes.json, its schema (passes.schema.json) and every shader
+// file and texture it names (served at /shaders/); the graph is checked first
+// (pass_graph.js), so a broken one fails here, naming the place.
+import { passGraphFailure } from './pass_graph.js';
+
 export async function loadPassGraph(base = '/shaders/', doFetch = (...a) => globalThis.fetch(...a)) {
   const root = base.endsWith('/') ? base : `${base}/`;
   const get = async (file) => {
@@ -6,26 +10,33 @@ export async function loadPassGraph(base = '/shaders/', doFetch = (...a) => glob
     if (!res.ok) throw new Error(`${root}${file}: HTTP ${res.status}`);
     return res.text();
   };
-  let passGraph;
+  let passGraph, passSchema;
   try {
     passGraph = JSON.parse(await get('passes.json'));
   } catch (err) {
     throw new Error(`passes.json: ${err.message}`);
   }
+  try {
+    passSchema = JSON.parse(await get('passes.schema.json'));
+  } catch (err) {
+    throw new Error(`passes.schema.json: ${err.message}`);
+  }
+  const failure = passGraphFailure(passGraph, passSchema);
+  if (failure) throw new Error(failure);
   const files = new Set();
-  for (const p of passGraph.passes || []) { files.add(p.vertex); files.add(p.fragment); }
+  for (const p of passGraph.passes) { files.add(p.vertex); files.add(p.fragment); }
   const shaderSources = {};
   await Promise.all([...files].map(async (f) => { shaderSources[f] = await get(f); }));
   // passes.json "textures": PNGs decoded to exact RGBA bytes (no premultiplication,
   // no colour-space conversion), as stb_image gives the OSMesa runner.
   const images = {};
-  const textures = new Set((passGraph.passes || []).flatMap((p) => Object.values(p.textures || {})));
+  const textures = new Set(passGraph.passes.flatMap((p) => Object.values(p.textures || {})));
   await Promise.all([...textures].map(async (f) => {
     const res = await doFetch(`${root}${f}`);
     if (!res.ok) throw new Error(`${root}${f}: HTTP ${res.status}`);
     images[f] = await decodeImage(await res.blob(), `${root}${f}`);
   }));
-  return { passGraph, shaderSources, images };
+  return { passGraph, passSchema, shaderSources, images };
 }
 
 async function decodeImage(blob, name) {

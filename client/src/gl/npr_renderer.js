@@ -8,6 +8,7 @@ import { EdgesPass } from './edges_pass.js';
 import { validateStyle } from './style.js';
 import { uploadPrimitive, disposeDrawable } from './upload.js';
 import { loadPassGraph } from './load.js';
+import { passGraphFailure } from './pass_graph.js';
 
 const PASS_TYPES = { scene: ScenePass, fullscreen: FullscreenPass, edges: EdgesPass };
 
@@ -18,16 +19,16 @@ function checkedStyle(style) {
 }
 
 class NprRenderer {
-  constructor(gl, passGraph, shaderSources, style, images) {
+  constructor(gl, { passGraph, passSchema, shaderSources, images }, style) {
     if (!(typeof WebGL2RenderingContext !== 'undefined' && gl instanceof WebGL2RenderingContext) && !gl.texStorage2D) {
       throw new Error('createNprRenderer: needs a WebGL2 context');
     }
     if (!gl.getExtension('EXT_color_buffer_float')) {
       throw new Error('createNprRenderer: WebGL2 extension EXT_color_buffer_float (float render targets) is missing');
     }
-    if (!passGraph || typeof passGraph.targets !== 'object' || !Array.isArray(passGraph.passes)) {
-      throw new Error('passes.json: expected {targets: {...}, passes: [...]}');
-    }
+    if (!passSchema) throw new Error('createNprRenderer: passSchema (shaders/passes.schema.json) is missing');
+    const failure = passGraphFailure(passGraph, passSchema);
+    if (failure) throw new Error(failure);
     this.gl = gl;
     // a drawable without a roof-colour array reads this constant: no roof colour
     // (the GL default, (0, 0, 0, 1), would paint it black)
@@ -35,14 +36,7 @@ class NprRenderer {
     this.graph = passGraph;
     this.style = checkedStyle(style);
     this.targets = new Targets(gl, passGraph.targets);
-    this.passes = passGraph.passes.map((desc, i) => {
-      const Type = PASS_TYPES[desc.type];
-      if (!Type) throw new Error(`passes.json: passes[${i}].type: scene, fullscreen or edges, got ${desc.type}`);
-      for (const t of [...Object.values(desc.inputs || {}), ...desc.outputs, ...(desc.depth_stencil ? [desc.depth_stencil] : [])]) {
-        if (t !== 'screen' && !(t in passGraph.targets)) throw new Error(`passes.json: passes[${i}]: unknown target '${t}'`);
-      }
-      return new Type(gl, desc, shaderSources, this.targets, images);
-    });
+    this.passes = passGraph.passes.map((desc) => new PASS_TYPES[desc.type](gl, desc, shaderSources, this.targets, images));
   }
 
   setSize(width, height) {
@@ -98,10 +92,10 @@ class NprRenderer {
   }
 }
 
-// With {passGraph, shaderSources}: the renderer. With {shaderBase} instead: a Promise of
-// it, after fetching passes.json and the shaders from there.
+// With {passGraph, passSchema, shaderSources} (what loadPassGraph gives): the renderer.
+// With {shaderBase} instead: a Promise of it, after fetching them from there.
 // images: file → {width, height, data: Uint8Array RGBA} for passes.json "textures".
-export function createNprRenderer(gl, { passGraph, shaderSources, images = {}, style, shaderBase = '/shaders/' } = {}) {
-  if (passGraph && shaderSources) return new NprRenderer(gl, passGraph, shaderSources, style, images);
-  return loadPassGraph(shaderBase).then((g) => new NprRenderer(gl, g.passGraph, g.shaderSources, style, g.images));
+export function createNprRenderer(gl, { passGraph, passSchema, shaderSources, images = {}, style, shaderBase = '/shaders/' } = {}) {
+  if (passGraph && shaderSources) return new NprRenderer(gl, { passGraph, passSchema, shaderSources, images }, style);
+  return loadPassGraph(shaderBase).then((g) => new NprRenderer(gl, g, style));
 }

@@ -9,6 +9,7 @@ add_library(merian_render STATIC
   offscreen.cpp
   pass_graph.cpp
   pass_runner.cpp
+  pass_schema.cpp
   png.cpp
   style.cpp
   thumbnail.cpp
@@ -18,7 +19,9 @@ merian_target(merian_render)
 target_include_directories(merian_render
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tiler/include
   PRIVATE ${GeographicLib_INCLUDE_DIRS})
-target_include_directories(merian_render SYSTEM PRIVATE /usr/include/stb)
+# valijson (Debian libvalijson-dev): header-only JSON Schema validation of passes.json.
+find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
+target_include_directories(merian_render SYSTEM PRIVATE /usr/include/stb ${VALIJSON_INCLUDE_DIR})
 target_compile_definitions(merian_render PUBLIC GL_GLEXT_PROTOTYPES=1 GLM_FORCE_CXX17)
 # libOSMesa exports every gl* function: never link libGL as well.
 target_link_libraries(merian_render

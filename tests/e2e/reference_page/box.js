@@ -48,15 +48,15 @@ async function main() {
   renderer.render({ drawables, camera });
   window.boxPick = (x, y) => renderer.readFeatureId(x, y);
   // Bad input is a clear error, not a broken picture.
-  const { passGraph, shaderSources, images } = await loadPassGraph('/shaders/');
+  const { passGraph, passSchema, shaderSources, images } = await loadPassGraph('/shaders/');
   const errorOf = (f) => { try { f(); return null; } catch (err) { return err.message; } };
   const badGraph = JSON.parse(JSON.stringify(passGraph));
   badGraph.passes[1].inputs.u_depth = 'no_such_target';
   const badShader = { ...shaderSources, 'compose.frag': shaderSources['compose.frag'].replace('void main', 'void broken main') };
   window.boxErrors = {
-    style: errorOf(() => createNprRenderer(gl, { passGraph, shaderSources, images, style: { ...style, tones: { colors: style.tones.colors, thresholds: [0.5] } } })),
-    target: errorOf(() => createNprRenderer(gl, { passGraph: badGraph, shaderSources, images, style })),
-    shader: errorOf(() => createNprRenderer(gl, { passGraph, shaderSources: badShader, images, style })),
+    style: errorOf(() => createNprRenderer(gl, { passGraph, passSchema, shaderSources, images, style: { ...style, tones: { colors: style.tones.colors, thresholds: [0.5] } } })),
+    target: errorOf(() => createNprRenderer(gl, { passGraph: badGraph, passSchema, shaderSources, images, style })),
+    shader: errorOf(() => createNprRenderer(gl, { passGraph, passSchema, shaderSources: badShader, images, style })),
   };
   window.boxDone = true;
 }
