@@ -23,7 +23,7 @@ target_include_directories(merian_http PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/src
   ${PROJECT_SOURCE_DIR}/tiler/include)
 target_link_libraries(merian_http PUBLIC
-  PkgConfig::HTTPLIB nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads merian_sun)
+  PkgConfig::HTTPLIB nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads merian_sun merian_cli)
 target_compile_definitions(merian_http PUBLIC MERIAN_VERSION="${PROJECT_VERSION}")
 if(TARGET merian_render)
   target_link_libraries(merian_http PUBLIC merian_render)

@@ -78,8 +78,14 @@ target_link_libraries(merian_tiler_core PUBLIC merian_tiles_io merian_triangulat
   ${GeographicLib_LIBRARIES} GDAL::GDAL ZLIB::ZLIB BZip2::BZip2 EXPAT::EXPAT Threads::Threads)
 merian_target(merian_tiler_core)
 
+# merian_cli: the option table and exit codes every merian program shares
+# (merian/option_table.h, merian/exit_codes.h); the server links it too.
+add_library(merian_cli STATIC src/cli/option_table.cpp)
+target_include_directories(merian_cli PUBLIC include)
+merian_target(merian_cli)
+
 add_executable(merian-tiler src/cli/main.cpp src/cli/options.cpp)
-target_link_libraries(merian-tiler PRIVATE merian_tiler_core)
+target_link_libraries(merian-tiler PRIVATE merian_tiler_core merian_cli)
 merian_target(merian-tiler)
 
 # Measurements for scripts/bench/tiler.sh (not installed, not a test).

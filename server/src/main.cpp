@@ -1,5 +1,5 @@
 // merian-server: serves tilesets, the web client, styles and OSMesa thumbnails.
-// Options and exit codes: server/src/http/options.cpp, exit_codes.h; URLs: docs/server.md.
+// Options: server/src/http/options.cpp; exit codes: merian/exit_codes.h; URLs: docs/server.md.
 #include <chrono>
 #include <condition_variable>
 #include <csignal>
@@ -11,11 +11,12 @@
 
 #include <pthread.h>
 
-#include "http/exit_codes.h"
+#include "merian/exit_codes.h"
 #include "http/options.h"
 #include "http/server.h"
 
 namespace fs = std::filesystem;
+using namespace merian;
 using namespace merian::server;
 
 int main(int argc, char** argv) {

@@ -8,6 +8,7 @@
 #include "http/options.h"
 
 namespace fs = std::filesystem;
+using namespace merian;
 using namespace merian::server;
 using merian::Result;
 

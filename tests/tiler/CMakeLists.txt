@@ -1,4 +1,3 @@
-# owned by the tiler work
 add_executable(merian_tiles_io_test tiles_io.test.cpp test_meshes.cpp)
 target_link_libraries(merian_tiles_io_test PRIVATE merian_tiles_io merian_tiler_core GTest::gtest_main)
 merian_target(merian_tiles_io_test)
@@ -26,3 +25,8 @@ target_compile_definitions(merian_tiler_test PRIVATE
 add_dependencies(merian_tiler_test merian-tiler)
 merian_target(merian_tiler_test)
 gtest_discover_tests(merian_tiler_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+
+add_executable(merian_cli_test option_table.test.cpp)
+target_link_libraries(merian_cli_test PRIVATE merian_cli GTest::gtest_main)
+merian_target(merian_cli_test)
+gtest_discover_tests(merian_cli_test)

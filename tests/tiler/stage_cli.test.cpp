@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "merian/exit_codes.h"
 #include "run_helpers.h"
 
 namespace fs = std::filesystem;
@@ -42,16 +43,22 @@ TEST(Cli, HelpListsEveryOption) {
 }
 
 TEST(Cli, ExitCodesAreNamed) {
-  EXPECT_EQ(sh("").code, 101);
-  EXPECT_EQ(sh("--no-such-option").code, 101);
-  EXPECT_EQ(sh("--max-depth banana x -o y").code, 101);
+  using namespace merian;
+  EXPECT_EQ(sh("").code, kExitArgs);
+  EXPECT_EQ(sh("--no-such-option").code, kExitArgs);
+  EXPECT_EQ(sh("--max-depth banana x -o y").code, kExitArgs);
+  EXPECT_EQ(sh("--lod1 --lod1 x -o y").code, kExitArgs);  // not repeatable
   const std::string out = merian::test::fresh_dir("cli-missing");
-  EXPECT_EQ(sh("/nonexistent/input.geojson -o " + out).code, 102);
+  EXPECT_EQ(sh("/nonexistent/input.geojson -o " + out).code, kExitRead);
   EXPECT_FALSE(fs::exists(out));  // nothing written on failure
-  EXPECT_EQ(sh("inspect /nonexistent.glb").code, 121);
+  EXPECT_EQ(sh("inspect /nonexistent.glb").code, kExitInspect);
+  // --help lists every code this program uses
+  const std::string help = sh("--help").out;
+  for (int c : {kExitArgs, kExitRead, kExitEncode, kExitWrite, kExitInspect})
+    EXPECT_NE(help.find(" " + std::to_string(c) + " "), std::string::npos) << c;
 }
 
-// Every numeric option goes through one parser (options.cpp num()): ranges, whole
+// Every numeric option goes through one parser (option_table.h number()): ranges, whole
 // numbers for integral fields, no trailing garbage, --name=value.
 TEST(Cli, NumericOptionsShareOneParser) {
   EXPECT_EQ(sh("--threads 2.5 x -o y").code, 101);         // int field: a whole number
@@ -66,7 +73,7 @@ TEST(Cli, RefusesToReplaceAForeignDirectory) {
   const std::string out = merian::test::fresh_dir("cli-foreign");
   fs::create_directories(out);
   std::ofstream(out + "/precious.txt") << "keep me";
-  EXPECT_EQ(sh(fixture("unclosed_rings") + " -o " + out).code, 120);
+  EXPECT_EQ(sh(fixture("unclosed_rings") + " -o " + out).code, merian::kExitWrite);
   EXPECT_TRUE(fs::exists(out + "/precious.txt"));
 }
 

@@ -1,12 +1,14 @@
+// merian-server's option table (merian/option_table.h, shared with
+// merian-tiler): the command line, config/server.json and --help read it.
 #include "http/options.h"
 
 #include <cctype>
-#include <charconv>
-#include <cmath>
 #include <fstream>
 #include <functional>
 #include <set>
 #include <sstream>
+
+#include "merian/option_table.h"
 
 #include <nlohmann/json.hpp>
 
@@ -15,59 +17,9 @@ namespace fs = std::filesystem;
 namespace merian::server {
 namespace {
 
-// A setter returns an error message, empty on success. `base` anchors relative
-// paths: the working directory for the command line, the root for the config file.
-using Setter = std::function<std::string(ServerOptions&, const std::string&, const fs::path& base)>;
+using Spec = cli::Option<ServerOptions>;
+using Setter = cli::Setter<ServerOptions>;
 using Shower = std::function<std::string(const ServerOptions&)>;
-
-struct Spec {
-  const char* name;   // --name; the config key is the same with '-' → '_'
-  const char* meta;   // nullptr: a flag without a value
-  const char* group;  // --help section
-  const char* help;
-  bool repeatable;
-  bool in_config;
-  Setter set;
-  Shower show;  // the default, for --help; nullptr: none shown
-};
-
-std::string parse_int(const std::string& v, long long lo, long long hi, long long& out) {
-  long long x = 0;
-  auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
-  if (ec != std::errc() || p != v.data() + v.size() || v.empty())
-    return "expects an integer, got '" + v + "'";
-  if (x < lo || x > hi)
-    return "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + v;
-  out = x;
-  return {};
-}
-
-std::string parse_double(const std::string& v, double lo, double hi, double& out) {
-  double x = 0;
-  auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
-  if (ec != std::errc() || p != v.data() + v.size() || v.empty() || !std::isfinite(x))
-    return "expects a finite number, got '" + v + "'";
-  if (x < lo || x > hi) {
-    std::ostringstream s;
-    s << "must be in [" << lo << ", " << hi << "], got " << v;
-    return s.str();
-  }
-  out = x;
-  return {};
-}
-
-Setter int_setter(int ServerOptions::*field, long long lo, long long hi) {
-  return [=](ServerOptions& o, const std::string& v, const fs::path&) {
-    long long x = 0;
-    auto err = parse_int(v, lo, hi, x);
-    if (err.empty()) o.*field = static_cast<int>(x);
-    return err;
-  };
-}
-
-Shower int_show(int ServerOptions::*field) {
-  return [=](const ServerOptions& o) { return std::to_string(o.*field); };
-}
 
 Setter path_setter(fs::path ServerOptions::*field) {
   return [=](ServerOptions& o, const std::string& v, const fs::path& base) -> std::string {
@@ -108,103 +60,73 @@ Setter pair_setter(bool mount) {
   };
 }
 
-Setter flag_setter(bool ServerOptions::*field) {
-  return [=](ServerOptions& o, const std::string& v, const fs::path&) -> std::string {
-    if (v == "true") o.*field = true;
-    else if (v == "false") o.*field = false;
-    else return "expects true or false, got '" + v + "'";
-    return {};
-  };
-}
-
 const std::vector<Spec>& table() {
+  using O = ServerOptions;
+  auto num = [](double lo, double hi, auto field) { return cli::number<O>(lo, hi, field); };
+  auto show = [](auto field) { return cli::shown<O>(field); };
+  // {group, name, short, placeholder, help, setter, default shown, repeatable, in the config file}
   static const std::vector<Spec> specs = {
-      {"host", "ADDR", "Listening", "address to bind", false, true,
-       [](ServerOptions& o, const std::string& v, const fs::path&) -> std::string {
+      {"Listening", "host", 0, "ADDR", "address to bind",
+       [](O& o, const std::string& v, const fs::path&) -> std::string {
          if (v.empty()) return "expects an address";
          o.host = v;
          return {};
        },
-       [](const ServerOptions& o) { return o.host; }},
-      {"port", "N", "Listening", "TCP port; 0 picks a free one (see the listening line)", false, true,
-       int_setter(&ServerOptions::port, 0, 65535), int_show(&ServerOptions::port)},
-      {"threads", "N", "Listening", "HTTP worker threads; 0 = automatic (max(16, 2 x cores))", false, true,
-       int_setter(&ServerOptions::threads, 0, 256), int_show(&ServerOptions::threads)},
-      {"access-log", nullptr, "Listening", "log one line per request to stderr", false, true,
-       flag_setter(&ServerOptions::access_log), nullptr},
+       show(&O::host), false, true},
+      {"Listening", "port", 0, "N", "TCP port; 0 picks a free one (see the listening line)", num(0, 65535, &O::port),
+       show(&O::port), false, true},
+      {"Listening", "threads", 0, "N", "HTTP worker threads; 0 = automatic (max(16, 2 x cores))", num(0, 256, &O::threads),
+       show(&O::threads), false, true},
+      {"Listening", "access-log", 0, nullptr, "log one line per request to stderr", cli::flag<O>(&O::access_log), {}, false,
+       true},
 
-      {"tileset", "NAME=DIR", "Content", "serve the tileset in DIR at /tilesets/NAME/ (repeatable)", true, true,
-       pair_setter(false), nullptr},
-      {"mount", "/PREFIX=DIR", "Content", "serve DIR as static files at /PREFIX/ (repeatable)", true, true,
-       pair_setter(true), nullptr},
-      {"client-dir", "DIR", "Content", "web client, served at /", false, true,
-       path_setter(&ServerOptions::client_dir), path_show(&ServerOptions::client_dir)},
-      {"shaders-dir", "DIR", "Content", "GLSL passes and passes.json, served at /shaders/ and used for thumbnails",
-       false, true, path_setter(&ServerOptions::shaders_dir), path_show(&ServerOptions::shaders_dir)},
-      {"styles-dir", "DIR", "Content", "NPR styles *.json, served at /styles/", false, true,
-       path_setter(&ServerOptions::styles_dir), path_show(&ServerOptions::styles_dir)},
-      {"draco-dir", "DIR", "Content", "draco3d decoder files, served at /vendor/draco3d/", false, true,
-       path_setter(&ServerOptions::draco_dir), path_show(&ServerOptions::draco_dir)},
+      {"Content", "tileset", 0, "NAME=DIR", "serve the tileset in DIR at /tilesets/NAME/ (repeatable)", pair_setter(false),
+       {}, true, true},
+      {"Content", "mount", 0, "/PREFIX=DIR", "serve DIR as static files at /PREFIX/ (repeatable)", pair_setter(true), {},
+       true, true},
+      {"Content", "client-dir", 0, "DIR", "web client, served at /", path_setter(&O::client_dir), path_show(&O::client_dir),
+       false, true},
+      {"Content", "shaders-dir", 0, "DIR", "GLSL passes and passes.json, served at /shaders/ and used for thumbnails",
+       path_setter(&O::shaders_dir), path_show(&O::shaders_dir), false, true},
+      {"Content", "styles-dir", 0, "DIR", "NPR styles *.json, served at /styles/", path_setter(&O::styles_dir),
+       path_show(&O::styles_dir), false, true},
+      {"Content", "draco-dir", 0, "DIR", "draco3d decoder files, served at /vendor/draco3d/", path_setter(&O::draco_dir),
+       path_show(&O::draco_dir), false, true},
 
-      {"default-style", "NAME", "Thumbnails", "style when none is asked for (empty: 'default', else the first)",
-       false, true,
-       [](ServerOptions& o, const std::string& v, const fs::path&) -> std::string {
+      {"Thumbnails", "default-style", 0, "NAME", "style when none is asked for (empty: 'default', else the first)",
+       [](O& o, const std::string& v, const fs::path&) -> std::string {
          o.default_style = v;
          return {};
        },
-       nullptr},
-      {"thumbnail-default-size", "PX", "Thumbnails", "width and height when not given", false, true,
-       int_setter(&ServerOptions::thumbnail_default_size, 1, 16384),
-       int_show(&ServerOptions::thumbnail_default_size)},
-      {"thumbnail-min-size", "PX", "Thumbnails", "smallest accepted width or height", false, true,
-       int_setter(&ServerOptions::thumbnail_min_size, 1, 16384), int_show(&ServerOptions::thumbnail_min_size)},
-      {"thumbnail-max-size", "PX", "Thumbnails", "largest accepted width or height", false, true,
-       int_setter(&ServerOptions::thumbnail_max_size, 1, 16384), int_show(&ServerOptions::thumbnail_max_size)},
-      {"thumbnail-max-pixels", "N", "Thumbnails", "largest accepted width x height", false, true,
-       [](ServerOptions& o, const std::string& v, const fs::path&) {
-         long long x = 0;
-         auto err = parse_int(v, 1, 16384LL * 16384, x);
-         if (err.empty()) o.thumbnail_max_pixels = x;
-         return err;
-       },
-       [](const ServerOptions& o) { return std::to_string(o.thumbnail_max_pixels); }},
-      {"thumbnail-max-sse", "PX", "Thumbnails", "screen-space error threshold for tile selection, when the style sets none", false, true,
-       [](ServerOptions& o, const std::string& v, const fs::path&) {
-         return parse_double(v, 0.5, 1024, o.thumbnail_max_sse);
-       },
-       [](const ServerOptions& o) {
-         std::ostringstream s;
-         s << o.thumbnail_max_sse;
-         return s.str();
-       }},
+       {}, false, true},
+      {"Thumbnails", "thumbnail-default-size", 0, "PX", "width and height when not given",
+       num(1, 16384, &O::thumbnail_default_size), show(&O::thumbnail_default_size), false, true},
+      {"Thumbnails", "thumbnail-min-size", 0, "PX", "smallest accepted width or height",
+       num(1, 16384, &O::thumbnail_min_size), show(&O::thumbnail_min_size), false, true},
+      {"Thumbnails", "thumbnail-max-size", 0, "PX", "largest accepted width or height",
+       num(1, 16384, &O::thumbnail_max_size), show(&O::thumbnail_max_size), false, true},
+      {"Thumbnails", "thumbnail-max-pixels", 0, "N", "largest accepted width x height",
+       num(1, 16384.0 * 16384, &O::thumbnail_max_pixels), show(&O::thumbnail_max_pixels), false, true},
+      {"Thumbnails", "thumbnail-max-sse", 0, "PX", "screen-space error threshold for tile selection, when the style sets none",
+       num(0.5, 1024, &O::thumbnail_max_sse), show(&O::thumbnail_max_sse), false, true},
 
-      {"thumbnail-concurrency", "N", "Thumbnails",
-       "renders at once; 0 = one per core (the rest wait, keeping HTTP threads for tiles)", false, true,
-       int_setter(&ServerOptions::thumbnail_concurrency, 0, 64), int_show(&ServerOptions::thumbnail_concurrency)},
-      {"thumbnail-queue", "N", "Thumbnails", "thumbnail requests allowed to wait; more get 503 + Retry-After",
-       false, true, int_setter(&ServerOptions::thumbnail_queue, 0, 4096), int_show(&ServerOptions::thumbnail_queue)},
+      {"Thumbnails", "thumbnail-concurrency", 0, "N",
+       "renders at once; 0 = one per core (the rest wait, keeping HTTP threads for tiles)",
+       num(0, 64, &O::thumbnail_concurrency), show(&O::thumbnail_concurrency), false, true},
+      {"Thumbnails", "thumbnail-queue", 0, "N", "thumbnail requests allowed to wait; more get 503 + Retry-After",
+       num(0, 4096, &O::thumbnail_queue), show(&O::thumbnail_queue), false, true},
 
-      {"tiles-max-age", "S", "Caching", "Cache-Control max-age of tile content (.glb)", false, true,
-       int_setter(&ServerOptions::tiles_max_age, 0, 31536000), int_show(&ServerOptions::tiles_max_age)},
-      {"thumbnail-max-age", "S", "Caching", "Cache-Control max-age of thumbnails", false, true,
-       int_setter(&ServerOptions::thumbnail_max_age, 0, 31536000), int_show(&ServerOptions::thumbnail_max_age)},
+      {"Caching", "tiles-max-age", 0, "S", "Cache-Control max-age of tile content (.glb)", num(0, 31536000, &O::tiles_max_age),
+       show(&O::tiles_max_age), false, true},
+      {"Caching", "thumbnail-max-age", 0, "S", "Cache-Control max-age of thumbnails", num(0, 31536000, &O::thumbnail_max_age),
+       show(&O::thumbnail_max_age), false, true},
 
-      {"root", "DIR", "General", "repository root (default: found from the executable's location)", false, false,
-       path_setter(&ServerOptions::root), nullptr},
-      {"config", "FILE", "General", "config file (default: ROOT/config/server.json, if present)", false, false,
-       path_setter(&ServerOptions::config), nullptr},
-      {"help", nullptr, "General", "print this help and exit", false, false, flag_setter(&ServerOptions::help),
-       nullptr},
-      {"version", nullptr, "General", "print the version and exit", false, false,
-       flag_setter(&ServerOptions::version), nullptr},
+      {"General", "root", 0, "DIR", "repository root (default: found from the executable's location)", path_setter(&O::root)},
+      {"General", "config", 0, "FILE", "config file (default: ROOT/config/server.json, if present)", path_setter(&O::config)},
+      {"General", "help", 0, nullptr, "print this help and exit", cli::flag<O>(&O::help)},
+      {"General", "version", 0, nullptr, "print the version and exit", cli::flag<O>(&O::version)},
   };
   return specs;
-}
-
-const Spec* find_spec(const std::string& name) {
-  for (auto& s : table())
-    if (name == s.name) return &s;
-  return nullptr;
 }
 
 std::string config_key(const char* name) {
@@ -269,29 +191,12 @@ fs::path find_repo_root(const fs::path& start) {
 }
 
 std::string usage_text() {
-  ServerOptions defaults;
-  std::ostringstream s;
-  s << "usage: merian-server [options]\n"
-       "Serves merian 3D Tiles tilesets, the web client, styles and OSMesa thumbnails.\n"
-       "Every option but --root, --config, --help and --version can also be set in the\n"
-       "config file, under the option's name with '-' written '_'.\n";
-  std::string group;
-  for (auto& spec : table()) {
-    if (group != spec.group) {
-      group = spec.group;
-      s << "\n" << group << ":\n";
-    }
-    std::string left = std::string("  --") + spec.name + (spec.meta ? std::string(" ") + spec.meta : "");
-    s << left;
-    if (left.size() < 32) s << std::string(32 - left.size(), ' ');
-    else s << "\n" << std::string(32, ' ');
-    s << spec.help;
-    if (spec.show) s << " [" << spec.show(defaults) << "]";
-    s << "\n";
-  }
-  s << "\nExit codes: 0 ok, " << kExitArgs << " bad arguments, " << kExitConfig << " bad config file, "
-    << kExitPaths << " missing directory, " << kExitListen << " cannot listen.\n";
-  return s.str();
+  return "usage: merian-server [options]\n"
+         "Serves merian 3D Tiles tilesets, the web client, styles and OSMesa thumbnails.\n"
+         "Every option but --root, --config, --help and --version can also be set in the\n"
+         "config file, under the option's name with '-' written '_'. Defaults in [brackets].\n" +
+         cli::help_text(table(), ServerOptions{}) + "\n" +
+         cli::exit_codes_text({kExitOk, kExitArgs, kExitConfig, kExitPaths, kExitListen});
 }
 
 Result<ServerOptions> parse_options(const std::vector<std::string>& args, const fs::path& exe,
@@ -303,39 +208,17 @@ Result<ServerOptions> parse_options(const std::vector<std::string>& args, const 
 
   // 1. Split the command line into (option, value) pairs before applying any, so
   //    that --root and --config can be honoured first.
-  std::vector<std::pair<const Spec*, std::string>> given;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a.rfind("--", 0) != 0 || a.size() == 2)
-      return fail(kExitArgs, "unexpected argument '" + a + "' (see --help)");
-    std::string name = a.substr(2), value;
-    bool inline_value = false;
-    if (auto eq = name.find('='); eq != std::string::npos) {
-      value = name.substr(eq + 1);
-      name = name.substr(0, eq);
-      inline_value = true;
-    }
-    const Spec* spec = find_spec(name);
-    if (!spec) return fail(kExitArgs, "unknown option --" + name + " (see --help)");
-    if (!spec->meta) {
-      if (inline_value) return fail(kExitArgs, "option --" + name + " takes no value");
-      value = "true";
-    } else if (!inline_value) {
-      if (i + 1 >= args.size()) return fail(kExitArgs, "option --" + name + " needs a value " + spec->meta);
-      value = args[++i];
-    }
-    if (!spec->repeatable)
-      for (auto& [s, v] : given)
-        if (s == spec) return fail(kExitArgs, "option --" + name + " given twice");
-    given.emplace_back(spec, value);
-  }
+  auto split = cli::split_command_line(table(), args);
+  if (!split.ok()) return fail(kExitArgs, split.errors.front());
+  if (!split.value->positional.empty())
+    return fail(kExitArgs, "unexpected argument '" + split.value->positional.front() + "' (see --help)");
+  const auto& given = split.value->given;
 
   ServerOptions o;
   for (auto& [spec, value] : given) {
     if (spec->name == std::string("help") || spec->name == std::string("version") ||
         spec->name == std::string("root") || spec->name == std::string("config")) {
-      if (auto err = spec->set(o, value, cwd); !err.empty())
-        return fail(kExitArgs, "--" + std::string(spec->name) + ": " + err);
+      if (auto err = cli::apply(*spec, o, value, cwd); !err.empty()) return fail(kExitArgs, err);
     }
   }
   if (o.help || o.version) return Result<ServerOptions>::success(o);
@@ -387,7 +270,7 @@ Result<ServerOptions> parse_options(const std::vector<std::string>& args, const 
   for (auto& [spec, value] : given) {
     std::string n = spec->name;
     if (n == "help" || n == "version" || n == "root" || n == "config") continue;
-    if (auto err = spec->set(o, value, cwd); !err.empty()) return fail(kExitArgs, "--" + n + ": " + err);
+    if (auto err = cli::apply(*spec, o, value, cwd); !err.empty()) return fail(kExitArgs, err);
   }
 
   // 5. Defaults still relative resolve against the root.

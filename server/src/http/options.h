@@ -1,4 +1,4 @@
-// merian-server options: one table (options.cpp) read by the command-line parser,
+// merian-server options: one table (options.cpp, merian/option_table.h) read by the command-line parser,
 // the config/server.json reader and --help, so the three cannot drift apart.
 // Precedence: built-in defaults < config file < command line.
 #pragma once
@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "http/exit_codes.h"
+#include "merian/exit_codes.h"
 #include "merian/result.h"
 
 namespace merian::server {

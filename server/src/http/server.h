@@ -13,7 +13,7 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
-#include "http/exit_codes.h"
+#include "merian/exit_codes.h"
 #include "http/options.h"
 #include "http/static_files.h"
 #include "http/thumbnail_params.h"

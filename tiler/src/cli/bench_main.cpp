@@ -15,7 +15,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
-#include "exit_codes.h"
+#include "merian/exit_codes.h"
 #include "merian/tile_reader.h"
 #include "merian/tiler.h"
 
@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   }
   if (opt.inputs.empty()) {
     std::cerr << "usage: merian-tiler-bench [--runs N] INPUT...\n";
-    return exit_code::args;
+    return kExitArgs;
   }
   json out;
 
@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
     cpu.push_back(cpu_ms() - c0);
     if (!res.errors.empty()) {
       std::cerr << "merian-tiler-bench: " << res.errors.front() << "\n";
-      return exit_code::read;
+      return kExitRead;
     }
     reports.push_back(res.value->report);
   }
@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
 
   // ---- sweeps over the same tile contents
   auto prep = prepare(opt);
-  if (!prep.ok()) return exit_code::read;
+  if (!prep.ok()) return kExitRead;
   // the contents the run encodes (build_tile: model, edges, records, shadow volumes)
   std::vector<TileContent> contents;
   for (TileNode* l : tile_leaves(prep.value->root)) contents.push_back(build_tile(*l, prep.value->buildings, opt).content);
@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
     double json_b = 0, draco_b = 0, outline_b = 0, npr_b = 0, shadow_b = 0, props_b = 0;
     for (const auto& c : contents) {
       auto glb = write_glb(c, opt.encode);
-      if (!glb.ok()) return exit_code::encode;
+      if (!glb.ok()) return kExitEncode;
       auto d = read_glb_bytes(*glb.value);
       const json& g = d.value->gltf;
       const auto& views = g["bufferViews"];
@@ -153,10 +153,10 @@ int main(int argc, char** argv) {
     double max_err = 0, sum2 = 0;
     for (const auto& c : contents) {
       auto glb = write_glb(c, e);
-      if (!glb.ok()) return exit_code::encode;
+      if (!glb.ok()) return kExitEncode;
       bytes += glb.value->size();
       auto d = read_glb_bytes(*glb.value);
-      if (!d.ok()) return exit_code::encode;
+      if (!d.ok()) return kExitEncode;
       vertex_error(c, d.value->primitives[0], max_err, sum2, n);
     }
     sweep.push_back({{"position_bits", bits},

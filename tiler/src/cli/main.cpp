@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <iostream>
 
-#include "exit_codes.h"
 #include "merian/tile_reader.h"
 #include "options.h"
 
@@ -18,7 +17,7 @@ int inspect(const std::string& path) {
   auto tile = read_glb_file(path);
   if (!tile.ok()) {
     std::cerr << "merian-tiler: " << tile.errors.front() << "\n";
-    return exit_code::inspect;
+    return kExitInspect;
   }
   nlohmann::json prims = nlohmann::json::array();
   for (const auto& p : tile.value->primitives)
@@ -30,7 +29,7 @@ int inspect(const std::string& path) {
                      {"outline", p.outline}});
   nlohmann::json out = {{"gltf", tile.value->gltf}, {"properties", tile.value->properties}, {"primitives", prims}};
   std::cout << canonical_json(out);
-  return exit_code::ok;
+  return kExitOk;
 }
 
 }  // namespace
@@ -39,16 +38,16 @@ int main(int argc, char** argv) {
   auto args = parse_args(argc, argv);
   if (!args.ok()) {
     std::cerr << "merian-tiler: " << args.errors.front() << "\n";
-    return exit_code::args;
+    return kExitArgs;
   }
   CliArgs& a = *args.value;
   if (a.help) {
     std::cout << help_text();
-    return exit_code::ok;
+    return kExitOk;
   }
   if (a.version) {
     std::cout << "merian-tiler " MERIAN_VERSION "\n";
-    return exit_code::ok;
+    return kExitOk;
   }
   if (!a.inspect.empty()) return inspect(a.inspect);
 
@@ -64,14 +63,14 @@ int main(int argc, char** argv) {
   if (!r.errors.empty()) {
     std::cerr << "merian-tiler: " << r.errors.front() << "\n";
     switch (r.value->error) {
-      case RunError::read: return exit_code::read;
-      case RunError::encode: return exit_code::encode;
-      default: return exit_code::write;
+      case RunError::read: return kExitRead;
+      case RunError::encode: return kExitEncode;
+      default: return kExitWrite;
     }
   }
   const auto& c = r.value->report["counts"];
   if (!a.quiet)
     std::cerr << "merian-tiler: " << c["buildings_out"] << " buildings in " << c["tiles"] << " tiles, "
               << c["incomplete"] << " incomplete → " << a.tiler.output << "\n";
-  return exit_code::ok;
+  return kExitOk;
 }

@@ -1,8 +1,10 @@
-// The command line: ONE option table that both the parser and --help read,
-// so the two cannot drift (after tippecanoe).
+// The command line of merian-tiler: ONE option table (options.cpp,
+// merian/option_table.h) that both the parser and --help read, so the two
+// cannot drift (after tippecanoe).
 #pragma once
 #include <string>
 
+#include "merian/option_table.h"
 #include "merian/tiler.h"
 
 namespace merian {
@@ -14,7 +16,7 @@ struct CliArgs {
 };
 
 // Parses argv; on error returns a message (and the caller exits with
-// exit_code::args).
+// kExitArgs).
 Result<CliArgs> parse_args(int argc, char** argv);
 std::string help_text();
 

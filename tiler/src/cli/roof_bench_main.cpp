@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "../bench/roof_accuracy.h"
+#include "merian/exit_codes.h"
 
 using namespace merian;
 using json = nlohmann::json;
@@ -20,7 +21,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
-      if (i + 1 >= argc) { std::cerr << a << " needs a value\n"; std::exit(101); }
+      if (i + 1 >= argc) { std::cerr << a << " needs a value\n"; std::exit(kExitArgs); }
       return argv[++i];
     };
     if (a == "--grid") opt.grid = std::atof(value().c_str());
@@ -32,11 +33,11 @@ int main(int argc, char** argv) {
       std::stringstream ss(value());
       for (std::string t; std::getline(ss, t, ',');) tolerances.push_back(std::atof(t.c_str()));
     } else if (a[0] != '-' && input.empty()) input = a;
-    else { std::cerr << "usage: merian-roof-bench CITY.json [--grid M] [--tolerances a,b] [--workers N] [--all-solids] [-o OUT]\n"; return 101; }
+    else { std::cerr << "usage: merian-roof-bench CITY.json [--grid M] [--tolerances a,b] [--workers N] [--all-solids] [-o OUT]\n"; return kExitArgs; }
   }
-  if (input.empty() || !(opt.grid > 0)) { std::cerr << "merian-roof-bench: no input (or a bad --grid)\n"; return 101; }
+  if (input.empty() || !(opt.grid > 0)) { std::cerr << "merian-roof-bench: no input (or a bad --grid)\n"; return kExitArgs; }
   auto data = bench::load_truth(input, opt);
-  if (!data.ok()) { std::cerr << data.errors.front() << "\n"; return 102; }
+  if (!data.ok()) { std::cerr << data.errors.front() << "\n"; return kExitRead; }
   std::vector<bench::RoofMethod> methods = {{"skeleton", 0}};
   for (double t : tolerances) methods.push_back({"skeleton_simplified", t});
   methods.push_back({"flat", 0});

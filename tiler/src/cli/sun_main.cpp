@@ -2,11 +2,13 @@
 // ([{date: "2003-10-17T12:30:30-07:00", lat, lon, elevation?, pressure?,
 // temperature?, delta_t?}]) → JSON array of {zenith, azimuth, elevation, ...}
 // on stdout. Lets tests/client/sun.test.mjs hold the C++ and JS twins against
-// each other, and scripts pick a sun for a date.
+// each other, and scripts pick a sun for a date. The cases are its arguments:
+// bad ones exit with kExitArgs.
 #include <iostream>
 
 #include <nlohmann/json.hpp>
 
+#include "merian/exit_codes.h"
 #include "merian/sun.h"
 
 int main() {
@@ -16,11 +18,11 @@ int main() {
     in = json::parse(std::cin);
   } catch (const std::exception& e) {
     std::cerr << "merian-sun: stdin is not JSON: " << e.what() << "\n";
-    return 101;
+    return merian::kExitArgs;
   }
   if (!in.is_array()) {
     std::cerr << "merian-sun: expected a JSON array of cases\n";
-    return 101;
+    return merian::kExitArgs;
   }
   json out = json::array();
   for (std::size_t i = 0; i < in.size(); ++i) {
@@ -28,7 +30,7 @@ int main() {
     const auto t = c.contains("date") && c["date"].is_string() ? merian::parse_date_time(c["date"]) : std::nullopt;
     if (!t || !c.contains("lat") || !c.contains("lon")) {
       std::cerr << "merian-sun: case " << i << ": needs date (ISO 8601), lat, lon\n";
-      return 101;
+      return merian::kExitArgs;
     }
     merian::SunPlace p;
     p.lat = c["lat"];
