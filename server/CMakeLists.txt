@@ -1,7 +1,5 @@
-# merian-server: static tiles, client, styles, and OSMesa thumbnails (cpp-httplib).
-# cpp-httplib 0.11 on Debian ships pkg-config only; its .pc carries the
-# OpenSSL/zlib/brotli defines the compiled library was built with.
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+# merian-server: static tiles, client, styles, and OSMesa thumbnails, on its own
+# epoll HTTP/1.1 core (src/http/http_server.h).
 find_package(ZLIB REQUIRED)
 
 # RENDER's library (merian_render); optional until it exists so the server still
@@ -13,9 +11,15 @@ endif()
 # Everything but main(): the unit tests link it too.
 add_library(merian_http STATIC
   src/http/options.cpp
+  src/http/message.cpp
+  src/http/request_parser.cpp
+  src/http/http_server.cpp
   src/http/paths.cpp
   src/http/mime.cpp
   src/http/http_util.cpp
+  src/http/metrics.cpp
+  src/http/access_log.cpp
+  src/http/render_queue.cpp
   src/http/thumbnail_params.cpp
   src/http/static_files.cpp
   src/http/server.cpp)
@@ -23,7 +27,7 @@ target_include_directories(merian_http PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/src
   ${PROJECT_SOURCE_DIR}/tiler/include)
 target_link_libraries(merian_http PUBLIC
-  PkgConfig::HTTPLIB nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads merian_sun merian_cli)
+  nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads merian_sun merian_cli)
 target_compile_definitions(merian_http PUBLIC MERIAN_VERSION="${PROJECT_VERSION}")
 if(TARGET merian_render)
   target_link_libraries(merian_http PUBLIC merian_render)

@@ -6,7 +6,9 @@ if(TARGET merian_http)
     options_test.cpp
     thumbnail_params_test.cpp
     params_cases_test.cpp
-    http_util_test.cpp)
+    http_util_test.cpp
+    request_parser_test.cpp
+    access_log_test.cpp)
   target_link_libraries(merian_server_tests PRIVATE merian_http GTest::gtest_main)
   target_compile_definitions(merian_server_tests PRIVATE MERIAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   merian_target(merian_server_tests)

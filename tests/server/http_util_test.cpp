@@ -78,3 +78,38 @@ TEST(Hex64, FixedWidth) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ParseRange, SingleRangesOnly) {
+  auto r = parse_range("bytes=10-19", 100);
+  EXPECT_EQ(r.kind, ByteRange::kSatisfiable);
+  EXPECT_EQ(r.first, 10u);
+  EXPECT_EQ(r.last, 19u);
+  r = parse_range("bytes=90-", 100);
+  EXPECT_EQ(r.last, 99u);
+  r = parse_range("bytes=50-1000", 100);
+  EXPECT_EQ(r.last, 99u) << "clipped to the representation";
+  r = parse_range("bytes=-10", 100);
+  EXPECT_EQ(r.first, 90u);
+  EXPECT_EQ(r.last, 99u);
+  r = parse_range("bytes=-1000", 100);
+  EXPECT_EQ(r.first, 0u);
+  EXPECT_EQ(parse_range("bytes=100-", 100).kind, ByteRange::kUnsatisfiable);
+  EXPECT_EQ(parse_range("bytes=-0", 100).kind, ByteRange::kUnsatisfiable);
+  EXPECT_EQ(parse_range("bytes=0-0", 0).kind, ByteRange::kUnsatisfiable);
+  // Ignored (the whole representation is sent): malformed, reversed, several, other units.
+  for (const char* h : {"bytes=5-2", "bytes=a-b", "bytes=0-1,5-6", "items=0-1", "bytes=", "bytes=-", ""})
+    EXPECT_EQ(parse_range(h, 100).kind, ByteRange::kNone) << h;
+}
+
+TEST(DumpJson, InvalidUtf8NeverThrows) {
+  nlohmann::json j = {{"reason", std::string("bad \xff\x0a path")}};
+  std::string text;
+  ASSERT_NO_THROW(text = dump_json(j));
+  EXPECT_EQ(text.find('\n'), std::string::npos);
+  EXPECT_NE(text.find("\\n"), std::string::npos);
+  EXPECT_NE(text.find("\xEF\xBF\xBD"), std::string::npos) << "U+FFFD replaces the invalid byte";
+}
+
+}  // namespace

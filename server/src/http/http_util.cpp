@@ -1,5 +1,6 @@
 #include "http/http_util.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cstdlib>
 
@@ -100,29 +101,53 @@ std::string hex64(uint64_t v) {
   return s;
 }
 
-void send_bytes(httplib::Response& res, int status, std::shared_ptr<const std::string> body,
-                const std::string& content_type) {
-  res.status = status;
-  if (body->empty()) {
-    res.set_content("", content_type);
-    return;
+ByteRange parse_range(std::string_view h, uint64_t size) {
+  ByteRange r;
+  h = trim(h);
+  if (h.substr(0, 6) != "bytes=") return r;
+  std::string_view spec = trim(h.substr(6));
+  if (spec.find(',') != std::string_view::npos) return r;
+  auto dash = spec.find('-');
+  if (dash == std::string_view::npos) return r;
+  auto number = [](std::string_view s, uint64_t& out) {
+    if (s.empty() || s.size() > 19 || s.find_first_not_of("0123456789") != std::string_view::npos) return false;
+    out = std::strtoull(std::string(s).c_str(), nullptr, 10);
+    return true;
+  };
+  std::string_view a = trim(spec.substr(0, dash)), b = trim(spec.substr(dash + 1));
+  uint64_t first = 0, last = 0;
+  if (a.empty()) {  // suffix: the last N bytes
+    if (!number(b, last)) return r;
+    if (last == 0 || size == 0) return {ByteRange::kUnsatisfiable, 0, 0};
+    return {ByteRange::kSatisfiable, size - std::min(last, size), size - 1};
   }
-  size_t size = body->size();
-  res.set_content_provider(size, content_type,
-                           [body](size_t offset, size_t length, httplib::DataSink& sink) {
-                             if (offset >= body->size()) return false;
-                             size_t n = std::min(length, body->size() - offset);
-                             return sink.write(body->data() + offset, n);
-                           });
+  if (!number(a, first)) return r;
+  if (b.empty()) last = UINT64_MAX;
+  else if (!number(b, last) || last < first) return r;
+  if (first >= size) return {ByteRange::kUnsatisfiable, 0, 0};
+  return {ByteRange::kSatisfiable, first, std::min(last, size - 1)};
 }
 
-void send_json(httplib::Response& res, int status, const nlohmann::json& body) {
-  send_bytes(res, status, std::make_shared<const std::string>(body.dump() + "\n"), "application/json");
+std::string dump_json(const nlohmann::json& j) {
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
-void send_error(httplib::Response& res, int status, const std::string& reason) {
+Response bytes_response(int status, std::shared_ptr<const std::string> body, const std::string& content_type) {
+  Response res;
+  res.status = status;
+  res.set_header("Content-Type", content_type);
+  res.body = std::move(body);
+  return res;
+}
+
+Response json_response(int status, const nlohmann::json& body) {
+  return bytes_response(status, std::make_shared<const std::string>(dump_json(body) + "\n"), "application/json");
+}
+
+Response error_response(int status, const std::string& reason) {
+  Response res = json_response(status, {{"error", status_text(status)}, {"reason", reason}});
   res.set_header("Cache-Control", "no-store");
-  send_json(res, status, {{"error", status_text(status)}, {"reason", reason}});
+  return res;
 }
 
 std::string status_text(int status) {
@@ -132,7 +157,11 @@ std::string status_text(int status) {
     case 404: return "not found";
     case 405: return "method not allowed";
     case 413: return "payload too large";
+    case 408: return "request timeout";
     case 414: return "uri too long";
+    case 416: return "range not satisfiable";
+    case 431: return "request header fields too large";
+    case 505: return "http version not supported";
     case 500: return "internal server error";
     case 503: return "service unavailable";
     default: return status >= 500 ? "server error" : "client error";

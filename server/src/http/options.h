@@ -23,7 +23,11 @@ struct ServerOptions {
   std::filesystem::path shaders_dir = "shaders";
   std::filesystem::path styles_dir = "config/styles";
   std::filesystem::path draco_dir = "node_modules/draco3d";
-  int threads = 0;  // HTTP worker threads; 0 = automatic
+  int threads = 0;  // I/O threads (event loops); 0 = one per core
+  int header_timeout_ms = 10000;      // a request head must arrive within this
+  int keep_alive_timeout_ms = 60000;  // an idle connection is closed after this
+  int send_timeout_ms = 30000;        // a response making no progress is dropped after this
+  int max_connections = 16384;
   std::string default_style;  // empty: "default" if present, else the first by name
   int thumbnail_default_size = 512;
   int thumbnail_min_size = 16;
@@ -32,6 +36,7 @@ struct ServerOptions {
   double thumbnail_max_sse = 16;
   int thumbnail_concurrency = 0;  // renders at once; 0 = the number of cores
   int thumbnail_queue = 32;       // requests waiting for a render slot before 503
+  int thumbnail_cache_mb = 64;    // rendered PNGs kept by canonical request
   int tiles_max_age = 3600;
   int thumbnail_max_age = 60;
   bool access_log = false;

@@ -1,20 +1,23 @@
 // The merian-server application: routes (URL layout in docs/server.md), served
-// roots, styles, and the one shared thumbnail renderer.
+// roots, styles, the render queue in front of the one shared thumbnail renderer,
+// and /metrics. The HTTP/1.1 core underneath is http_server.h.
 #pragma once
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
-#include <mutex>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "http/byte_lru.h"
+#include "http/http_server.h"
+#include "http/metrics.h"
 #include "merian/exit_codes.h"
 #include "http/options.h"
+#include "http/render_queue.h"
 #include "http/static_files.h"
 #include "http/thumbnail_params.h"
 #include "merian/result.h"
@@ -39,19 +42,21 @@ class App {
   bool listen();
   void stop();
   // Requests being handled right now (idle keep-alive connections don't count).
-  int in_flight() const { return in_flight_.load(); }
+  int in_flight() const { return http_->in_flight(); }
 
  private:
   App() = default;
-  void install_routes();
-  void handle_get(const httplib::Request& req, httplib::Response& res);
-  void handle_thumbnail(const httplib::Request& req, httplib::Response& res);
-  void handle_healthz(httplib::Response& res);
+  void handle(Request& req, Reply reply);
+  Response handle_get(const Request& req);
+  void handle_thumbnail(const Request& req, Reply reply);
+  Response handle_healthz();
+  Response handle_metrics();
+  void observe(const Exchange& x);
 
   ServerOptions options_;
-  httplib::Server http_;
+  std::unique_ptr<HttpServer> http_;
   StaticFiles files_;
-  std::vector<StaticRoot> tilesets_;                     // name = tileset name
+  std::vector<StaticRoot> tilesets_;                        // name = tileset name
   std::vector<std::pair<std::string, StaticRoot>> mounts_;  // URL prefix, root; longest first
   std::optional<StaticRoot> client_, shaders_, styles_root_, draco_;
   std::map<std::string, nlohmann::json> styles_;  // parsed config/styles/*.json by name
@@ -59,12 +64,10 @@ class App {
   std::unique_ptr<render::Renderer> renderer_;
   std::string renderer_error_;
   ThumbnailLimits limits_;
-  std::atomic<int> in_flight_{0};
-  // Render slots: a counting gate with a bounded queue (see --thumbnail-concurrency).
-  std::mutex render_mutex_;
-  std::condition_variable render_cv_;
-  int render_free_ = 1;
-  int render_waiting_ = 0;
+  std::unique_ptr<RenderQueue> renders_;
+  std::unique_ptr<ByteLru> thumbnails_;  // rendered PNGs by canonical request
+  std::atomic<uint64_t> thumb_hits_{0}, thumb_misses_{0}, thumb_not_modified_{0}, thumb_rejected_{0};
+  Metrics metrics_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 

@@ -1,8 +1,7 @@
 #include "http/static_files.h"
 
-#include <fstream>
-#include <sstream>
-#include <system_error>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include "http/http_util.h"
 #include "http/mime.h"
@@ -13,104 +12,107 @@ namespace fs = std::filesystem;
 namespace merian::server {
 namespace {
 
-bool is_tile_content(const fs::path& p) {
-  auto ext = p.extension();
+bool is_tile_content(std::string_view name) {
+  auto ext = fs::path(name).extension();
   return ext == ".glb" || ext == ".b3dm" || ext == ".subtree";
 }
 
-std::shared_ptr<const std::string> read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) return nullptr;
-  auto s = std::make_shared<std::string>();
-  in.seekg(0, std::ios::end);
-  auto size = in.tellg();
-  if (size < 0) return nullptr;
-  s->resize(static_cast<size_t>(size));
-  in.seekg(0);
-  in.read(s->data(), size);
-  if (!in) return nullptr;
+std::shared_ptr<const std::string> read_all(int fd, uint64_t size) {
+  auto s = std::make_shared<std::string>(size, '\0');
+  uint64_t done = 0;
+  while (done < size) {
+    ssize_t n = pread(fd, s->data() + done, size - done, static_cast<off_t>(done));
+    if (n <= 0) return nullptr;
+    done += static_cast<uint64_t>(n);
+  }
   return s;
 }
 
-// Below this, gzip's header costs more than it saves.
-constexpr uintmax_t kMinGzipBytes = 256;
+// Below this, gzip's header costs more than it saves; above this a file is
+// streamed as it is rather than read whole to be compressed.
+constexpr uint64_t kMinGzipBytes = 256;
+constexpr uint64_t kMaxGzipBytes = 16u << 20;
 
 }  // namespace
 
-void StaticFiles::serve(const httplib::Request& req, httplib::Response& res, const StaticRoot& root,
-                        std::string_view rel) {
-  Resolved r = resolve_under(root.dir, rel, root.index);
-  if (!r.ok()) {
-    send_error(res, r.status, r.reason + ": " + std::string(req.path));
-    return;
-  }
-  std::error_code ec;
-  uintmax_t size = fs::file_size(r.path, ec);
-  auto mtime = fs::last_write_time(r.path, ec);
-  if (ec) {
-    send_error(res, 404, "cannot stat: " + req.path);
-    return;
-  }
-  MimeType mime = mime_for(r.path);
-  bool gz = mime.compressible && size >= kMinGzipBytes && !req.has_header("Range") &&
-            accepts_gzip(req.get_header_value("Accept-Encoding"));
+void open_root(StaticRoot& root) {
+  int fd = ::open(root.dir.c_str(), O_PATH | O_DIRECTORY | O_CLOEXEC);
+  root.dir_fd = std::make_shared<const Fd>(fd);
+}
+
+Response StaticFiles::serve(const Request& req, const StaticRoot& root, std::string_view rel) {
+  Opened f = open_under(root.dir_fd ? root.dir_fd->get() : -1, root.dir, rel, root.index);
+  if (!f.ok()) return error_response(f.status, f.reason + ": " + req.path);
+
+  MimeType mime = mime_for(f.name);
+  const std::string* range = req.header("range");
+  const std::string* accept = req.header("accept-encoding");
+  bool gz = mime.compressible && f.size >= kMinGzipBytes && f.size <= kMaxGzipBytes && !range && accept &&
+            accepts_gzip(*accept);
   // Strong validator per representation: the gzip variant has its own (RFC 9110 §8.8.3).
-  std::string tag = hex64(size) + "-" + hex64(static_cast<uint64_t>(mtime.time_since_epoch().count()));
+  std::string tag = hex64(f.size) + "-" + hex64(static_cast<uint64_t>(f.mtime_ns));
   std::string etag = "\"" + tag + (gz ? "-gz" : "") + "\"";
 
+  Response res;
   res.set_header("ETag", etag);
   res.set_header("Cache-Control",
-                 is_tile_content(r.path) && !root.tile_cache_control.empty() ? root.tile_cache_control
+                 is_tile_content(f.name) && !root.tile_cache_control.empty() ? root.tile_cache_control
                                                                              : root.cache_control);
   if (mime.compressible) res.set_header("Vary", "Accept-Encoding");
   res.set_header("X-Content-Type-Options", "nosniff");
+  res.set_header("Accept-Ranges", "bytes");
 
-  if (req.has_header("If-None-Match") && etag_matches(req.get_header_value("If-None-Match"), etag)) {
+  if (auto inm = req.header("if-none-match"); inm && etag_matches(*inm, etag)) {
     res.status = 304;
-    return;
+    return res;
   }
-  auto body = read_file(r.path);
-  if (!body) {
-    send_error(res, 404, "cannot read: " + req.path);
-    return;
-  }
+  res.set_header("Content-Type", mime.type);
   if (gz) {
-    auto packed = gzipped(r.path.string() + "\n" + etag, *body);
+    std::string key = f.name + "\n" + root.dir.string() + "\n" + req.path + "\n" + etag;
+    auto packed = gzip_.get(key);
+    if (packed) {
+      gzip_hits_.fetch_add(1, std::memory_order_relaxed);
+    } else {
+      gzip_misses_.fetch_add(1, std::memory_order_relaxed);
+      if (auto body = read_all(f.fd->get(), f.size)) {
+        if (auto z = gzip(*body)) {
+          packed = std::make_shared<const std::string>(std::move(*z));
+          gzip_.put(key, packed);
+        }
+      }
+    }
     if (packed) {
       res.set_header("Content-Encoding", "gzip");
-      send_bytes(res, 200, packed, mime.type);
-      return;
+      res.body = std::move(packed);
+      return res;
     }
     // zlib failed: send it as it is, under the identity validator.
     res.set_header("ETag", "\"" + tag + "\"");
   }
-  send_bytes(res, 200, body, mime.type);
-}
-
-std::shared_ptr<const std::string> StaticFiles::gzipped(const std::string& key, const std::string& body) {
-  {
-    std::lock_guard lock(mutex_);
-    auto it = cache_.find(key);
-    if (it != cache_.end()) {
-      lru_.splice(lru_.begin(), lru_, it->second.lru);
-      return it->second.data;
+  res.file = f.fd;
+  res.file_offset = 0;
+  res.file_length = f.size;
+  if (range) {
+    // If-Range with another validator: the whole, current representation (§13.1.5).
+    const std::string* if_range = req.header("if-range");
+    if (!if_range || *if_range == etag) {
+      ByteRange r = parse_range(*range, f.size);
+      if (r.kind == ByteRange::kUnsatisfiable) {
+        Response e = error_response(416, "range '" + *range + "' lies outside the " + std::to_string(f.size) + " bytes of " + req.path);
+        e.set_header("Content-Range", "bytes */" + std::to_string(f.size));
+        e.set_header("Accept-Ranges", "bytes");
+        return e;
+      }
+      if (r.kind == ByteRange::kSatisfiable) {
+        res.status = 206;
+        res.file_offset = r.first;
+        res.file_length = r.last - r.first + 1;
+        res.set_header("Content-Range", "bytes " + std::to_string(r.first) + "-" + std::to_string(r.last) + "/" +
+                                            std::to_string(f.size));
+      }
     }
   }
-  auto packed = gzip(body);  // outside the lock: compression may take milliseconds
-  if (!packed) return nullptr;
-  auto data = std::make_shared<const std::string>(std::move(*packed));
-  std::lock_guard lock(mutex_);
-  if (cache_.count(key) || data->size() > gzip_budget_) return data;
-  lru_.push_front(key);
-  cache_[key] = Entry{data, lru_.begin()};
-  gzip_bytes_ += data->size();
-  while (gzip_bytes_ > gzip_budget_ && !lru_.empty()) {
-    auto victim = cache_.find(lru_.back());
-    gzip_bytes_ -= victim->second.data->size();
-    cache_.erase(victim);
-    lru_.pop_back();
-  }
-  return data;
+  return res;
 }
 
 }  // namespace merian::server
