@@ -50,7 +50,7 @@ TEST(ParseRequest, FramingErrorsCloseTheConnection) {
   } cases[] = {
       {"GARBAGE\r\n\r\n", 400},
       {"GET  / HTTP/1.1\r\nHost: h\r\n\r\n", 400},
-      {"GET / HTTP/9.0\r\nHost: h\r\n\r\n", 505},
+      {"GET / HTTP/9.0\r\nHost: h\r\n\r\n", 400},
       {"GET / HTTX/1.1\r\nHost: h\r\n\r\n", 400},
       {"GET / HTTP/1.1\r\n\r\n", 400},                                   // no Host
       {"GET / HTTP/1.1\r\nHost: a\r\nHost: b\r\n\r\n", 400},

@@ -221,8 +221,12 @@ struct HttpServer::Loop {
     for (auto id : idle) close_conn(*conns[id]);
   }
 
+  // Takes new connections while this loop holds no more than its share, so that
+  // a burst of connections spreads over the loops instead of piling onto one.
   void accept_all() {
+    int loops = static_cast<int>(server.loops_.size());
     for (int k = 0; k < 64; ++k) {
+      if (k > 0 && static_cast<int>(conns.size()) > server.connections_.load() / std::max(loops, 1)) return;
       sockaddr_storage addr{};
       socklen_t len = sizeof addr;
       int fd = accept4(server.listen_fd_, reinterpret_cast<sockaddr*>(&addr), &len, SOCK_NONBLOCK | SOCK_CLOEXEC);
@@ -312,17 +316,15 @@ struct HttpServer::Loop {
   bool read_some(Conn& c) {
     // Bounded: pipelined requests are parsed before more is read.
     size_t cap = server.options_.limits.max_head_bytes + kReadChunk;
+    char buf[kReadChunk];
     while (c.in.size() < cap) {
-      size_t old = c.in.size();
-      c.in.resize(old + kReadChunk);
-      ssize_t r = ::recv(c.fd, c.in.data() + old, kReadChunk, 0);
+      ssize_t r = ::recv(c.fd, buf, sizeof buf, 0);
       if (r > 0) {
-        c.in.resize(old + static_cast<size_t>(r));
-        if (old == 0) c.request_start = Clock::now();
-        if (static_cast<size_t>(r) < kReadChunk) break;
+        if (c.in.empty()) c.request_start = Clock::now();
+        c.in.append(buf, static_cast<size_t>(r));
+        if (static_cast<size_t>(r) < sizeof buf) break;
         continue;
       }
-      c.in.resize(old);
       if (r == 0) {
         c.peer_closed = true;
         break;

@@ -6,7 +6,15 @@
 
 namespace merian::server {
 
-MimeType mime_for(const std::filesystem::path& file) {
+std::string_view extension_of(std::string_view file) {
+  auto slash = file.rfind('/');
+  std::string_view name = slash == std::string_view::npos ? file : file.substr(slash + 1);
+  auto dot = name.rfind('.');
+  if (dot == std::string_view::npos || dot == 0) return {};
+  return name.substr(dot);
+}
+
+const MimeType& mime_for(std::string_view file) {
   static const std::map<std::string, MimeType> types = {
       {".glb", {"model/gltf-binary", false}},   // glTF 2.0 spec, media type registration
       {".gltf", {"model/gltf+json", true}},
@@ -34,11 +42,11 @@ MimeType mime_for(const std::filesystem::path& file) {
       {".b3dm", {"application/octet-stream", false}},
       {".subtree", {"application/octet-stream", false}},
   };
-  std::string ext = file.extension().string();
+  static const MimeType fallback{"application/octet-stream", false};
+  std::string ext(extension_of(file));
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   auto it = types.find(ext);
-  if (it != types.end()) return it->second;
-  return {"application/octet-stream", false};
+  return it != types.end() ? it->second : fallback;
 }
 
 }  // namespace merian::server

@@ -95,14 +95,17 @@ Opened open_under(int root_fd, const fs::path& root, std::string_view rel, bool 
   std::string clean;
   if (auto why = clean_relative(rel, clean); !why.empty()) return bad(400, why);
 
-  auto finish = [&](int fd, const std::string& name) {
+  auto finish = [&](int fd, const struct stat* known, std::string_view path) {
     auto owned = std::make_shared<const Fd>(fd);
     struct stat st {};
-    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) return bad(404, "not a regular file");
+    if (known) st = *known;
+    else if (fstat(fd, &st) != 0) return bad(404, "cannot stat");
+    if (!S_ISREG(st.st_mode)) return bad(404, "not a regular file");
     out.fd = std::move(owned);
     out.size = static_cast<uint64_t>(st.st_size);
     out.mtime_ns = static_cast<int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
-    out.name = name;
+    auto slash = path.rfind('/');
+    out.name.assign(slash == std::string_view::npos ? path : path.substr(slash + 1));
     return out;
   };
   auto beneath = [&](const std::string& path) {
@@ -116,16 +119,17 @@ Opened open_under(int root_fd, const fs::path& root, std::string_view rel, bool 
     int fd = beneath(clean);
     if (fd >= 0) {
       struct stat st {};
-      if (fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
+      if (fstat(fd, &st) != 0) {
         ::close(fd);
-        if (!index) return bad(404, "is a directory");
-        std::string page = clean.empty() ? "index.html" : clean + "/index.html";
-        fd = beneath(page);
-        if (fd >= 0) return finish(fd, "index.html");
-        if (errno == ENOENT || errno == ENOTDIR) return bad(404, "is a directory");
-      } else {
-        return finish(fd, fs::path(clean).filename().string());
+        return bad(404, "cannot stat");
       }
+      if (!S_ISDIR(st.st_mode)) return finish(fd, &st, clean);
+      ::close(fd);
+      if (!index) return bad(404, "is a directory");
+      std::string page = clean.empty() ? "index.html" : clean + "/index.html";
+      fd = beneath(page);
+      if (fd >= 0) return finish(fd, nullptr, page);
+      if (errno == ENOENT || errno == ENOTDIR) return bad(404, "is a directory");
     } else if (errno == ENOENT || errno == ENOTDIR || errno == ENAMETOOLONG) {
       return bad(404, "no such file");
     }
@@ -136,7 +140,7 @@ Opened open_under(int root_fd, const fs::path& root, std::string_view rel, bool 
   if (!r.ok()) return bad(r.status, r.reason);
   int fd = ::open(r.path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOFOLLOW);
   if (fd < 0) return bad(404, "cannot open");
-  return finish(fd, r.path.filename().string());
+  return finish(fd, nullptr, r.path.native());
 }
 
 }  // namespace merian::server

@@ -204,6 +204,9 @@ ParseResult parse_request(std::string_view buf, Request& out, const ParseLimits&
     return error(400, "malformed request line (expected METHOD SP TARGET SP HTTP/1.1)");
   std::string_view method = line.substr(0, sp1), target = line.substr(sp1 + 1, sp2 - sp1 - 1),
                    version = line.substr(sp2 + 1);
+  // Kept even when refused, for the access log (which escapes them).
+  out.method.assign(method.substr(0, 64));
+  out.target.assign(target.substr(0, limits.max_target_bytes));
   if (!is_token(method) || method.size() > 32) return error(400, "malformed method");
   if (target.empty()) return error(400, "empty request target");
   if (target.size() > limits.max_target_bytes)
@@ -214,10 +217,9 @@ ParseResult parse_request(std::string_view buf, Request& out, const ParseLimits&
   else if (version == "HTTP/1.0") out.minor_version = 0;
   else if (version.size() == 8 && version.substr(0, 5) == "HTTP/" && std::isdigit(static_cast<unsigned char>(version[5])) &&
            version[6] == '.' && std::isdigit(static_cast<unsigned char>(version[7])))
-    return error(505, "HTTP version " + std::string(version.substr(5)) + " not supported (HTTP/1.1 and 1.0 are)");
+    // A client's choice, so a 4xx (the server is fine) rather than 505.
+    return error(400, "HTTP version " + std::string(version.substr(5)) + " not supported (HTTP/1.1 and 1.0 are)");
   else return error(400, "malformed HTTP version");
-  out.method.assign(method);
-  out.target.assign(target);
 
   int hosts = 0;
   bool keep_alive = out.minor_version == 1, chunked = false;

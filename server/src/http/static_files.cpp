@@ -13,7 +13,7 @@ namespace merian::server {
 namespace {
 
 bool is_tile_content(std::string_view name) {
-  auto ext = fs::path(name).extension();
+  auto ext = extension_of(name);
   return ext == ".glb" || ext == ".b3dm" || ext == ".subtree";
 }
 
@@ -44,7 +44,7 @@ Response StaticFiles::serve(const Request& req, const StaticRoot& root, std::str
   Opened f = open_under(root.dir_fd ? root.dir_fd->get() : -1, root.dir, rel, root.index);
   if (!f.ok()) return error_response(f.status, f.reason + ": " + req.path);
 
-  MimeType mime = mime_for(f.name);
+  const MimeType& mime = mime_for(f.name);
   const std::string* range = req.header("range");
   const std::string* accept = req.header("accept-encoding");
   bool gz = mime.compressible && f.size >= kMinGzipBytes && f.size <= kMaxGzipBytes && !range && accept &&
