@@ -100,7 +100,7 @@ const classes = {
       () => { params.w = '2048'; params.h = '2048'; },
       () => { params.pitch = pick(['-91', '90.1', 'down']); },
       () => { params.fov = pick(['0', '151', '-45']); },
-      () => { params.time = pick(['2026-13-01T00:00Z', '2026-00-10T00:00Z', 'yesterday', '2026-06-21T25:61Z', '9'.repeat(60)]); },
+      () => { params.time = pick(['2026-02-31T12:00Z', '2026-13-01T00:00Z', '2026-00-10T00:00Z', 'yesterday', '2026-06-21T25:61Z', '9'.repeat(60)]); },
       () => { params.bbox = pick(['1,2,3', '3,2,1,4', 'a,b,c,d', '1e308,0,1e308,1']); },
       () => { params.tileset = pick(['', '../../etc', 'nope', 't/../t', '%ff']); },
       () => { params.style = pick(['../../../etc/passwd', 'no-such', '']); },
