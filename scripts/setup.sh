@@ -23,7 +23,7 @@ DEBS=(
   libgeographiclib-dev libgdal-dev
   libosmium2-dev libprotozero-dev zlib1g-dev libbz2-dev libexpat1-dev liblz4-dev
   # server and thumbnails
-  libcpp-httplib-dev libosmesa6-dev libvalijson-dev
+  libosmesa6-dev libvalijson-dev
   # tests and benchmarks
   libgtest-dev libbenchmark-dev
   # browser tests: Debian's Chromium (never a downloaded browser) and a font
