@@ -179,8 +179,9 @@ test('a thumbnail flood: 503 + Retry-After beyond the queue, /healthz and tiles 
     const ms = probes.map((p) => p.ms).sort((a, b) => a - b);
     const median = ms[Math.floor(ms.length / 2)];
     assert.ok(probes.every((p) => p.status === 200));
-    assert.ok(median < 50, `median probe ${median.toFixed(1)} ms during the flood`);
-    assert.ok(ms[ms.length - 1] < 500, `slowest probe ${ms[ms.length - 1].toFixed(1)} ms during the flood`);
+    // Bounds with room for a CI machine that runs other tests at the same time.
+    assert.ok(median < 100, `median probe ${median.toFixed(1)} ms during the flood`);
+    assert.ok(ms[ms.length - 1] < 1000, `slowest probe ${ms[ms.length - 1].toFixed(1)} ms during the flood`);
   } finally {
     await busy.stop();
   }

@@ -31,7 +31,11 @@ using Clock = std::chrono::steady_clock;
 // Responses finished on other threads, waiting for their loop to write them.
 struct Mailbox {
   std::mutex mutex;
-  std::vector<std::pair<uint64_t, Response>> items;
+  struct Item {
+    uint64_t id, seq;
+    Response response;
+  };
+  std::vector<Item> items;
   int event_fd = -1;
   bool open = true;
 };
@@ -42,7 +46,7 @@ namespace {
 // returns is written at once, without a trip through the mailbox.
 struct SyncSlot {
   const Mailbox* box = nullptr;
-  uint64_t id = 0;
+  uint64_t id = 0, seq = 0;
   std::optional<Response>* out = nullptr;
 };
 thread_local SyncSlot t_sync;
@@ -86,13 +90,13 @@ void Reply::send(Response response) {
   if (!box_) return;
   auto box = std::move(box_);
   box_ = nullptr;
-  if (t_sync.box == box.get() && t_sync.id == id_ && t_sync.out && !*t_sync.out) {
+  if (t_sync.box == box.get() && t_sync.id == id_ && t_sync.seq == seq_ && t_sync.out && !*t_sync.out) {
     t_sync.out->emplace(std::move(response));
     return;
   }
   std::lock_guard lock(box->mutex);
   if (!box->open) return;
-  box->items.emplace_back(id_, std::move(response));
+  box->items.push_back(Mailbox::Item{id_, seq_, std::move(response)});
   wake(box->event_fd);
 }
 
@@ -122,6 +126,7 @@ const char* reason_phrase(int status) {
 struct Conn {
   enum State { kRead, kHandle, kWrite, kLinger } state = kRead;
   uint64_t id = 0;
+  uint64_t seq = 0;  // requests begun on this connection
   int fd = -1;
   std::string remote;
   std::string in;  // bytes received and not yet parsed
@@ -148,6 +153,7 @@ struct HttpServer::Loop {
   std::deque<uint64_t> ready;  // connections with buffered pipelined requests
   uint64_t next_id = 2;
   bool listening = true;
+  bool accept_paused = false;
   Clock::time_point stop_deadline{};
   std::thread thread;
 
@@ -205,6 +211,7 @@ struct HttpServer::Loop {
         if (auto it = conns.find(id); it != conns.end() && it->second->state == Conn::kRead) process(*it->second);
       }
       if (auto now = Clock::now(); now >= next_tick) {
+        resume_accepting();
         check_deadlines(now);
         next_tick = now + std::chrono::milliseconds(kTickMs);
       }
@@ -213,7 +220,7 @@ struct HttpServer::Loop {
 
   void begin_stop() {
     listening = false;
-    epoll_ctl(epoll_fd, EPOLL_CTL_DEL, server.listen_fd_, nullptr);
+    if (!accept_paused) epoll_ctl(epoll_fd, EPOLL_CTL_DEL, server.listen_fd_, nullptr);
     stop_deadline = Clock::now() + std::chrono::milliseconds(kStopGraceMs);
     std::vector<uint64_t> idle;
     for (auto& [id, c] : conns)
@@ -230,7 +237,12 @@ struct HttpServer::Loop {
       sockaddr_storage addr{};
       socklen_t len = sizeof addr;
       int fd = accept4(server.listen_fd_, reinterpret_cast<sockaddr*>(&addr), &len, SOCK_NONBLOCK | SOCK_CLOEXEC);
-      if (fd < 0) return;  // EAGAIN, or out of descriptors: try again on the next wake-up
+      if (fd < 0) {
+        // Out of descriptors: the listener stays readable, so stop watching it for
+        // a tick rather than spin on it.
+        if (errno == EMFILE || errno == ENFILE || errno == ENOBUFS || errno == ENOMEM) pause_accepting();
+        return;
+      }
       if (server.connections_.load() >= server.options_.max_connections) {
         ::close(fd);
         continue;
@@ -260,19 +272,34 @@ struct HttpServer::Loop {
     }
   }
 
+  void pause_accepting() {
+    if (!listening || accept_paused) return;
+    epoll_ctl(epoll_fd, EPOLL_CTL_DEL, server.listen_fd_, nullptr);
+    accept_paused = true;
+  }
+
+  void resume_accepting() {
+    if (!accept_paused || !listening) return;
+    epoll_event ev{};
+    ev.events = EPOLLIN | EPOLLEXCLUSIVE;
+    ev.data.u64 = kListenerId;
+    epoll_ctl(epoll_fd, EPOLL_CTL_ADD, server.listen_fd_, &ev);
+    accept_paused = false;
+  }
+
   void drain_mailbox() {
     uint64_t count;
     [[maybe_unused]] auto n = ::read(mailbox->event_fd, &count, sizeof count);
-    std::vector<std::pair<uint64_t, Response>> items;
+    std::vector<Mailbox::Item> items;
     {
       std::lock_guard lock(mailbox->mutex);
       items.swap(mailbox->items);
     }
-    for (auto& [id, res] : items) {
-      auto it = conns.find(id);
-      if (it != conns.end() && it->second->state == Conn::kHandle) {
-        start_write(*it->second, std::move(res));
-        resume(id);
+    for (auto& item : items) {
+      auto it = conns.find(item.id);
+      if (it != conns.end() && it->second->state == Conn::kHandle && it->second->seq == item.seq) {
+        start_write(*it->second, std::move(item.response));
+        resume(item.id);
       }
     }
   }
@@ -388,16 +415,17 @@ struct HttpServer::Loop {
   }
 
   void begin_request(Conn& c) {
+    ++c.seq;
     c.counted = true;
     server.in_flight_.fetch_add(1);
   }
 
   void dispatch(Conn& c) {
     std::optional<Response> sync;
-    t_sync = SyncSlot{mailbox.get(), c.id, &sync};
+    t_sync = SyncSlot{mailbox.get(), c.id, c.seq, &sync};
     uint64_t id = c.id;
     try {
-      server.handler_(c.req, Reply(mailbox, c.id));
+      server.handler_(c.req, Reply(mailbox, c.id, c.seq));
     } catch (const std::exception& e) {
       if (!sync) sync = error_response(500, std::string("internal error: ") + e.what());
     } catch (...) {

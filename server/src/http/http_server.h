@@ -40,7 +40,9 @@ struct Mailbox;
 // a Reply dropped without sending answers 500, so no request is left hanging.
 class Reply {
  public:
-  Reply(std::shared_ptr<Mailbox> box, uint64_t id) : box_(std::move(box)), id_(id) {}
+  // `id` names the connection, `seq` the request on it: a late reply never reaches
+  // a later request.
+  Reply(std::shared_ptr<Mailbox> box, uint64_t id, uint64_t seq) : box_(std::move(box)), id_(id), seq_(seq) {}
   Reply(Reply&&) = default;
   Reply& operator=(Reply&&) = default;
   ~Reply();
@@ -48,7 +50,7 @@ class Reply {
 
  private:
   std::shared_ptr<Mailbox> box_;
-  uint64_t id_ = 0;
+  uint64_t id_ = 0, seq_ = 0;
 };
 
 // What the access log and /metrics learn once a response has been written.

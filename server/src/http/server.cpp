@@ -176,8 +176,8 @@ void App::observe(const Exchange& x) {
 
 void App::handle(Request& req, Reply reply) {
   if (req.method == "GET" || req.method == "HEAD") {
-    std::string_view raw(req.raw_path);
-    if (raw == "/thumbnail.png" && check_raw_target(raw).empty()) return handle_thumbnail(req, std::move(reply));
+    if (req.path == "/thumbnail.png" && check_raw_target(req.raw_path).empty())
+      return handle_thumbnail(req, std::move(reply));
     return reply.send(handle_get(req));
   }
   if (req.method == "OPTIONS") {

@@ -64,11 +64,12 @@ class App {
   std::unique_ptr<render::Renderer> renderer_;
   std::string renderer_error_;
   ThumbnailLimits limits_;
-  std::unique_ptr<RenderQueue> renders_;
   std::unique_ptr<ByteLru> thumbnails_;  // rendered PNGs by canonical request
   std::atomic<uint64_t> thumb_hits_{0}, thumb_misses_{0}, thumb_not_modified_{0}, thumb_rejected_{0};
   Metrics metrics_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  // Last: destroyed first, so a running render job never outlives what it uses.
+  std::unique_ptr<RenderQueue> renders_;
 };
 
 }  // namespace merian::server
