@@ -99,13 +99,13 @@ TEST_F(RenderTileset, RefinesBySseAndCullsByFrustum) {
   ASSERT_TRUE(ts.ok());
   // Close, looking east at the right half: root refined, left leaf behind the camera.
   FrameCamera near_east = camera_at({100, 0, 200}, 90, -30, 45, 512, 512);
-  EXPECT_EQ(select_tiles(*ts.value, near_east, 16), std::vector<int>{2});
+  EXPECT_EQ(select_tiles(*ts.value, near_east, 16).selected, std::vector<int>{2});
   // Very far away: sse = 30 * 512 / (2 d tan 22.5°) < 16 → root not refined, nothing drawn.
   FrameCamera far = camera_at({0, -200000, 100000}, 0, -26.5, 45, 512, 512);
-  EXPECT_TRUE(select_tiles(*ts.value, far, 16).empty());
+  EXPECT_TRUE(select_tiles(*ts.value, far, 16).selected.empty());
   // Straight down from above the middle: both.
   FrameCamera above = camera_at({0, 0, 800}, 0, -90, 45, 512, 512);
-  EXPECT_EQ(select_tiles(*ts.value, above, 16), (std::vector<int>{1, 2}));
+  EXPECT_EQ(select_tiles(*ts.value, above, 16).selected, (std::vector<int>{1, 2}));
 }
 
 TEST(RenderTilesetErrors, MissingAndBroken) {

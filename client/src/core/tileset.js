@@ -54,6 +54,7 @@ export class Tileset {
     this.cache = new TileCache({ maxTiles: options.maxCachedTiles, maxBytes: options.maxCacheBytes });
     this.frame = 0;
     this.selected = [];
+    this.requested = [];
     this.listeners = new Map();
     this.stats = { requested: 0, loaded: 0, failed: 0, unloaded: 0, bytes: 0 };
     this.destroyed = false;
@@ -85,18 +86,19 @@ export class Tileset {
     return { ...this.root.box, radius: boxRadius(this.root.box) };
   }
 
-  // Selects tiles for one view (see traversal.js for `view`) and schedules their
-  // loading. Returns {selected (tiles with content to draw), pending, failed, idle,
-  // visited, frame}.
+  // Selects tiles for one view (see traversal.js for `view`) and schedules the
+  // loading of the requested ones. Returns {selected (tiles with content to draw),
+  // requested, pending, failed, idle (every requested tile loaded or failed: the
+  // selection is the view's final one), visited, frame}.
   update(view) {
     this.frame += 1;
     const frame = this.frame;
-    const { selected, visited } = selectTiles(this.root, view, frame);
-    for (const t of selected) if (t.state === TileState.LOADED) this.cache.touch(t);
+    const { selected, requested, visited } = selectTiles(this.root, view, frame);
+    for (const t of requested) if (t.state === TileState.LOADED) this.cache.touch(t);
 
-    // Queued tiles no longer selected go back to UNLOADED; newly selected ones queue.
+    // Queued tiles no longer requested go back to UNLOADED; newly requested ones queue.
     for (const t of this.queue.retain((q) => q.lastSelectedFrame === frame)) t.state = TileState.UNLOADED;
-    for (const t of selected) {
+    for (const t of requested) {
       if (t.state === TileState.UNLOADED) {
         t.state = TileState.QUEUED;
         this.queue.add(t);
@@ -106,14 +108,16 @@ export class Tileset {
     this.pump();
     this.cache.evict(frame, (t) => this.unloadTile(t));
     this.selected = selected;
+    this.requested = requested;
     return this.status(visited);
   }
 
   status(visited = 0) {
     const sel = this.selected;
-    const pending = sel.filter((t) => t.state !== TileState.LOADED && t.state !== TileState.FAILED).length;
+    const req = this.requested;
+    const pending = req.filter((t) => t.state !== TileState.LOADED && t.state !== TileState.FAILED).length;
     const failed = sel.filter((t) => t.state === TileState.FAILED).length;
-    return { selected: sel, visited, pending, failed, idle: pending === 0, frame: this.frame };
+    return { selected: sel, requested: req, visited, pending, failed, idle: pending === 0, frame: this.frame };
   }
 
   // Tiles of the last selection that are ready to draw.

@@ -93,6 +93,7 @@ function values(u, frame, drawable) {
       switch (u.key) {
         case 'model_view': return multiply(cam.view, drawable.modelMatrix);
         case 'id': return [(drawable.id ?? drawable.index) + 1];
+        case 'fade': return [drawable.fade ?? 1];
         default: throw new Error(`uniform ${u.name}: unknown drawable field ${u.key}`);
       }
     default:

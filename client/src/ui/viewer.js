@@ -9,9 +9,10 @@ import { transformPoint } from '../core/mat4.js';
 import { cameraAt } from '../core/camera.js';
 import { pixelRay, surfaceAlongRay } from '../core/surface_pick.js';
 import { attachInput } from './input.js';
+import { Fader } from '../core/fade.js';
 
 export class Viewer {
-  constructor({ canvas, gl = null, renderer, draco, style, params, onStatus = () => {}, onPick = () => {}, onCameraChange = () => {} }) {
+  constructor({ canvas, gl = null, renderer, draco, style, params, fadeMs, onStatus = () => {}, onPick = () => {}, onCameraChange = () => {} }) {
     this.canvas = canvas;
     this.gl = gl;
     this.renderer = renderer;
@@ -24,6 +25,7 @@ export class Viewer {
     this.tileset = null;
     this.rootCamera = null; // {eye (root frame), heading, pitch, fov}
     this.drawables = new Map(); // tile id → drawable
+    this.fader = new Fader({ durationMs: fadeMs });
     this.frameRequested = false;
     this.dirty = true;
     this.lastStatus = null;
@@ -74,6 +76,7 @@ export class Viewer {
 
   disposeTile(tile) {
     const d = this.drawables.get(tile.id);
+    this.fader.forget(tile);
     if (d) {
       this.renderer.disposeDrawable(d);
       this.drawables.delete(tile.id);
@@ -137,9 +140,14 @@ export class Viewer {
       fovY: (this.rootCamera.fov * Math.PI) / 180,
       maxSse: this.params.maxSse ?? this.style.max_sse ?? 16,
     });
+    const ready = (tile) => tile.state === TileState.LOADED && this.drawables.has(tile.id);
+    // Level changes cross-fade (core/fade.js): tiles leaving the selection stay
+    // drawn, fading out, while the ones replacing them fade in.
     const drawables = [];
-    for (const tile of status.selected) {
-      if (tile.state === TileState.LOADED && this.drawables.has(tile.id)) drawables.push(this.drawables.get(tile.id));
+    for (const { tile, fade } of this.fader.update(status.selected.filter(ready), t0, ready)) {
+      const d = this.drawables.get(tile.id);
+      d.fade = fade;
+      drawables.push(d);
     }
     try {
       this.renderer.render({ camera: frame, drawables, width, height });
@@ -149,9 +157,11 @@ export class Viewer {
     }
     this.frames += 1;
     this.lastFrameMs = performance.now() - t0;
-    this.lastStatus = { ...status, selected: status.selected.length, drawn: drawables.length };
+    const fading = this.fader.active;
+    this.lastStatus = { ...status, idle: status.idle && !fading, fading, selected: status.selected.length, requested: status.requested.length, drawn: drawables.length };
     this.onStatus(this.lastStatus, this);
-    if (status.idle && !this.dirty) {
+    if (fading) this.requestRender();
+    else if (status.idle && !this.dirty) {
       const waiters = this.idleWaiters;
       this.idleWaiters = [];
       for (const w of waiters) w.resolve(this.summary());

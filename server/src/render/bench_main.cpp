@@ -182,7 +182,7 @@ int main(int argc, char** argv) {
     if (!ts.ok()) { std::cerr << ts.errors[0] << "\n"; return 1; }
     const FrameCamera cam = make_camera(req.camera, ts.value->root_transform, sizes[0].first, sizes[0].second);
     nlohmann::json list = nlohmann::json::array();
-    for (int i : select_tiles(*ts.value, cam, req.style.value("max_sse", req.max_sse)))
+    for (int i : select_tiles(*ts.value, cam, req.style.value("max_sse", req.max_sse)).selected)
       list.push_back(ts.value->nodes[size_t(i)].content.substr(req.tileset_dir.size() + 1));
     std::cout << nlohmann::json{{"selected", list}}.dump() << "\n";
     return 0;

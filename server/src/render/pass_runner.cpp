@@ -278,7 +278,7 @@ void PassRunner::clear(const Pass& pass) {
 }
 
 Result<bool> PassRunner::set_uniform(const Uniform& u, const FrameCamera& cam, const json& style,
-                                     const glm::dmat4* model, uint32_t drawable_id) {
+                                     const Drawable* drawable, uint32_t drawable_id) {
   if (u.location < 0) return Result<bool>::success(true);  // not used by the shader
   const std::string& src = u.desc.source;
   std::vector<float> v;
@@ -302,8 +302,9 @@ Result<bool> PassRunner::set_uniform(const Uniform& u, const FrameCamera& cam, c
     else if (k == "viewport") v = {float(cam.width), float(cam.height)};
   } else if (src == "drawable") {
     const std::string k = u.desc.key.get<std::string>();
-    if (k == "model_view") v = to_floats(cam.view * (model ? *model : glm::dmat4(1.0)));
+    if (k == "model_view") v = to_floats(cam.view * (drawable ? drawable->model : glm::dmat4(1.0)));
     else if (k == "id") v = {float(drawable_id)};
+    else if (k == "fade") v = {drawable ? drawable->fade : 1.0f};
   }
   const std::string& t = u.desc.type;
   const int n = components(t);
@@ -385,7 +386,7 @@ Result<bool> PassRunner::render(const std::vector<Drawable>& drawables, const Fr
         if (!mesh || (edges ? mesh->edge_count : mesh->count) == 0) continue;
         for (const auto& u : p.uniforms) {
           if (u.desc.source != "drawable") continue;
-          auto r = set_uniform(u, cam, style, &d.model, uint32_t(i + 1));
+          auto r = set_uniform(u, cam, style, &d, uint32_t(i + 1));
           if (!r.ok()) return Result<bool>::failure("pass " + p.desc.name + ": " + r.errors[0]);
         }
         if (edges) {

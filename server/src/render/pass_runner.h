@@ -47,6 +47,9 @@ struct Drawable {
   const GpuMesh* mesh = nullptr;
   glm::dmat4 model{1.0};  // mesh frame → root frame
   const GpuMesh* shadow = nullptr;  // MERIAN_shadow_volume mesh (same frame), or none
+  // Cross-fade factor (docs/rendering.md "Level transitions"): 1 drawn whole; a
+  // still camera's frame, the only kind OSMesa draws, has every tile at 1.
+  float fade = 1.0f;
 };
 
 class PassRunner {
@@ -85,7 +88,7 @@ class PassRunner {
 
   Result<bool> resize(int width, int height);
   Result<bool> set_uniform(const Uniform& u, const FrameCamera& cam, const nlohmann::json& style,
-                           const glm::dmat4* model, uint32_t drawable_id);
+                           const Drawable* drawable, uint32_t drawable_id);
   void clear(const Pass& pass);
   GLuint read_fbo(const std::string& target);
 

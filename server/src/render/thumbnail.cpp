@@ -52,7 +52,7 @@ class OsmesaRenderer final : public Renderer {
                                    : make_camera(req.camera, tiles.root_transform, req.width, req.height);
     // The style's max_sse when it has one (the viewer's rule), else the request's.
     const double max_sse = req.style.contains("max_sse") ? req.style["max_sse"].get<double>() : req.max_sse;
-    const std::vector<int> selected = select_tiles(tiles, cam, max_sse);
+    const std::vector<int> selected = select_tiles(tiles, cam, max_sse).selected;
 
     Lease lease(*this);
     if (!lease.ctx) return R::failure(lease.error);

@@ -1,5 +1,6 @@
 #include "tileset.h"
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -30,8 +31,9 @@ Result<Tileset> load_tileset(const std::string& dir) {
     return R::failure(path + ": not a tileset (no root tile)");
   Tileset ts;
   std::string error;
-  std::function<int(const json&, const glm::dmat4&, const std::string&, int)> visit =
-      [&](const json& tile, const glm::dmat4& parent, const std::string& where, int depth) -> int {
+  std::function<int(const json&, int, const std::string&, int)> visit =
+      [&](const json& tile, int parent_index, const std::string& where, int depth) -> int {
+    const glm::dmat4 parent = depth == 0 ? glm::dmat4(1.0) : ts.nodes[size_t(parent_index)].transform;
     if (!error.empty()) return -1;
     if (depth > 64) { error = where + ": tree deeper than 64"; return -1; }
     TileNode n;
@@ -57,7 +59,24 @@ Result<Tileset> load_tileset(const std::string& dir) {
     for (int i = 0; i < 3; ++i)
       n.half_axes[i] = rot * glm::dvec3(b[size_t(3 + 3 * i)].get<double>(), b[size_t(4 + 3 * i)].get<double>(),
                                         b[size_t(5 + 3 * i)].get<double>());
-    n.geometric_error = tile.value("geometricError", 0.0);
+    if (!tile.contains("geometricError") || !tile["geometricError"].is_number() ||
+        !(tile["geometricError"].get<double>() >= 0)) {
+      error = where + ": geometricError missing or negative";
+      return -1;
+    }
+    n.geometric_error = tile["geometricError"].get<double>();
+    // 3D Tiles: refine is inherited; a root without one is REPLACE (as the viewer reads it).
+    n.replace = depth == 0 ? true : ts.nodes[size_t(parent_index)].replace;
+    if (tile.contains("refine")) {
+      std::string r = tile["refine"].is_string() ? tile["refine"].get<std::string>() : tile["refine"].dump();
+      for (auto& ch : r) ch = char(std::toupper(static_cast<unsigned char>(ch)));
+      if (r != "ADD" && r != "REPLACE") {
+        error = where + ": refine " + (tile["refine"].is_string() ? tile["refine"].get<std::string>() : r) +
+                " is neither ADD nor REPLACE";
+        return -1;
+      }
+      n.replace = r == "REPLACE";
+    }
     if (tile.contains("content") && tile["content"].contains("uri")) {
       const std::string uri = tile["content"]["uri"].get<std::string>();
       // Only relative paths inside the tileset directory: this is a server reading files.
@@ -77,7 +96,7 @@ Result<Tileset> load_tileset(const std::string& dir) {
     if (tile.contains("children") && tile["children"].is_array()) {
       const auto& kids = tile["children"];
       for (size_t i = 0; i < kids.size(); ++i) {
-        int child = visit(kids[i], ts.nodes[size_t(index)].transform, where + ".children[" + std::to_string(i) + "]",
+        int child = visit(kids[i], index, where + ".children[" + std::to_string(i) + "]",
                           depth + 1);
         if (child < 0) return -1;
         ts.nodes[size_t(index)].children.push_back(child);
@@ -86,7 +105,7 @@ Result<Tileset> load_tileset(const std::string& dir) {
     return index;
   };
   try {
-    visit(doc["root"], glm::dmat4(1.0), "root", 0);
+    visit(doc["root"], -1, "root", 0);
   } catch (const json::exception& e) {
     return R::failure(path + ": " + e.what());
   }
@@ -124,20 +143,51 @@ bool box_in_frustum(const TileNode& n, const FrameCamera& cam) {
   return true;
 }
 
-std::vector<int> select_tiles(const Tileset& ts, const FrameCamera& cam, double max_sse) {
-  std::vector<int> out;
+Selection select_tiles(const Tileset& ts, const FrameCamera& cam, double max_sse,
+                       const std::function<bool(int)>& ready) {
+  // The rule of client/src/core/traversal.js, step for step (tests/data/selection).
+  Selection out;
   if (ts.nodes.empty()) return out;
   const double k = double(cam.height) / (2.0 * std::tan(cam.fov * M_PI / 360.0));
-  std::function<void(int)> visit = [&](int i) {
+  auto is_ready = [&](int i) { return !ready || ready(i); };
+  std::function<bool(int, Selection&)> visit = [&](int i, Selection& sel) -> bool {
     const TileNode& n = ts.nodes[size_t(i)];
-    if (!box_in_frustum(n, cam)) return;
-    if (!n.content.empty()) out.push_back(i);
+    if (!box_in_frustum(n, cam)) return true;
     const double d = box_distance(n, cam.eye);
     const double sse = d <= 0 ? INFINITY : n.geometric_error * k / d;
-    if (sse > max_sse)
-      for (int c : n.children) visit(c);
+    const bool refine = !n.children.empty() && sse > max_sse;
+    const bool own = !n.content.empty();
+    if (!refine || !n.replace) {
+      bool all = true;
+      if (own) {
+        sel.selected.push_back(i);
+        sel.requested.push_back(i);
+        all = is_ready(i);
+      }
+      if (refine)
+        for (int c : n.children) all = visit(c, sel) && all;
+      return all;
+    }
+    Selection sub;
+    bool sub_ready = true;
+    for (int c : n.children) sub_ready = visit(c, sub) && sub_ready;
+    auto append = [](std::vector<int>& to, const std::vector<int>& from) { to.insert(to.end(), from.begin(), from.end()); };
+    if (!own || sub_ready) {
+      append(sel.selected, sub.selected);
+      append(sel.requested, sub.requested);
+      return sub_ready;
+    }
+    // REPLACE with children not ready: the tile stands in for them while they load.
+    sel.requested.push_back(i);
+    append(sel.requested, sub.requested);
+    if (is_ready(i)) {
+      sel.selected.push_back(i);
+      return true;
+    }
+    append(sel.selected, sub.selected);
+    return false;
   };
-  visit(0);
+  visit(0, out);
   return out;
 }
 
