@@ -239,3 +239,33 @@ test('mutated tileset.json files never throw', () => {
   }
   assert.ok(failures > 50, `${failures} mutations detected`);
 });
+
+test('REPLACE while streaming: the parent is drawn until every child is loaded, never with them', async () => {
+  // tests/data/selection/replace_levels: root r.glb over c0..c3 (error 40, then 8).
+  const file = path.join(here, '..', 'data', 'selection', 'replace_levels', 'tileset.json');
+  const json = JSON.parse(readFileSync(file, 'utf8'));
+  const gates = new Map(); // uri → release()
+  const fetch = (url) => new Promise((resolve) => {
+    gates.set(path.basename(new URL(url).pathname), () => resolve({ ok: true, status: 200, arrayBuffer: async () => new ArrayBuffer(8) }));
+  });
+  const ts = createTileset(json, pathToFileURL(file).href, { fetch, maxConcurrent: 8 }).value;
+  const v = view([0, 0, 500], [0, 0.001, 0], { height: 512, width: 512, fovDeg: 90 });
+  const uris = (list) => list.map((t) => t.contentUri);
+  const tick = () => new Promise((r) => setTimeout(r, 1));
+  let s = ts.update(v);
+  assert.deepEqual(uris(s.requested), ['r.glb', 'c0.glb', 'c1.glb', 'c2.glb', 'c3.glb']);
+  assert.equal(s.idle, false);
+  gates.get('r.glb')();
+  await tick();
+  for (const c of ['c0.glb', 'c1.glb', 'c2.glb']) {
+    gates.get(c)();
+    await tick();
+    s = ts.update(v);
+    assert.deepEqual(uris(ts.drawable()), ['r.glb'], `after ${c}`);
+  }
+  gates.get('c3.glb')();
+  await tick();
+  s = ts.update(v);
+  assert.deepEqual(uris(ts.drawable()), ['c0.glb', 'c1.glb', 'c2.glb', 'c3.glb']);
+  assert.equal(s.idle, true);
+});
