@@ -5,7 +5,8 @@
 // instead of the tile once everything they would draw is ready (loaded or
 // failed); until then the tile stays drawn, and the children are requested
 // without being drawn, so a level and its children are never both drawn and
-// loading never opens holes (3D Tiles 1.1 §"Refinement"). Pure: reads load
+// loading never opens holes (3D Tiles 1.1 §"Refinement"); zooming out onto a
+// REPLACE tile not loaded yet, its ready children stand in for it. Pure: reads load
 // states, writes only each visited tile's sse, distance and lastSelectedFrame.
 import { frustumPlanes } from './mat4.js';
 import { distanceToBox, boxIntersectsFrustum } from './bounds.js';
@@ -36,6 +37,15 @@ export function selectTiles(root, view, frame, ready = isReady) {
     tile.sse = d > 0 ? (tile.geometricError * k) / d : Infinity;
     const refine = tile.children.length > 0 && tile.sse > maxSse;
     const own = tile.contentUrl !== null;
+    if (!refine && own && tile.refine === 'REPLACE' && tile.children.length > 0 && !ready(tile)) {
+      // Zooming out onto a tile not loaded yet: its children, if all of them in view
+      // are ready, stand in for it (nothing of theirs is requested).
+      const standIns = tile.children.filter((c) => !planes || boxIntersectsFrustum(c.box, planes));
+      const usable = standIns.every((c) => c.contentUrl !== null && ready(c));
+      draw.push(...(usable ? standIns : [tile]));
+      request.push(tile);
+      return false;
+    }
     if (!refine || tile.refine === 'ADD') {
       let allReady = true;
       if (own) {

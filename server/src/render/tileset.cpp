@@ -157,6 +157,21 @@ Selection select_tiles(const Tileset& ts, const FrameCamera& cam, double max_sse
     const double sse = d <= 0 ? INFINITY : n.geometric_error * k / d;
     const bool refine = !n.children.empty() && sse > max_sse;
     const bool own = !n.content.empty();
+    if (!refine && own && n.replace && !n.children.empty() && !is_ready(i)) {
+      // Zooming out onto a tile not loaded yet: its children, if all of them in view
+      // are ready, stand in for it (nothing of theirs is requested).
+      std::vector<int> stand_ins;
+      bool usable = true;
+      for (int c : n.children) {
+        if (!box_in_frustum(ts.nodes[size_t(c)], cam)) continue;
+        stand_ins.push_back(c);
+        usable = usable && !ts.nodes[size_t(c)].content.empty() && is_ready(c);
+      }
+      if (usable) sel.selected.insert(sel.selected.end(), stand_ins.begin(), stand_ins.end());
+      else sel.selected.push_back(i);
+      sel.requested.push_back(i);
+      return false;
+    }
     if (!refine || !n.replace) {
       bool all = true;
       if (own) {
