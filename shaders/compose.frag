@@ -1,160 +1,24 @@
 #version 300 es
-// Compose: 2-/3-tone shading by N·L bands (Döllner & Walther 2003), edge-map
-// darkening, stylized strokes (premultiplied, weighted), linear distance fog, and a background of ground plane (z = 0 in the
-// root frame) and sky. Shadows: the stencil shadow-volume mask and the ground
-// shadows (hard, soft, hatched); a shadowed surface takes the darkest tone band
-// tinted by the shadow colour — never black, edges stay on top (shadows never
-// hide geometry).
+// Compose: the lit, fogged scene (`lit`: tones, ground, shadows, fog) with the
+// edge map's darkening and the stylized strokes (premultiplied, weighted) on top —
+// edges stay above shadows and fog, so geometry stays readable.
 precision highp float;
-precision highp int;
 precision highp sampler2D;
 
-uniform sampler2D u_color;
-uniform sampler2D u_normal;
-uniform sampler2D u_depth;
+uniform sampler2D u_lit;
 uniform sampler2D u_edges;
 uniform sampler2D u_strokes;     // premultiplied RGBA from the strokes pass
-uniform sampler2D u_shadow;        // 1 inside a shadow volume
-uniform sampler2D u_ground_shadow; // r coverage, g caster height (m)
-
-uniform mat4 u_view;
-uniform mat4 u_inv_projection;
-uniform mat4 u_projection;
-uniform vec3 u_eye;              // root frame
-uniform vec2 u_viewport;
-
-uniform vec3 u_light_dir;        // towards the light, root frame
-uniform int u_tone_count;        // 2 or 3
-uniform float u_tone_thresholds[2];
-uniform vec3 u_tone_colors[3];   // dark → light, multiplied with the base colour
 
 uniform vec3 u_edge_color;
 uniform float u_edge_strength;
 uniform float u_stroke_weight;   // 0 off .. 1 full
 
-uniform vec3 u_fog_color;
-uniform float u_fog_start;
-uniform float u_fog_end;
-uniform vec3 u_sky_color;
-uniform vec3 u_ground_color;
-
-uniform float u_shadow_volumes;    // 0 off, 1 on
-uniform int u_ground_mode;         // 0 none, 1 hard, 2 soft, 3 hatched
-uniform float u_shadow_intensity;  // 0..1
-uniform vec3 u_shadow_color;
-uniform float u_softness;          // penumbra radius across the light per metre of caster height
-uniform float u_hatch_spacing;     // metres on the ground
-uniform float u_hatch_angle;       // degrees from east
-
 out vec4 o_color;
-
-float fogAmount(float dist) {
-  return clamp((dist - u_fog_start) / max(u_fog_end - u_fog_start, 1e-3), 0.0, 1.0);
-}
-
-// Window coordinates (pixels) of a point of the ground plane z = 0.
-vec2 groundToScreen(vec2 g) {
-  vec4 c = u_projection * (u_view * vec4(g, 0.0, 1.0));
-  return (c.xy / max(c.w, 1e-6) * 0.5 + 0.5) * u_viewport;
-}
-
-// Shadow amount (0..1) of the ground at pixel p, ground point g (root frame):
-// the shadow-volume mask `volume` with the style's ground shadows — hard and
-// soft add to it, hatching draws both hatched.
-float groundShadow(ivec2 p, vec2 g, float volume) {
-  vec2 cov = texelFetch(u_ground_shadow, p, 0).rg;
-  if (u_ground_mode == 1) return max(volume, step(0.5, cov.r));
-  if (u_ground_mode == 3) {
-    if (cov.r < 0.5 && volume < 0.5) return 0.0;
-    // Lines fixed to the ground (world space), a third of the spacing wide. Where
-    // they would come closer than 4 pixels on screen, every other line fades
-    // out, level by level (the spacing doubles, as in tonal art maps, Praun et
-    // al. 2001), so the hatching neither shimmers nor turns grey far away.
-    float a = radians(u_hatch_angle);
-    vec2 across = vec2(-sin(a), cos(a));
-    float spacing = max(u_hatch_spacing, 1e-3);
-    float px = length(groundToScreen(g + across * spacing) - groundToScreen(g));  // pixels per spacing
-    float level = log2(max(4.0 / max(px, 1e-6), 1.0));
-    float k = floor(level), f = level - k;
-    float s = dot(g, across) / spacing;
-    float fine = fract(s / exp2(k)) < 0.34 ? 1.0 : 0.0;
-    float coarse = fract(s / exp2(k + 1.0)) < 0.34 ? 1.0 : 0.0;
-    return 0.25 + 0.75 * mix(fine, coarse, f);
-  }
-  if (u_ground_mode == 2) {
-    // Penumbra of a disc light (after PCSS, Fernando 2005): the hard coverage
-    // averaged over the light's footprint on the ground around g — an ellipse of
-    // radius softness × h across the light and softness × h / sin(elevation)
-    // along it, where h is the height of the caster point (so the penumbra grows
-    // with the distance from the caster: zero at a wall's foot). It equals the
-    // visible fraction of a sun disc of angular radius softness × sin(elevation)
-    // (tests/server/render_shadow_test.cpp "SoftPenumbra").
-    float h = cov.g;
-    for (int i = 0; i < 8; ++i) {
-      float ang = float(i) * 0.7853982;
-      h = max(h, texelFetch(u_ground_shadow, p + ivec2(6.0 * vec2(cos(ang), sin(ang))), 0).g);
-    }
-    vec3 l = normalize(u_light_dir);
-    float flat_len = length(l.xy);
-    vec2 along = flat_len > 1e-4 ? l.xy / flat_len : vec2(1.0, 0.0);
-    vec2 across = vec2(-along.y, along.x);
-    float r = u_softness * h;
-    float stretch = 1.0 / max(l.z, 0.05);
-    float sum = 0.0;
-    for (int i = 0; i < 16; ++i) {
-      float ang = float(i) * 2.3999632;     // golden angle spiral over the unit disc
-      vec2 o = sqrt((float(i) + 0.5) / 16.0) * vec2(cos(ang), sin(ang));
-      vec2 q = g + r * (along * o.x * stretch + across * o.y);
-      vec4 c = u_projection * (u_view * vec4(q, 0.0, 1.0));
-      ivec2 s = ivec2(floor(groundToScreen(q)));
-      bool inside = c.w > 0.0 && all(greaterThanEqual(s, ivec2(0))) && all(lessThan(s, ivec2(u_viewport)));
-      sum += inside ? step(0.5, texelFetch(u_ground_shadow, s, 0).r) : 0.0;
-    }
-    return max(volume, sum / 16.0);
-  }
-  return volume;
-}
-
-vec3 background(ivec2 p, float volume) {
-  vec2 ndc = gl_FragCoord.xy / u_viewport * 2.0 - 1.0;
-  vec4 v = u_inv_projection * vec4(ndc, -1.0, 1.0);  // on the near plane (no far plane: docs/rendering.md)
-  vec3 dirView = normalize(v.xyz / v.w);
-  vec3 dir = transpose(mat3(u_view)) * dirView;  // view → root frame (rotation)
-  if (dir.z < -1e-4 && u_eye.z > 0.0) {
-    float t = -u_eye.z / dir.z;
-    vec3 g = u_eye + dir * t;
-    float s = groundShadow(p, g.xy, volume);
-    vec3 ground = mix(u_ground_color, u_ground_color * u_shadow_color, u_shadow_intensity * s);
-    return mix(ground, u_fog_color, fogAmount(t));
-  }
-  return mix(u_fog_color, u_sky_color, clamp(dir.z * 4.0, 0.0, 1.0));
-}
 
 void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
-  vec4 base = texelFetch(u_color, p, 0);
+  vec3 color = texelFetch(u_lit, p, 0).rgb;
   float edge = texelFetch(u_edges, p, 0).r * u_edge_strength;
-  vec3 color;
-  float volume = u_shadow_volumes * step(0.5, texelFetch(u_shadow, p, 0).r);
-  if (base.a < 0.5) {
-    color = background(p, volume);
-  } else {
-    vec3 n = normalize(texelFetch(u_normal, p, 0).xyz);
-    vec3 l = normalize(mat3(u_view) * u_light_dir);
-    float ndl = dot(n, l);
-    int band = 0;
-    for (int i = 0; i < 2; ++i) {
-      if (i < u_tone_count - 1 && ndl > u_tone_thresholds[i]) band = i + 1;
-    }
-    color = base.rgb * u_tone_colors[band];
-    if (volume > 0.5 && ndl > 0.0) {
-      // in another building's shadow: the darkest band, tinted — still readable
-      vec3 shaded = base.rgb * u_tone_colors[0] * mix(vec3(1.0), u_shadow_color, u_shadow_intensity);
-      color = min(color, shaded);
-    }
-    float dist = texelFetch(u_depth, p, 0).r;
-    color = mix(color, u_fog_color, fogAmount(dist));
-  }
   color = mix(color, u_edge_color, clamp(edge, 0.0, 1.0));
   vec4 stroke = texelFetch(u_strokes, p, 0) * clamp(u_stroke_weight, 0.0, 1.0);
   color = color * (1.0 - stroke.a) + stroke.rgb;

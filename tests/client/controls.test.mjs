@@ -97,7 +97,7 @@ test('frameBox looks at the box centre from the documented distance', () => {
   close(Math.hypot(...cam.eye.map((v, i) => v - hit[i])), (0.6 * 2000) / Math.tan(Math.PI / 8), 1e-6, 'distance');
 });
 
-test('controls axes equal camera.js (RENDER) axes', async () => {
+test('controls axes equal camera.js axes', async () => {
   const camera = await import('../../client/src/core/camera.js');
   for (const [h, p] of [[0, -45], [123, -10], [300, -90], [45, -89.999]]) {
     const a = cameraAxes({ heading: h, pitch: p });

@@ -211,7 +211,7 @@ nlohmann::json ground_shadow_style(const glm::dvec3& sun, int mode) {
 }
 
 // Soft ground shadows against a disc light: the visible fraction of a sun disc of
-// angular radius softness × sin(elevation) (what compose.frag's ellipse average
+// angular radius softness × sin(elevation) (what ground.frag's ellipse average
 // models), ray-cast for 64 directions over the disc, on the ground pixels. The
 // soft mode must come much closer to it than the hard one in the penumbra band.
 // Measured (256², 30°, softness 0.05): over the 1,558 band pixels MAE soft 0.048
@@ -275,7 +275,7 @@ TEST_F(ShadowScene, SoftPenumbraMatchesADiscLight) {
 
 // Hatched ground shadows in motion: a camera sliding by a third of a pixel must
 // not make the hatching shimmer. Far away the lines would be closer than a pixel;
-// compose.frag fades every other line out level by level instead, so the lines
+// ground.frag fades every other line out level by level instead, so the lines
 // stay ≥ 4 pixels apart. Flip rate = hatched shadow pixels changing line/gap
 // state between the two frames. Measured (256², shift 0.37 px): near 0.042, far
 // (lines would be 0.5 px apart) 0.002 — 0.060 without the fading levels.

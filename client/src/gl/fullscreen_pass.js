@@ -1,4 +1,4 @@
-// "fullscreen" passes: one triangle over the viewport (edge map, compose).
+// "fullscreen" passes: one triangle over the viewport (edge map, ground, tones, fog, compose).
 import { Pass } from './pass.js';
 import { drawFullscreenTriangle } from './fullscreen_triangle.js';
 

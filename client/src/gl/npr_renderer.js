@@ -29,6 +29,11 @@ class NprRenderer {
     if (!passSchema) throw new Error('createNprRenderer: passSchema (shaders/passes.schema.json) is missing');
     const failure = passGraphFailure(passGraph, passSchema);
     if (failure) throw new Error(failure);
+    // Blending into a 32-bit float target (the fog pass onto `lit`) needs EXT_float_blend.
+    const blends32 = passGraph.passes.some((p) => p.state?.blend && p.outputs.some((o) => /32F$/.test(passGraph.targets[o]?.format ?? '')));
+    if (blends32 && !gl.getExtension('EXT_float_blend')) {
+      throw new Error('createNprRenderer: WebGL2 extension EXT_float_blend (blending into float targets) is missing');
+    }
     this.gl = gl;
     // a drawable without a roof-colour array reads this constant: no roof colour
     // (the GL default, (0, 0, 0, 1), would paint it black)
