@@ -39,6 +39,27 @@ export function glbFiles(dir, rel = '') {
   return out.sort();
 }
 
+// CPU time (user + system, seconds) of processes and all their threads, from /proc.
+export function cpuSeconds(pids) {
+  let ticks = 0;
+  for (const pid of pids) {
+    for (const task of readdirSync(`/proc/${pid}/task`)) {
+      const stat = readFileSync(`/proc/${pid}/task/${task}/stat`, 'utf8');
+      const f = stat.slice(stat.lastIndexOf(')') + 2).split(' ');
+      ticks += Number(f[11]) + Number(f[12]);
+    }
+  }
+  return ticks / 100; // USER_HZ
+}
+
+export function childPids(pid) {
+  try {
+    return readFileSync(`/proc/${pid}/task/${pid}/children`, 'utf8').trim().split(/\s+/).filter(Boolean).map(Number);
+  } catch {
+    return [];
+  }
+}
+
 export function rssKiB(pid) {
   const m = /VmRSS:\s+(\d+) kB/.exec(readFileSync(`/proc/${pid}/status`, 'utf8'));
   return m ? Number(m[1]) : NaN;
@@ -141,6 +162,7 @@ http {
   }
   return {
     url,
+    pids: () => [child.pid, ...childPids(child.pid)],
     stop: () => new Promise((resolve) => {
       if (child.exitCode !== null) return resolve();
       child.once('exit', resolve);

@@ -1,6 +1,10 @@
 #include "http/static_files.h"
 
+#include <chrono>
+#include <unordered_map>
+
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "http/http_util.h"
@@ -33,6 +37,44 @@ std::shared_ptr<const std::string> read_all(int fd, uint64_t size) {
 constexpr uint64_t kMinGzipBytes = 256;
 constexpr uint64_t kMaxGzipBytes = 16u << 20;
 
+// Open descriptors of recently served files, per I/O thread (no lock), kept for at
+// most kOpenCacheTtl (as nginx's open_file_cache does): a hit costs one fstat(2)
+// instead of openat2 + fstat + close. A file rewritten in place shows its new
+// size and mtime at once; one replaced by rename or deleted is seen within the TTL
+// (a deleted one at once: its link count is 0).
+constexpr auto kOpenCacheTtl = std::chrono::seconds(1);
+constexpr size_t kOpenCacheEntries = 4096;
+
+struct CachedOpen {
+  Opened opened;
+  std::chrono::steady_clock::time_point expires;
+};
+
+Opened open_cached(const StaticRoot& root, std::string_view rel) {
+  thread_local std::unordered_map<std::string, CachedOpen> cache;
+  auto now = std::chrono::steady_clock::now();
+  std::string key = root.dir.native();
+  key += root.index ? "\n1\n" : "\n0\n";
+  key += rel;
+  if (auto it = cache.find(key); it != cache.end()) {
+    struct stat st {};
+    if (now < it->second.expires && fstat(it->second.opened.fd->get(), &st) == 0 && st.st_nlink > 0 &&
+        S_ISREG(st.st_mode)) {
+      Opened o = it->second.opened;
+      o.size = static_cast<uint64_t>(st.st_size);
+      o.mtime_ns = static_cast<int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
+      return o;
+    }
+    cache.erase(it);
+  }
+  Opened o = open_under(root.dir_fd ? root.dir_fd->get() : -1, root.dir, rel, root.index);
+  if (o.ok()) {
+    if (cache.size() >= kOpenCacheEntries) cache.clear();
+    cache.emplace(std::move(key), CachedOpen{o, now + kOpenCacheTtl});
+  }
+  return o;
+}
+
 }  // namespace
 
 void open_root(StaticRoot& root) {
@@ -41,7 +83,7 @@ void open_root(StaticRoot& root) {
 }
 
 Response StaticFiles::serve(const Request& req, const StaticRoot& root, std::string_view rel) {
-  Opened f = open_under(root.dir_fd ? root.dir_fd->get() : -1, root.dir, rel, root.index);
+  Opened f = open_cached(root, rel);
   if (!f.ok()) return error_response(f.status, f.reason + ": " + req.path);
 
   const MimeType& mime = mime_for(f.name);
