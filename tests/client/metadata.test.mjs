@@ -80,3 +80,22 @@ test('SCALAR, VEC3, BOOLEAN, ENUM, fixed and variable arrays, UINT64, noData/def
   assert.match(decodePropertyTable(badType, bin, 0, 't').error, /type QUAT unsupported/);
   assert.match(decodePropertyTable(json, bin, 5, 't').error, /propertyTables\[5\]: does not exist/);
 });
+
+test('a property left out of the table reads as its class default on every row; without a default it stays absent', () => {
+  const { views, bin } = pack([new TextEncoder().encode('way/1way/2'), bytes(Uint32Array, [0, 5, 10])]);
+  const json = {
+    bufferViews: views,
+    extensions: { EXT_structural_metadata: {
+      schema: { classes: { building: { properties: {
+        source_id: { type: 'STRING', required: true },
+        name: { type: 'STRING', noData: '', default: '' },
+        levels: { type: 'SCALAR', componentType: 'INT16', noData: -1, default: -1 },
+        note: { type: 'STRING' },
+      } } } },
+      propertyTables: [{ class: 'building', count: 2, properties: { source_id: { values: 0, stringOffsets: 1 } } }],
+    } },
+  };
+  const r = decodePropertyTable(json, bin, 0, 't');
+  assert.ok(r.ok, r.error);
+  assert.deepEqual(r.value.properties, { source_id: ['way/1', 'way/2'], name: ['', ''], levels: [-1, -1] });
+});

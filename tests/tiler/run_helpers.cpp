@@ -5,6 +5,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "metadata_conformance.h"
 #include "test_meshes.h"
 
 namespace fs = std::filesystem;
@@ -55,6 +56,12 @@ ReadBack read_back(const std::string& dir) {
     if (e.path().extension() == ".glb") r.tiles.push_back(fs::relative(e.path(), dir).string());
   std::sort(r.tiles.begin(), r.tiles.end());
   for (const auto& rel : r.tiles) {
+    {
+      // The EXT_structural_metadata layout, byte by byte (what the official validator checks).
+      std::ifstream in(dir + "/" + rel, std::ios::binary);
+      const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      for (const auto& e : check_structural_metadata(bytes)) r.errors.push_back(rel + ": " + e);
+    }
     auto t = read_glb_file(dir + "/" + rel);
     if (!t.ok()) {
       r.errors.push_back(t.errors.front());

@@ -41,6 +41,11 @@ export function decodePropertyTable(json, bin, tableIndex, name = 'glb') {
     if (!values.ok) return values;
     properties[key] = values.value;
   }
+  // A property left out of the table reads as its class default on every row
+  // (EXT_structural_metadata: an optional property may be omitted).
+  for (const [key, def] of Object.entries(cls.properties || {})) {
+    if (!(key in properties) && def.default !== undefined) properties[key] = new Array(count).fill(def.default);
+  }
   return ok({ class: table.class, count, properties });
 }
 

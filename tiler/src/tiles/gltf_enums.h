@@ -4,6 +4,7 @@
 
 namespace merian::gltf_enum {
 constexpr int component_i8 = 5120;                   // BYTE
+constexpr int component_u8 = 5121;                   // UNSIGNED_BYTE
 constexpr int component_u16 = 5123;                  // UNSIGNED_SHORT
 constexpr int component_u32 = 5125;                  // UNSIGNED_INT
 constexpr int component_f32 = 5126;                  // FLOAT

@@ -196,6 +196,11 @@ int add_view(json& views, std::vector<uint8_t>& bin, const void* data, std::size
   return static_cast<int>(views.size() - 1);
 }
 
+// A STRING column (values exactly as long as the last offset, 3D Metadata
+// "Binary Table Format"), or null when every string is empty: a bufferView may
+// not be empty (glTF 2.0: byteLength >= 1), so such a column is left out of the
+// table and readers take the class default "" (EXT_structural_metadata: an
+// optional property may be omitted).
 json string_property(json& views, std::vector<uint8_t>& bin,
                      const std::vector<FeatureRow>& rows, std::string FeatureRow::*field) {
   std::string chars;
@@ -204,8 +209,7 @@ json string_property(json& views, std::vector<uint8_t>& bin,
     chars += r.*field;
     offsets.push_back(static_cast<uint32_t>(chars.size()));
   }
-  // a bufferView may not be empty (glTF 2.0: byteLength >= 1)
-  if (chars.empty()) chars.push_back(' ');
+  if (chars.empty()) return nullptr;
   const int values = add_view(views, bin, chars.data(), chars.size());
   const int offs = add_view(views, bin, offsets.data(), offsets.size() * 4);
   return {{"values", values}, {"stringOffsets", offs}, {"stringOffsetType", "UINT32"}};
@@ -219,18 +223,23 @@ json scalar_property(json& views, std::vector<uint8_t>& bin, const std::vector<F
   return {{"values", add_view(views, bin, v.data(), v.size() * sizeof(T))}};
 }
 
+// Every row has a source id, a height and a min_height (required). The other
+// properties are optional with a noData and a default, so that every client
+// reads a missing value alike: "" for strings (also for a column left out),
+// -1 for unknown levels.
 json schema() {
-  auto str = json{{"type", "STRING"}};
-  auto f32 = json{{"type", "SCALAR"}, {"componentType", "FLOAT32"}};
+  auto required_str = json{{"type", "STRING"}, {"required", true}};
+  auto str = json{{"type", "STRING"}, {"noData", ""}, {"default", ""}};
+  auto f32 = json{{"type", "SCALAR"}, {"componentType", "FLOAT32"}, {"required", true}};
   return {{"id", "merian"},
           {"classes",
            {{"building",
              {{"properties",
-               {{"source_id", str},
+               {{"source_id", required_str},
                 {"name", str},
                 {"height", f32},
                 {"min_height", f32},
-                {"levels", {{"type", "SCALAR"}, {"componentType", "INT16"}, {"noData", -1}}},
+                {"levels", {{"type", "SCALAR"}, {"componentType", "INT16"}, {"noData", -1}, {"default", -1}}},
                 {"building", str},
                 {"roof_shape", str},
                 {"roof_colour", str},
@@ -382,13 +391,12 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   const int npr_normals_view = add_view(views, bin, other_normals.data(), other_normals.size());
   const int npr_info_view = add_view(views, bin, records.info.data(), records.info.size() * 2);
 
-  json props;
-  props["source_id"] = string_property(views, bin, c.features, &FeatureRow::source_id);
-  props["name"] = string_property(views, bin, c.features, &FeatureRow::name);
-  props["building"] = string_property(views, bin, c.features, &FeatureRow::building);
-  props["roof_shape"] = string_property(views, bin, c.features, &FeatureRow::roof_shape);
-  props["roof_colour"] = string_property(views, bin, c.features, &FeatureRow::roof_colour);
-  props["fallbacks"] = string_property(views, bin, c.features, &FeatureRow::fallbacks);
+  json props = json::object();
+  const std::pair<const char*, std::string FeatureRow::*> strings[] = {
+      {"source_id", &FeatureRow::source_id}, {"name", &FeatureRow::name}, {"building", &FeatureRow::building},
+      {"roof_shape", &FeatureRow::roof_shape}, {"roof_colour", &FeatureRow::roof_colour}, {"fallbacks", &FeatureRow::fallbacks}};
+  for (const auto& [key, field] : strings)
+    if (json p = string_property(views, bin, c.features, field); !p.is_null()) props[key] = std::move(p);
   props["height"] = scalar_property<float>(views, bin, c.features, [](const FeatureRow& r) { return r.height; });
   props["min_height"] = scalar_property<float>(views, bin, c.features, [](const FeatureRow& r) { return r.min_height; });
   props["levels"] = scalar_property<int16_t>(views, bin, c.features, [](const FeatureRow& r) { return r.levels; });
@@ -398,7 +406,9 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   json accessors = json::array({
       {{"componentType", gltf_enum::component_f32}, {"count", np}, {"type", "VEC3"}, {"min", minmax(dlo)}, {"max", minmax(dhi)}},
       {{"componentType", gltf_enum::component_f32}, {"count", np}, {"type", "VEC3"}},
-      {{"componentType", gltf_enum::component_f32}, {"count", np}, {"type", "SCALAR"}},
+      // Generic Draco attributes: the accessor has the type Draco stores, as
+      // KHR_draco_mesh_compression requires (CesiumJS sizes vertices by it).
+      {{"componentType", gltf_enum::component_u16}, {"count", np}, {"type", "SCALAR"}},
       {{"componentType", idx_type}, {"count", d.tri.size()}, {"type", "SCALAR"}},
       {{"bufferView", outline_view}, {"componentType", idx_type}, {"count", outline.size()}, {"type", "SCALAR"}},
       {{"bufferView", npr_normals_view}, {"componentType", gltf_enum::component_i8}, {"normalized", true}, {"count", records.info.size()}, {"type", "VEC2"}},
@@ -416,7 +426,7 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   json feature_ids = json::array({{{"featureCount", c.features.size()}, {"attribute", 0}, {"propertyTable", 0}}});
   if (has_surfaces) {
     // docs/tile-format.md "Surface tags": the second feature id set, no property table.
-    accessors.push_back({{"componentType", gltf_enum::component_f32}, {"count", np}, {"type", "SCALAR"}});
+    accessors.push_back({{"componentType", gltf_enum::component_u8}, {"count", np}, {"type", "SCALAR"}});
     attributes["_FEATURE_ID_1"] = accessors.size() - 1;
     draco_attributes["_FEATURE_ID_1"] = dm.attribute(srf_id)->unique_id();
     feature_ids.push_back({{"featureCount", 3}, {"attribute", 1}, {"label", "surface"}});

@@ -76,7 +76,8 @@ nlohmann::json write_shadow_primitive(const Mesh& s, int position_bits, int norm
   accessors.push_back({{"componentType", gltf_enum::component_f32}, {"count", np}, {"type", "VEC3"},
                        {"min", {lo[0], lo[1], lo[2]}}, {"max", {hi[0], hi[1], hi[2]}}});
   accessors.push_back({{"componentType", gltf_enum::component_f32}, {"count", np}, {"type", "VEC3"}});
-  accessors.push_back({{"componentType", gltf_enum::component_f32}, {"count", np}, {"type", "SCALAR"}});
+  // UINT16 as Draco stores it (KHR_draco_mesh_compression: the accessor matches the decoded data).
+  accessors.push_back({{"componentType", gltf_enum::component_u16}, {"count", np}, {"type", "SCALAR"}});
   accessors.push_back({{"componentType", np <= 65535 ? gltf_enum::component_u16 : gltf_enum::component_u32}, {"count", 3 * d.num_faces()}, {"type", "SCALAR"}});
   return {{"attributes", {{"POSITION", a0}, {"NORMAL", a0 + 1}, {"_FEATURE_ID_0", a0 + 2}}},
           {"indices", a0 + 3},

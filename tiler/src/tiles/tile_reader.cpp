@@ -131,6 +131,10 @@ Result<json> read_properties(const tinygltf::Model& m, const json& gltf) {
     }
     props[name] = std::move(values);
   }
+  // A property left out of the table reads as its class default for every row
+  // (EXT_structural_metadata: optional properties may be omitted).
+  for (const auto& [name, def] : defs.items())
+    if (!props.contains(name) && def.contains("default")) props[name] = json::array_t(count, def["default"]);
   return Result<json>::success({{"class", cls}, {"count", count}, {"properties", props}});
 }
 
