@@ -3,6 +3,8 @@
 // every tile loads without failure, features carry our properties, and the
 // CESIUM_primitive_outline edges are drawn (pixels differ with showOutline off).
 // Frames are driven with viewer.render(): scene.render() never advances loading.
+// On Helsinki, CesiumJS picks at known screen points the building merian's viewer
+// picks there, and a per-building style colours buildings, not whole tiles.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { existsSync } from 'node:fs';
@@ -11,6 +13,7 @@ import { fileURLToPath } from 'node:url';
 import { launchBrowser, collectPageErrors } from '../support/browser.mjs';
 import { startServer } from '../support/server.mjs';
 import { repoRoot, serverBin } from '../support/paths.mjs';
+import { PICK_CAMERA, cameraQuery, horizontalFov, viewerPickPoints } from '../support/pick_points.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const cesiumDir = path.join(repoRoot, 'node_modules', 'cesium', 'Build', 'Cesium');
@@ -56,7 +59,9 @@ viewer.scene.postProcessStages.fxaa.enabled = false;
 window.viewer = viewer;
 </script></body></html>`;
 
-async function openCesium(name) {
+// camera: {lon, lat, height, heading, pitch, fov (vertical, degrees)} as merian's
+// viewer takes it; without one, the whole tileset from 45° above.
+async function openCesium(name, camera = null) {
   const page = await browser.newPage();
   const errors = collectPageErrors(page);
   // No Ion, imagery or terrain: every request stays on our server.
@@ -66,7 +71,7 @@ async function openCesium(name) {
   await page.route(pageUrl, (route) => route.fulfill({ status: 200, contentType: 'text/html', body: PAGE }));
   await page.goto(pageUrl);
   await page.waitForFunction(() => window.viewer !== undefined, null, { timeout: 60000 });
-  const result = await page.evaluate(async (tilesetUrl) => {
+  const result = await page.evaluate(async ([tilesetUrl, camera]) => {
     const failures = [];
     const loaded = [];
     const samples = [];
@@ -81,9 +86,17 @@ async function openCesium(name) {
       }
     });
     viewer.scene.primitives.add(ts);
-    const bs = ts.boundingSphere;
-    viewer.camera.viewBoundingSphere(bs, new Cesium.HeadingPitchRange(0, Cesium.Math.toRadians(-45), bs.radius * 1.0));
-    viewer.camera.lookAtTransform(Cesium.Matrix4.IDENTITY);
+    if (camera) {
+      viewer.camera.frustum.fov = camera.horizontalFov;
+      viewer.camera.setView({
+        destination: Cesium.Cartesian3.fromDegrees(camera.lon, camera.lat, camera.height),
+        orientation: { heading: Cesium.Math.toRadians(camera.heading), pitch: Cesium.Math.toRadians(camera.pitch), roll: 0 },
+      });
+    } else {
+      const bs = ts.boundingSphere;
+      viewer.camera.viewBoundingSphere(bs, new Cesium.HeadingPitchRange(0, Cesium.Math.toRadians(-45), bs.radius * 1.0));
+      viewer.camera.lookAtTransform(Cesium.Matrix4.IDENTITY);
+    }
     const t0 = performance.now();
     let frames = 0;
     while (performance.now() - t0 < 120000) {
@@ -95,7 +108,7 @@ async function openCesium(name) {
     for (let i = 0; i < 3; i++) viewer.render();
     window.ts = ts;
     return { tilesLoaded: ts.tilesLoaded, failures, loaded: [...new Set(loaded)], samples, frames, ms: performance.now() - t0 };
-  }, `/tilesets/${name}/tileset.json`);
+  }, [`/tilesets/${name}/tileset.json`, camera && { ...camera, horizontalFov: horizontalFov(camera.fov, 800, 600) }]);
   return { page, errors, result: { ...result, foreign } };
 }
 
@@ -207,4 +220,57 @@ test('CesiumJS loads the Helsinki tileset with properties and outlines', {
   assert.ok(existsSync(path.join(helsinki, 'tileset.json')), `no tileset.json in ${helsinki}`);
   const r = await checkTileset('helsinki', { expectTiles: 1 });
   console.log(`# cesium helsinki: ${r.loaded.length} tiles in ${r.ms.toFixed(0)} ms, ${r.frames} frames, ${r.outlinePixels} outline pixels, picked ${r.pick.props.source_id}`);
+});
+
+test('CesiumJS picks the building merian picks at known points and styles per building', {
+  skip: skip || (!helsinki ? 'MERIAN_HELSINKI_TILESET is not set' : false),
+  timeout: 400000,
+}, async () => {
+  const ours = await browser.newPage();
+  let points;
+  try {
+    await ours.goto(`${server.url}/?tileset=helsinki&${cameraQuery(PICK_CAMERA)}&w=800&h=600`);
+    points = await viewerPickPoints(ours, { width: 800, height: 600 });
+  } finally {
+    await ours.close();
+  }
+  assert.ok(points.length >= 12, `${points.length} known points (need ≥ 12)`);
+  const { page, errors, result } = await openCesium('helsinki', PICK_CAMERA);
+  try {
+    assert.deepEqual(result.failures, [], 'no tile failures');
+    assert.ok(result.tilesLoaded, 'tiles loaded');
+    const theirs = await page.evaluate((pts) => {
+      viewer.render();
+      return pts.map((p) => {
+        const f = viewer.scene.pick(new Cesium.Cartesian2(p.x, p.y));
+        return f instanceof Cesium.Cesium3DTileFeature ? f.getProperty('source_id') : null;
+      });
+    }, points);
+    const wrong = points.map((p, i) => ({ ...p, cesium: theirs[i] })).filter((p) => p.cesium !== p.source_id);
+    assert.deepEqual(wrong, [], `CesiumJS picks the same building at all ${points.length} points`);
+
+    // Per-building style: the colour at each point follows that building's height.
+    const colours = await page.evaluate(async (pts) => {
+      window.ts.showOutline = false;
+      window.ts.style = new Cesium.Cesium3DTileStyle({ color: { conditions: [['${height} > 20', 'color("red")'], ['true', 'color("white")']] } });
+      for (let i = 0; i < 5; i++) { viewer.render(); await new Promise((r) => setTimeout(r, 25)); }
+      const src = viewer.scene.canvas;
+      const c = document.createElement('canvas');
+      c.width = src.width; c.height = src.height;
+      const ctx = c.getContext('2d');
+      ctx.drawImage(src, 0, 0);
+      return pts.map((p) => Array.from(ctx.getImageData(p.x, p.y, 1, 1).data.slice(0, 3)));
+    }, points);
+    const isRed = ([r, g, b]) => r > 1.5 * Math.max(g, b) + 10;
+    const styled = points.map((p, i) => ({ ...p, rgb: colours[i], red: isRed(colours[i]) }));
+    const tall = styled.filter((p) => p.height > 20).length;
+    assert.ok(tall > 0 && tall < styled.length, `both kinds among the points (${tall} of ${styled.length} taller than 20 m)`);
+    const miscoloured = styled.filter((p) => p.red !== p.height > 20);
+    assert.deepEqual(miscoloured, [], 'red exactly where the building is taller than 20 m');
+    const relevant = errors.filter((e) => !/net::ERR_|Failed to load resource/.test(e));
+    assert.deepEqual(relevant, [], 'no page errors');
+    console.log(`# cesium picks: ${points.length} points agree with merian's viewer, ${tall} styled red (> 20 m)`);
+  } finally {
+    await page.close();
+  }
 });
