@@ -28,6 +28,27 @@ find_package(Eigen3 REQUIRED)
 
 add_subdirectory(tiler)
 add_subdirectory(server)
+
+# Every shader of shaders/ is compiled at build time (after filament): one that
+# does not compile fails the build, not a draw in the client or the renderer.
+# glslangValidator (Debian glslang-tools) takes the stage from the extension and
+# the language from `#version 300 es`; the files are self-contained
+# (shaders/README.md), so each compiles alone.
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+file(GLOB MERIAN_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.vert ${PROJECT_SOURCE_DIR}/shaders/*.frag)
+set(MERIAN_SHADER_STAMPS)
+foreach(shader ${MERIAN_SHADERS})
+  get_filename_component(name ${shader} NAME)
+  set(stamp ${CMAKE_BINARY_DIR}/shader-check/${name}.ok)
+  add_custom_command(OUTPUT ${stamp}
+    COMMAND ${GLSLANG_VALIDATOR} ${shader}
+    COMMAND ${CMAKE_COMMAND} -E touch ${stamp}
+    DEPENDS ${shader}
+    COMMENT "glslangValidator shaders/${name}"
+    VERBATIM)
+  list(APPEND MERIAN_SHADER_STAMPS ${stamp})
+endforeach()
+add_custom_target(merian_shaders ALL DEPENDS ${MERIAN_SHADER_STAMPS})
 if(MERIAN_TESTS)
   enable_testing()
   add_subdirectory(tests)

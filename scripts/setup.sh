@@ -22,8 +22,8 @@ DEBS=(
   libdraco-dev libtinygltf-dev libstb-dev nlohmann-json3-dev
   libgeographiclib-dev libgdal-dev
   libosmium2-dev libprotozero-dev zlib1g-dev libbz2-dev libexpat1-dev liblz4-dev
-  # server and thumbnails
-  libosmesa6-dev libvalijson-dev
+  # server and thumbnails; glslangValidator checks every shader at build time
+  libosmesa6-dev glslang-tools libvalijson-dev
   # tests and benchmarks
   libgtest-dev libbenchmark-dev
   # browser tests: Debian's Chromium (never a downloaded browser) and a font

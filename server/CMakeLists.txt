@@ -2,11 +2,8 @@
 # epoll HTTP/1.1 core (src/http/http_server.h).
 find_package(ZLIB REQUIRED)
 
-# RENDER's library (merian_render); optional until it exists so the server still
-# builds and serves tiles, with /thumbnail.png answering 503.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/render/CMakeLists.txt)
-  add_subdirectory(src/render)
-endif()
+# The thumbnail renderer (merian_render: OSMesa, the pass graph of shaders/).
+add_subdirectory(src/render)
 
 # Everything but main(): the unit tests link it too.
 add_library(merian_http STATIC
@@ -29,10 +26,7 @@ target_include_directories(merian_http PUBLIC
 target_link_libraries(merian_http PUBLIC
   nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads merian_sun merian_cli)
 target_compile_definitions(merian_http PUBLIC MERIAN_VERSION="${PROJECT_VERSION}")
-if(TARGET merian_render)
-  target_link_libraries(merian_http PUBLIC merian_render)
-  target_compile_definitions(merian_http PUBLIC MERIAN_HAVE_RENDER=1)
-endif()
+target_link_libraries(merian_http PUBLIC merian_render)
 merian_target(merian_http)
 
 add_executable(merian-server src/main.cpp)

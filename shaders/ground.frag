@@ -71,7 +71,7 @@ float groundShadow(ivec2 p, vec2 g, float volume) {
     // along it, where h is the height of the caster point (so the penumbra grows
     // with the distance from the caster: zero at a wall's foot). It equals the
     // visible fraction of a sun disc of angular radius softness × sin(elevation)
-    // (tests/server/render_shadow_test.cpp "SoftPenumbra").
+    // (tests/server/render_shadow.test.cpp "SoftPenumbra").
     float h = cov.g;
     for (int i = 0; i < 8; ++i) {
       float ang = float(i) * 0.7853982;

@@ -1,6 +1,6 @@
-# owned by the tiler work; see docs/tile-format.md
+# merian-tiler and its libraries; the tile contract is docs/tile-format.md.
 
-# merian_tiles_io: the tile contract's reader and writer. RENDER's server code
+# merian_tiles_io: the tile contract's reader and writer. The server's renderer
 # links it; it holds the project's one tinygltf implementation (with Draco).
 add_library(merian_tiles_io STATIC
   src/tiles/tinygltf_impl.cpp

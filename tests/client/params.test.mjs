@@ -1,5 +1,5 @@
 // client/src/core/params.js against the shared case file tests/data/params/cases.json
-// (docs/server.md "Parameters"); tests/server/params_cases_test.cpp runs the same
+// (docs/server.md "Parameters"); tests/server/params_cases.test.cpp runs the same
 // cases through the thumbnail's parser.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';

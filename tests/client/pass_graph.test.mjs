@@ -1,6 +1,6 @@
 // client/src/gl/pass_graph.js: the real passes.json conforms; every broken variant of
 // tests/data/passes/broken.json is refused with the reason the case names
-// (tests/server/render_pass_graph_test.cpp runs the same cases in C++).
+// (tests/server/render_pass_graph.test.cpp runs the same cases in C++).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';

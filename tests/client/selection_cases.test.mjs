@@ -1,5 +1,5 @@
 // Tile selection against the case file both runners run (tests/data/selection/cases.json,
-// docs/rendering.md "Tile selection"); tests/server/render_selection_cases_test.cpp runs
+// docs/rendering.md "Tile selection"); tests/server/render_selection_cases.test.cpp runs
 // the same cases through server/src/render/tileset.cpp.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';

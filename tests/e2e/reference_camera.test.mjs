@@ -1,5 +1,5 @@
 // client/src/core/camera.js: the formulas of docs/rendering.md "Camera" (the same
-// numbers as tests/server/render_camera_test.cpp checks for camera.cpp).
+// numbers as tests/server/render_camera.test.cpp checks for camera.cpp).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { geodeticToEcef, invertRigid, multiply, cameraAt, cameraFromGeodetic, transformPoint, Y_UP_TO_Z_UP } from '../../client/src/core/camera.js';

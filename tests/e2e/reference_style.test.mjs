@@ -1,5 +1,5 @@
 // The JS style validator (client/src/gl/style.js) against the same cases as the C++
-// one (tests/server/render_style_cases.json, render_style_test.cpp).
+// one (tests/server/render_style_cases.json, render_style.test.cpp).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';

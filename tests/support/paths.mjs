@@ -1,5 +1,5 @@
 // Where things are, for every JS test and script: one place so that tests run the
-// same against build/ (the setup script's) or a helper's own build dir.
+// same against build/ (the setup script's) or another build dir (MERIAN_BUILD_DIR).
 //   MERIAN_BUILD_DIR         build directory (default <repo>/build)
 //   MERIAN_SERVER_BIN        merian-server executable (default <build>/server/merian-server)
 //   MERIAN_TILER_BIN         merian-tiler executable (default <build>/tiler/merian-tiler)

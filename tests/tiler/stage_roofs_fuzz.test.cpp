@@ -1,5 +1,6 @@
 // Property test of the LoD2 roof path on thousands of generated footprints
-// of the kinds that break straight skeletons (DESIGN.md "Stability"): every
+// of the kinds that break straight skeletons (CONTRIBUTING.md "Library
+// pitfalls", CGAL 5.5 straight skeletons): every
 // building is emitted, as a closed, consistently oriented solid inside its
 // footprint's prism and under its height, in bounded time. The skeleton runs
 // in the worker pool, as in the tiler. Fallbacks are counted per category and

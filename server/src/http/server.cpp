@@ -11,10 +11,8 @@
 #include "http/access_log.h"
 #include "http/http_util.h"
 #include "http/paths.h"
-#include "render/thumbnail.h"
-#ifdef MERIAN_HAVE_RENDER
 #include "render/style.h"
-#endif
+#include "render/thumbnail.h"
 
 namespace fs = std::filesystem;
 
@@ -103,14 +101,12 @@ Result<std::unique_ptr<App>> App::create(const ServerOptions& options, ExitCode*
         out.warnings.push_back("style " + f.string() + ": not a JSON object, left out");
         continue;
       }
-#ifdef MERIAN_HAVE_RENDER
       // The renderer's own rules (config/styles/README.md): a style it would refuse
       // is refused here, once, rather than on every thumbnail request.
       if (auto problems = render::validate_style(j); !problems.empty()) {
         out.warnings.push_back("style " + f.string() + " left out: " + join(problems));
         continue;
       }
-#endif
       app->styles_[f.stem().string()] = std::move(j);
     }
   }
@@ -130,7 +126,6 @@ Result<std::unique_ptr<App>> App::create(const ServerOptions& options, ExitCode*
     if (*r) open_root(**r);
   app->limits_ = ThumbnailLimits{options.thumbnail_default_size, options.thumbnail_min_size,
                                  options.thumbnail_max_size, options.thumbnail_max_pixels};
-#ifdef MERIAN_HAVE_RENDER
   auto renderer = render::create_renderer(options.shaders_dir.string());
   if (renderer.ok()) {
     app->renderer_ = std::move(*renderer.value);
@@ -139,9 +134,6 @@ Result<std::unique_ptr<App>> App::create(const ServerOptions& options, ExitCode*
     out.warnings.push_back(app->renderer_error_);
   }
   for (auto& w : renderer.warnings) out.warnings.push_back("renderer: " + w);
-#else
-  app->renderer_error_ = "this merian-server was built without the thumbnail renderer";
-#endif
 
   if (app->renderer_) {
     int workers = options.thumbnail_concurrency > 0

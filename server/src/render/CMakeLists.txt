@@ -1,5 +1,5 @@
 # merian_render: OSMesa thumbnails running shaders/ and shaders/passes.json
-# (docs/rendering.md). Linked by the server and by tests/server/render.cmake.
+# (docs/rendering.md). Linked by the server and by the tests in tests/server.
 find_package(GeographicLib REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(ZLIB REQUIRED)
@@ -27,13 +27,8 @@ target_compile_definitions(merian_render PUBLIC GL_GLEXT_PROTOTYPES=1 GLM_FORCE_
 target_link_libraries(merian_render
   PUBLIC nlohmann_json::nlohmann_json PkgConfig::OSMESA Threads::Threads
   PRIVATE ${GeographicLib_LIBRARIES} ZLIB::ZLIB)
-option(MERIAN_RENDER_TILES_IO "merian_render decodes tiles with merian_tiles_io" ON)
-if(TARGET merian_tiles_io AND MERIAN_RENDER_TILES_IO)
-  target_link_libraries(merian_render PRIVATE merian_tiles_io)
-  target_compile_definitions(merian_render PRIVATE MERIAN_HAVE_TILES_IO=1)
-else()
-  message(STATUS "merian_render: merian_tiles_io not defined yet; tiles cannot be decoded")
-endif()
+# Tiles are decoded with the tile contract's own reader.
+target_link_libraries(merian_render PRIVATE merian_tiles_io)
 
 # Benchmark and picture dump (scripts/bench/render.mjs runs it).
 add_executable(merian-render-bench bench_main.cpp bench_scenes.cpp)

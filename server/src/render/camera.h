@@ -3,9 +3,14 @@
 #pragma once
 #include <glm/glm.hpp>
 
-#include "thumbnail.h"
-
 namespace merian::render {
+
+// A view as the URL gives it (docs/server.md "Parameters").
+struct Camera {
+  double lon = 0, lat = 0, height = 0;  // degrees, metres (ellipsoidal)
+  double heading = 0, pitch = -45;      // degrees; pitch < 0 looks down
+  double fov = 45;                      // vertical, degrees
+};
 
 // Points at infinity project to depth 1 - ε (Everitt & Kilgard 2002, "tweaked"
 // infinite projection): 2⁻²⁰ keeps them several 24-bit depth steps inside the

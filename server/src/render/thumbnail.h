@@ -8,15 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "camera.h"
 #include "merian/result.h"
 
 namespace merian::render {
-
-struct Camera {
-  double lon = 0, lat = 0, height = 0;  // degrees, metres (ellipsoidal)
-  double heading = 0, pitch = -45;      // degrees; pitch < 0 looks down
-  double fov = 45;                      // vertical, degrees
-};
 
 struct ThumbnailRequest {
   std::string tileset_dir;       // directory holding tileset.json

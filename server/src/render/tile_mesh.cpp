@@ -1,14 +1,11 @@
 // A tile's .glb decoded (merian_tiles_io) into the runner's MeshData.
 #include "tile_mesh.h"
 
-#ifdef MERIAN_HAVE_TILES_IO
 #include "merian/tile_reader.h"
-#endif
 
 namespace merian::render {
 namespace {
 
-#ifdef MERIAN_HAVE_TILES_IO
 // MERIAN_npr_edges → the "edges" pass instance layout of MeshData::edges.
 void append_edges(const DecodedPrimitive& p, std::vector<float>& out) {
   const size_t n = p.edge_info.size();
@@ -22,7 +19,6 @@ void append_edges(const DecodedPrimitive& p, std::vector<float>& out) {
     out.push_back(float(p.edge_info[e]));
   }
 }
-#endif
 
 // "#rrggbb" → true and the bytes.
 bool hex_colour(const nlohmann::json& v, uint8_t rgb[3]) {
@@ -57,7 +53,6 @@ void append_roof_colours(size_t vertices, const std::vector<uint8_t>& surfaces, 
   }
 }
 
-#ifdef MERIAN_HAVE_TILES_IO
 namespace {
 
 // Primitives merged into one mesh; with `colours` (the property table's
@@ -84,10 +79,8 @@ Result<MeshData> merge(const std::string& path, const std::vector<DecodedPrimiti
 }
 
 }  // namespace
-#endif
 
 Result<TileMeshes> load_tile_meshes(const std::string& path) {
-#ifdef MERIAN_HAVE_TILES_IO
   auto tile = read_glb_file(path);
   if (!tile.ok()) {
     Result<TileMeshes> r;
@@ -104,9 +97,6 @@ Result<TileMeshes> load_tile_meshes(const std::string& path) {
   auto shadow = merge(path, {tile.value->shadow_volume}, nullptr);
   if (!shadow.ok()) return Result<TileMeshes>::failure(shadow.errors[0]);
   return Result<TileMeshes>::success(TileMeshes{std::move(*mesh.value), std::move(*shadow.value)});
-#else
-  return Result<TileMeshes>::failure(path + ": built without merian_tiles_io, cannot decode tiles");
-#endif
 }
 
 }  // namespace merian::render

@@ -1,5 +1,5 @@
-// Roof accuracy against LoD2 ground truth (DESIGN.md "Accuracy and speed,
-// side by side"): for every BuildingPart of a CityJSON model with a LoD2
+// Roof accuracy against LoD2 ground truth (tiler/README.md, the roof accuracy
+// table): for every BuildingPart of a CityJSON model with a LoD2
 // solid, our roof is built from its ground polygon, eaves/ridge heights and
 // roofType (exactly what read_cityjson gives the tiler), per method, and
 // compared with the model's RoofSurfaces on a regular grid over the

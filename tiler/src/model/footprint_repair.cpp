@@ -1,4 +1,4 @@
-// Footprint normalisation (DESIGN.md "repair"). Per ring: close it, merge
+// Footprint normalisation (pipeline.h stage 3, repair_footprint). Per ring: close it, merge
 // vertices closer than `snap` (duplicates), drop collinear vertices and
 // spikes, drop zero-area rings; then orient outers CCW and holes CW (what
 // CGAL's straight skeleton needs later), give each hole to the outer that

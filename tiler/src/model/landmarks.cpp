@@ -1,6 +1,6 @@
 // Landmarks (--landmarks FILE.city.json): a detailed LoD2/LoD3 model of a
 // building — a cathedral, a tower — replaces what the tiler would generate
-// from its footprint (DESIGN.md "model: ... landmarks"). Its own surfaces go
+// from its footprint (docs/tile-format.md, fallback `landmark`). Its own surfaces go
 // into the tile, triangulated, tagged ground/wall/roof.
 //
 //  - Which objects: every top-level CityObject (no parents) of type Building,

@@ -6,8 +6,10 @@
 // becomes vertical and joins the wall; half-hipped: the ridge stops short and
 // a small hip sits on a gable wall of `half_hip_fraction` of the roof height.
 //
-// CGAL 5.5 is only safe on strictly simple input (DESIGN.md pitfalls), so the
-// polygon is normalised first and the answer verified after.
+// CGAL 5.5 is only safe on strictly simple input (CONTRIBUTING.md "Library
+// pitfalls": null for a clockwise outer ring, silently wrong for a CCW hole,
+// hangs or crashes on self-intersections), so the polygon is normalised first
+// and the answer verified after.
 #include <algorithm>
 #include <cmath>
 #include <map>

@@ -2,8 +2,9 @@
 // from the tiler and talks over a Unix socketpair (send with MSG_NOSIGNAL, so
 // a dead worker cannot raise SIGPIPE in the tiler). A request is one polygon;
 // the answer comes within `skeleton_timeout_ms` or the worker is killed
-// (SIGKILL) and replaced. The bound is far above CGAL's real cost (~0.2 ms
-// median, DESIGN.md), so only genuine hangs reach it and the fallback taken
+// (SIGKILL) and replaced. The bound is far above CGAL's real cost (0.24 ms
+// median on valid footprints, CONTRIBUTING.md "Library pitfalls"), so only
+// genuine hangs reach it and the fallback taken
 // does not depend on the machine's speed.
 //
 // fork() in a multi-threaded process: the child only runs compute_skeleton

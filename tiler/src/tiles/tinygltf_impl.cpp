@@ -1,5 +1,5 @@
 // The one tinygltf implementation of the project, with Draco support. Debian's
-// libtinygltf.so is built without Draco (DESIGN.md pitfalls), so it is never
+// libtinygltf.so is built without Draco (CONTRIBUTING.md "Library pitfalls"), so it is never
 // linked; this TU must stay the only TINYGLTF_IMPLEMENTATION.
 #define TINYGLTF_IMPLEMENTATION
 #define TINYGLTF_ENABLE_DRACO
