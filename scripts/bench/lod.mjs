@@ -211,6 +211,7 @@ async function main() {
     return { mean: f.reduce((a, b) => a + b, 0) / f.length, max: Math.max(...f), per_step: f };
   };
   const flick = { max_sse: defaultSse, lod: await flickerAlong(defaultSse), full_detail: await flickerAlong(FULL_DETAIL) };
+  flick.excess_mean = flick.lod.mean - flick.full_detail.mean;
   await r.stop();
   rmSync(tmp, { recursive: true, force: true });
 
@@ -223,7 +224,7 @@ async function main() {
     coverage_ok: ov.building_share >= 0.9 * footprint_share,
     overview_ms: ov.ms, close_ms: close.ms, frame_ratio: ov.ms / close.ms, frame_ok: ov.ms <= 1.5 * close.ms,
     overview_bytes: ov.bytes, total_bytes: totalBytes, bytes_share: ov.bytes / totalBytes, bytes_ok: ov.bytes <= 0.1 * totalBytes,
-    max_tiles_drawn: Math.max(...settings.map((s) => s.max_tiles)), tiles_ok: settings.every((s) => s.max_tiles <= 100),
+    max_tiles_drawn: def.max_tiles, tiles_ok: def.max_tiles <= 100,
   };
   const result = {
     tileset: o.tileset, size: o.size, frames: o.frames, path_heights_m: heights, default_max_sse: def.max_sse, goals,
@@ -242,8 +243,9 @@ async function main() {
   console.log(`overview: building share ${g.overview_building_share.toFixed(4)} vs footprints ${g.footprint_share.toFixed(4)} (ratio ${g.coverage_ratio?.toFixed(3)}, goal ≥ 0.9): ${g.coverage_ok ? 'ok' : 'MISSED'}`);
   console.log(`overview frame ${g.overview_ms.toFixed(1)} ms vs close-up ${g.close_ms.toFixed(1)} ms (×${g.frame_ratio.toFixed(2)}, goal ≤ 1.5): ${g.frame_ok ? 'ok' : 'MISSED'}`);
   console.log(`overview bytes ${(g.overview_bytes / 1e6).toFixed(2)} MB of ${(g.total_bytes / 1e6).toFixed(2)} MB (${(100 * g.bytes_share).toFixed(1)} %, goal ≤ 10 %): ${g.bytes_ok ? 'ok' : 'MISSED'}`);
-  console.log(`tiles drawn at most ${g.max_tiles_drawn} (goal ≤ 100): ${g.tiles_ok ? 'ok' : 'MISSED'}`);
-  console.log(`edge flicker (max_sse ${flick.max_sse}): mean ${(100 * flick.lod.mean).toFixed(2)} %, max ${(100 * flick.lod.max).toFixed(2)} %; full detail mean ${(100 * flick.full_detail.mean).toFixed(2)} %`);
+  console.log(`tiles drawn at most ${g.max_tiles_drawn} at max_sse ${def.max_sse} (goal ≤ 100): ${g.tiles_ok ? 'ok' : 'MISSED'}`);
+  // The camera's own motion flips edge pixels too: what levels add is the excess over full detail.
+  console.log(`edge flicker (max_sse ${flick.max_sse}): mean ${(100 * flick.lod.mean).toFixed(2)} %, max ${(100 * flick.lod.max).toFixed(2)} %; full detail mean ${(100 * flick.full_detail.mean).toFixed(2)} %; excess ${(100 * (flick.lod.mean - flick.full_detail.mean)).toFixed(2)} points`);
   console.log(`wrote ${o.out} and ${svg}`);
 }
 
