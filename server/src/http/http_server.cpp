@@ -36,6 +36,8 @@ struct Mailbox {
     Response response;
   };
   std::vector<Item> items;
+  // Connections accepted by another loop and dealt to this one: descriptor, peer.
+  std::vector<std::pair<int, std::string>> adopted;
   int event_fd = -1;
   bool open = true;
 };
@@ -163,6 +165,7 @@ struct HttpServer::Loop {
     if (epoll_fd >= 0) ::close(epoll_fd);
     std::lock_guard lock(mailbox->mutex);
     mailbox->open = false;
+    for (auto& a : mailbox->adopted) ::close(a.first);
     if (mailbox->event_fd >= 0) ::close(mailbox->event_fd);
   }
 
@@ -228,12 +231,12 @@ struct HttpServer::Loop {
     for (auto id : idle) close_conn(*conns[id]);
   }
 
-  // Takes new connections while this loop holds no more than its share, so that
-  // a burst of connections spreads over the loops instead of piling onto one.
+  // Accepts what is pending and deals the connections out round-robin over the
+  // loops: the listener wakes whichever loop is idle, and without dealing one loop
+  // could end up with every connection while the others sit idle.
   void accept_all() {
-    int loops = static_cast<int>(server.loops_.size());
+    auto& loops = server.loops_;
     for (int k = 0; k < 64; ++k) {
-      if (k > 0 && static_cast<int>(conns.size()) > server.connections_.load() / std::max(loops, 1)) return;
       sockaddr_storage addr{};
       socklen_t len = sizeof addr;
       int fd = accept4(server.listen_fd_, reinterpret_cast<sockaddr*>(&addr), &len, SOCK_NONBLOCK | SOCK_CLOEXEC);
@@ -247,29 +250,54 @@ struct HttpServer::Loop {
         ::close(fd);
         continue;
       }
-      int yes = 1;
-      setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);
-      auto c = std::make_unique<Conn>();
-      c->id = next_id++;
-      c->fd = fd;
+      server.connections_.fetch_add(1);
       char host[INET6_ADDRSTRLEN] = "";
       if (addr.ss_family == AF_INET)
         inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(&addr)->sin_addr, host, sizeof host);
       else if (addr.ss_family == AF_INET6)
         inet_ntop(AF_INET6, &reinterpret_cast<sockaddr_in6*>(&addr)->sin6_addr, host, sizeof host);
-      c->remote = host;
-      c->events = EPOLLIN | EPOLLRDHUP;
-      epoll_event ev{};
-      ev.events = c->events;
-      ev.data.u64 = c->id;
-      if (epoll_ctl(epoll_fd, EPOLL_CTL_ADD, fd, &ev) != 0) {
-        ::close(fd);
+      Loop* to = loops[server.next_loop_.fetch_add(1) % loops.size()].get();
+      if (to == this) {
+        adopt(fd, host);
         continue;
       }
-      arm_idle(*c, Clock::now());
-      server.connections_.fetch_add(1);
-      conns.emplace(c->id, std::move(c));
+      std::lock_guard lock(to->mailbox->mutex);
+      if (!to->mailbox->open) {
+        ::close(fd);
+        server.connections_.fetch_sub(1);
+        continue;
+      }
+      to->mailbox->adopted.emplace_back(fd, host);
+      wake(to->mailbox->event_fd);
     }
+  }
+
+  void adopt(int fd, std::string remote) {
+    if (!listening) {  // stopping: no new connections
+      ::close(fd);
+      server.connections_.fetch_sub(1);
+      return;
+    }
+    int yes = 1;
+    setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);
+    auto c = std::make_unique<Conn>();
+    c->id = next_id++;
+    c->fd = fd;
+    c->remote = std::move(remote);
+    c->events = EPOLLIN | EPOLLRDHUP;
+    epoll_event ev{};
+    ev.events = c->events;
+    ev.data.u64 = c->id;
+    if (epoll_ctl(epoll_fd, EPOLL_CTL_ADD, fd, &ev) != 0) {
+      ::close(fd);
+      server.connections_.fetch_sub(1);
+      return;
+    }
+    arm_idle(*c, Clock::now());
+    uint64_t id = c->id;
+    conns.emplace(id, std::move(c));
+    // Bytes may have arrived before the descriptor joined this epoll set; level
+    // triggering reports them on the next wait.
   }
 
   void pause_accepting() {
@@ -291,10 +319,13 @@ struct HttpServer::Loop {
     uint64_t count;
     [[maybe_unused]] auto n = ::read(mailbox->event_fd, &count, sizeof count);
     std::vector<Mailbox::Item> items;
+    std::vector<std::pair<int, std::string>> adopted;
     {
       std::lock_guard lock(mailbox->mutex);
       items.swap(mailbox->items);
+      adopted.swap(mailbox->adopted);
     }
+    for (auto& [fd, remote] : adopted) adopt(fd, std::move(remote));
     for (auto& item : items) {
       auto it = conns.find(item.id);
       if (it != conns.end() && it->second->state == Conn::kHandle && it->second->seq == item.seq) {

@@ -96,6 +96,7 @@ class HttpServer {
   std::atomic<bool> stopping_{false};
   std::atomic<int> in_flight_{0};
   std::atomic<int> connections_{0};
+  std::atomic<unsigned> next_loop_{0};  // round-robin dealing of new connections
 };
 
 // The status line's reason phrase (RFC 9110 §15).
