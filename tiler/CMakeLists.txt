@@ -42,13 +42,29 @@ target_include_directories(merian_skeleton PUBLIC include)
 target_link_libraries(merian_skeleton PUBLIC CGAL::CGAL)
 merian_target(merian_skeleton)
 
+# Cells of the generalization: CGAL Arrangement_2 with exact constructions.
+add_library(merian_cells STATIC src/generalize/cells.cpp)
+target_include_directories(merian_cells PUBLIC include)
+target_link_libraries(merian_cells PUBLIC CGAL::CGAL nlohmann_json::nlohmann_json)
+merian_target(merian_cells)
+
+# The default landmark rule is config/landmarks.json itself, compiled in.
+file(READ ${PROJECT_SOURCE_DIR}/config/landmarks.json MERIAN_LANDMARK_RULES)
+configure_file(src/generalize/landmark_rule_default.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/landmark_rule_default.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/config/landmarks.json)
+
 # merian_tiler_core: every stage of pipeline.h plus the run; the CLI and the
 # tests link it.
 add_library(merian_tiler_core STATIC
   src/io/read_osm.cpp
   src/io/read_ogr.cpp
   src/io/read_cityjson.cpp
+  src/io/replicate_osm.cpp
   src/geo/frames.cpp
+  src/generalize/aggregate.cpp
+  src/generalize/geometric_error.cpp
+  src/generalize/landmark_rule.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/landmark_rule_default.cpp
   src/model/footprint_repair.cpp
   src/model/heights.cpp
   src/model/building.cpp
@@ -68,13 +84,14 @@ add_library(merian_tiler_core STATIC
   src/tiles/tileset_writer.cpp
   src/pipeline/prepare.cpp
   src/pipeline/build_tile.cpp
+  src/pipeline/build_generalized_tile.cpp
   src/pipeline/report.cpp
   src/pipeline/output_dir.cpp
   src/pipeline/run.cpp)
 target_include_directories(merian_tiler_core PUBLIC include)
 target_include_directories(merian_tiler_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_compile_definitions(merian_tiler_core PUBLIC MERIAN_VERSION="${PROJECT_VERSION}")
-target_link_libraries(merian_tiler_core PUBLIC merian_tiles_io merian_triangulate merian_skeleton merian_sun
+target_link_libraries(merian_tiler_core PUBLIC merian_tiles_io merian_triangulate merian_skeleton merian_cells merian_sun
   ${GeographicLib_LIBRARIES} GDAL::GDAL ZLIB::ZLIB BZip2::BZip2 EXPAT::EXPAT Threads::Threads)
 merian_target(merian_tiler_core)
 

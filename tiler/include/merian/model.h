@@ -47,8 +47,16 @@ struct Incomplete {
   std::string reason;
 };
 
+// A line of the input's street network (OSM highway, railway, waterway,
+// natural=coastline): the borders of cells (src/generalize/cells.cpp).
+struct SourceLine {
+  std::string kind;  // "highway=residential", "railway=rail", "waterway=river", "natural=coastline"
+  LonLatRing points;
+};
+
 struct SourceData {
   std::vector<SourceBuilding> buildings;
+  std::vector<SourceLine> lines;
   std::vector<Incomplete> incomplete;
   std::vector<std::string> inputs;  // paths read, for the report
 };
@@ -68,6 +76,12 @@ using Ring = std::vector<Vec2>;
 struct Polygon {
   Ring outer;
   std::vector<Ring> holes;
+};
+
+// A SourceLine in the root frame.
+struct Line {
+  std::string kind;
+  Ring points;
 };
 
 // The root frame of a dataset (docs/tile-format.md "Frames").
@@ -112,6 +126,9 @@ struct Building {
   // are the building's geometry instead of a generated solid.
   std::vector<Vec3> landmark;
   std::vector<uint8_t> landmark_surfaces;
+  // Why the building is in the landmark tier (docs/tile-format.md "Landmark
+  // tier"): "cityjson", "tag:<key>", "height", "part_of_landmark"; "" if not.
+  std::string landmark_tier;
 };
 
 // Tallies a stage adds to; merged into report.json.
@@ -187,7 +204,12 @@ struct TileNode {
   std::vector<TileNode> children;
   Box bounds;                 // root frame, filled when the content is built
   double max_height = 0;      // of buildings in the subtree
-  Vec3 centre;                // leaf: tile frame origin in the root frame
+  Vec3 centre;                // tile frame origin in the root frame (tiles with content)
+  // generalized inner tiles (docs/tile-format.md "Levels"): content written,
+  // the content's own bounds, the measured geometric error
+  bool content = false;
+  Box content_bounds;
+  double geometric_error = 0;
   bool leaf() const { return children.empty(); }
 };
 
@@ -196,6 +218,11 @@ struct FeatureRow {
   std::string source_id, name, building, roof_shape, roof_colour, fallbacks;
   float height = 0, min_height = 0;
   int16_t levels = -1;
+  // Generalized solids: the source ids of the buildings it stands for
+  // (comma-separated) and how many; leaves have none.
+  std::string members;
+  uint32_t member_count = 0;
+  std::string landmark;  // why it is in the landmark tier (Building::landmark_tier), "" if not
 };
 
 // What write_glb encodes: everything derived, nothing left to compute.

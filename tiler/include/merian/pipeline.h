@@ -77,6 +77,19 @@ struct EncodeOptions {
   int position_bits = 0;          // >0 forces the bit count (benchmarks)
   int speed = 5;                  // Draco encoder speed 0 (best) .. 10
 };
+struct CellOptions {
+  double max_cell_area = 250000;  // m²: a larger face is no block (a park, the sea, the whole extract)
+};
+struct GeneralizeOptions {
+  bool enabled = false;           // --generalize: inner tiles get generalized levels, refine REPLACE; else the leaves alone, refine ADD
+  std::string landmark_rules;     // --landmark-rules FILE; "" = config/landmarks.json as compiled in
+  CellOptions cells;
+  double pixels_per_tile = 256;   // a tile's tolerance is its size / this (one pixel of a 256 px tile)
+  double outlier_factor = 1.8;    // taller than this × the cell's weighted height: its own solid...
+  double outlier_min_excess = 8;  // ...and at least this many metres above it
+  double grid_pixels = 32;        // fallback grid cell = this × the tolerance
+  double min_grid = 60;           // m, smallest fallback grid cell
+};
 // The whole run's options (the CLI's option table fills them, tiler.h runs them).
 struct TilerOptions {
   std::vector<std::string> inputs;
@@ -89,6 +102,7 @@ struct TilerOptions {
   ShadowOptions shadows;
   PartitionOptions partition;
   EncodeOptions encode;
+  GeneralizeOptions generalize;
   int threads = 0;  // 0: one per CPU
   static TilerOptions defaults() { return {}; }
 };
@@ -110,12 +124,27 @@ Result<SourceData> read_cityjson(const std::string& path);
 // JSON with "type": "CityJSON" → CityJSON, anything else → OGR).
 Result<SourceData> read_input(const std::string& path);
 
+// Scale test data (src/io/replicate_osm.cpp, `merian-tiler replicate`): the
+// extract copied N × N, copy (i, j) moved i extents east and j north (plus a
+// gap) with every id shifted by a power of ten per copy.
+struct ReplicateOptions {
+  int n = 3;
+  double gap = 0.05;  // between copies, as a part of the extract's extent
+};
+struct ReplicateStats {
+  long nodes = 0, ways = 0, relations = 0;
+  double extent_lon = 0, extent_lat = 0;  // degrees covered by the copies
+};
+Result<ReplicateStats> replicate_osm(const std::string& in, const std::string& out, const ReplicateOptions& opt);
+
 // ---- 2 frame (src/geo) -----------------------------------------------------
 
 // Root frame at the centre of the lon/lat bounding box, height 0.
 Frame make_frame(const SourceData& data);
 // WGS84 → ECEF → ENU of the frame (GeographicLib LocalCartesian), x y only.
 void to_enu(const Frame& frame, const LonLatRing& in, Ring& out);
+// The input's linework (SourceData::lines) in the root frame, in input order.
+std::vector<Line> project_lines(const Frame& frame, const std::vector<SourceLine>& lines);
 
 // ---- 3 repair, 4 heights (src/model), per source object --------------------
 
@@ -238,6 +267,24 @@ EdgeRecords derive_edge_records(const TileContent& c, double smooth_min_degrees 
 // 9d shadow volumes (src/derive/shadow_volumes.cpp): derive_shadow_volumes in
 // merian/shadow_volume.h.
 
+// One solid of a generalized level: an extruded footprint standing for `members`.
+struct GenSolid {
+  std::vector<Polygon> footprint;  // root frame, outer CCW, holes CW
+  double height = 0;               // top above ground
+  std::vector<uint32_t> members;   // building indices, ascending
+  bool outlier = false;            // one building kept as its own simplified solid
+  bool keep_roof = false;          // outlier whose roof is at least a pixel high: LoD2 on the simplified footprint
+};
+struct GenLevel {
+  std::vector<GenSolid> solids;  // by cell key, then outliers by building index
+  double error_xy = 0;            // m: Hausdorff distance of the depicted footprints from the full-detail ones
+  double error_z = 0;             // m: largest |depicted − full-detail| height of a member
+  long merged = 0;                // buildings standing in a block solid
+  long outliers = 0;              // buildings kept as their own solid
+  long below_pixel = 0;           // buildings whose block vanished (smaller than the level's pixel)
+  std::size_t cells = 0;
+  std::size_t solid_count = 0;    // solids made (kept when the solids are moved out)
+};
 // What one leaf becomes; the tree itself is not touched (the run copies
 // bounds, centre and max_height into it for the tileset stage).
 struct TileStats {
@@ -247,6 +294,8 @@ struct TileStats {
 };
 struct BuiltTile {
   TileContent content;  // ready for write_glb
+  double geometric_error = 0;  // inner tiles: measured deviation from full detail (build_generalized_tile)
+  GenLevel level;       // inner tiles: the level's solids are moved out; its counts stay
   Box bounds;           // root frame: footprints from min_height to the scaled top
   Vec3 centre;          // tile frame origin in the root frame
   double max_height = 0;
@@ -258,6 +307,17 @@ struct BuiltTile {
 // if everything else fails) or landmark triangles, their principal edges,
 // edge records, shadow volumes and property rows.
 BuiltTile build_tile(const TileNode& leaf, const std::vector<Building>& buildings, const TilerOptions& opt);
+// 9c + 9d for a tile whose mesh, edges and rows are made: edge records and shadow volumes.
+void finish_tile(TileContent& c, const TilerOptions& opt, TileStats& stats);
+// An inner tile's content (src/pipeline/build_generalized_tile.cpp,
+// docs/tile-format.md "Levels"): every building below it at the level's
+// tolerance (node size / pixels_per_tile): generalize_level's block and
+// outlier solids, plus the landmark tier's buildings below it (simplified,
+// never merged, never dropped), with edges, edge records, shadow volumes,
+// member lists and the measured geometric error.
+struct CellMap;
+BuiltTile build_generalized_tile(const TileNode& node, const std::vector<Building>& buildings, const CellMap& cells,
+                                 const TilerOptions& opt);
 
 // ---- 10 encode (src/tiles/gltf_writer.cpp) ---------------------------------
 
@@ -293,6 +353,10 @@ struct RunCounts {
   std::size_t vertices = 0, triangles = 0, outline_edges = 0, glb_bytes = 0;
   ShadowStats shadow;
   LandmarkStats landmarks;
+  // generalization (docs/tile-format.md "Levels"), summed over the inner tiles
+  std::size_t generalized_tiles = 0, generalized_solids = 0, generalized_triangles = 0, generalized_glb_bytes = 0;
+  long generalized_merged = 0, generalized_outliers = 0, generalized_below_pixel = 0, landmark_tier = 0;
+  std::size_t cells = 0, cell_fallback = 0, street_segments = 0;
 };
 // report.json: input files and origin, options, counts, fallbacks, incomplete
 // objects (sorted by id), invalid tags and stage timings.
@@ -302,5 +366,62 @@ nlohmann::json make_report(const TilerOptions& opt, const std::vector<std::strin
 
 // Canonical JSON text: sorted keys, 2-space indent, trailing newline.
 std::string canonical_json(const nlohmann::json& j);
+
+// ---- generalize (src/generalize) -------------------------------------------
+// Inner tiles depict every building below them at their level of abstraction
+// (docs/tile-format.md "Levels"): cell-based aggregation after Glander &
+// Döllner 2009 ("Abstract representations for interactive visualization of
+// virtual 3D city models"), landmarks kept apart in an always-drawn tier.
+
+// Landmark rule (config/landmarks.json; src/generalize/landmark_rule.cpp).
+struct LandmarkRule {
+  struct Match {
+    std::string key;
+    std::vector<std::string> values;  // empty: any value
+  };
+  std::vector<Match> any_of;
+  double min_height = 1e300;  // m: at least this tall is a landmark too
+};
+// Parses the rule's JSON text; errors name the offending member.
+Result<LandmarkRule> parse_landmark_rule(const std::string& json_text);
+// config/landmarks.json as compiled in (the default rule).
+const std::string& default_landmark_rule_json();
+// Why the building is a landmark ("tag:<key>" or "height"), "" if it is not.
+std::string landmark_reason(const Tags& tags, double height, const LandmarkRule& rule);
+// building:parts whose centroid lies in a landmark's outline join its tier
+// ("part_of_landmark"). Returns how many parts joined.
+long mark_landmark_parts(std::vector<Building>& buildings);
+
+// Cells (src/generalize/cells.cpp): the faces of the planar arrangement of
+// the street network (CGAL Arrangement_2, exact constructions), each building
+// in the face holding its centroid. Buildings in the unbounded face, or in a
+// face larger than max_cell_area, get cell -1: they fall back to grid cells
+// of their level (cell_key).
+struct CellMap {
+  std::vector<int32_t> cell_of;  // per building (-1: grid fallback)
+  std::size_t cells = 0;         // bounded faces used
+  std::size_t segments = 0;      // street segments inserted
+  std::size_t huge = 0;          // buildings in faces over max_cell_area
+  std::size_t outside = 0;       // buildings in the unbounded face
+};
+CellMap locate_cells(const std::vector<Line>& lines, const std::vector<Building>& buildings, const CellOptions& opt = {});
+// The cell a building belongs to at a level whose fallback grid is `grid` metres:
+// its face, or (for -1) the grid square holding its centroid. Distinct keys, distinct cells.
+int64_t cell_key(const CellMap& cells, const std::vector<Building>& buildings, uint32_t i, double grid);
+
+// Generalizes `members` (building indices, no landmarks) at `tolerance`
+// metres: per cell, outliers out; the footprints' union closed by the
+// tolerance, opened by half of it, simplified (Douglas–Peucker) by it,
+// parts below a pixel (tolerance²) dropped; extruded at the area-weighted mean height.
+GenLevel generalize_level(const std::vector<Building>& buildings, const std::vector<uint32_t>& members,
+                          const CellMap& cells, double tolerance, const GeneralizeOptions& opt = {});
+// Douglas–Peucker of each polygon by `tolerance` (a polygon whose simplified
+// form would not be valid keeps its own).
+std::vector<Polygon> simplify_footprint(const std::vector<Polygon>& polys, double tolerance);
+// The Hausdorff distance between two polygon sets (sampled along the boundaries
+// every `step` metres, so at most step/2 short of the exact value).
+double hausdorff_distance(const std::vector<Polygon>& a, const std::vector<Polygon>& b, double step);
+// Its one-sided half: the largest distance from a point of `from` to `to`.
+double directed_hausdorff(const std::vector<Polygon>& from, const std::vector<Polygon>& to, double step);
 
 }  // namespace merian

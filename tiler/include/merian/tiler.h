@@ -33,6 +33,8 @@ struct Prepared {
   long represented_by_parts = 0;
   long party_wall_buildings = 0;  // buildings with Roof::party_ridge (find_party_walls)
   LandmarkStats landmarks;
+  std::vector<Line> lines;  // the street network in the root frame (cells of the generalization)
+  long landmark_tier = 0;   // buildings in the landmark tier (Building::landmark_tier)
   double read_ms = 0, repair_ms = 0, partition_ms = 0;
 };
 Result<Prepared> prepare(const TilerOptions& opt);

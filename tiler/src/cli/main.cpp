@@ -50,6 +50,17 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
   if (!a.inspect.empty()) return inspect(a.inspect);
+  if (!a.replicate_in.empty()) {
+    auto r = replicate_osm(a.replicate_in, a.replicate_out, a.replicate);
+    if (!r.ok()) {
+      std::cerr << "merian-tiler: " << r.errors.front() << "\n";
+      return kExitRead;
+    }
+    if (!a.quiet)
+      std::cerr << "merian-tiler: " << a.replicate.n << " x " << a.replicate.n << " copies, " << r.value->nodes << " nodes, "
+                << r.value->ways << " ways, " << r.value->relations << " relations → " << a.replicate_out << "\n";
+    return kExitOk;
+  }
 
   const bool tty = !a.quiet && isatty(STDERR_FILENO);
   Progress progress;

@@ -2,6 +2,8 @@
 // both read it; defaults shown in --help come from TilerOptions itself.
 #include "options.h"
 
+#include <cstdlib>
+
 namespace merian {
 namespace {
 
@@ -75,6 +77,15 @@ const std::vector<Opt>& table() {
        num(0, 180, &O::edges, &EdgeOptions::roof_crease_degrees), dflt(&O::edges, &EdgeOptions::roof_crease_degrees)},
       {"Edges", "crease-angle", 0, "DEG", "dihedral angle above which an edge is drawn",
        num(0, 180, &O::edges, &EdgeOptions::crease_degrees), dflt(&O::edges, &EdgeOptions::crease_degrees)},
+      {"Levels", "generalize", 0, nullptr, "inner tiles depict everything below them (generalized levels, landmark tier, refine REPLACE)",
+       [](CliArgs& a, const std::string&, const fs::path&) { a.tiler.generalize.enabled = true; return std::string(); }},
+      {"Levels", "pixels-per-tile", 0, "N", "a level's tolerance is its tile size / N metres",
+       num(16, 4096, &O::generalize, &GeneralizeOptions::pixels_per_tile), dflt(&O::generalize, &GeneralizeOptions::pixels_per_tile)},
+      {"Levels", "landmark-rules", 0, "FILE", "which OSM buildings are landmarks (default: config/landmarks.json, built in)",
+       [](CliArgs& a, const std::string& s, const fs::path&) { a.tiler.generalize.landmark_rules = s; return std::string(); }},
+      {"Levels", "max-cell-area", 0, "M2", "a street block larger than this falls back to grid cells",
+       num(100, 1e9, &O::generalize, &GeneralizeOptions::cells, &CellOptions::max_cell_area),
+       dflt(&O::generalize, &GeneralizeOptions::cells, &CellOptions::max_cell_area)},
       {"Run", "threads", 'j', "N", "worker threads (default: one per CPU)", num(1, 256, &O::threads)},
       {"Run", "quiet", 'q', nullptr, "no progress on the terminal", set_true(&CliArgs::quiet)},
       {"Run", "help", 'h', nullptr, "this text", set_true(&CliArgs::help)},
@@ -87,7 +98,9 @@ const std::vector<Opt>& table() {
 
 std::string help_text() {
   return "usage: merian-tiler [options] INPUT... -o OUTDIR\n"
-         "       merian-tiler inspect TILE.glb     (print a tile as canonical JSON)\n\n"
+         "       merian-tiler inspect TILE.glb     (print a tile as canonical JSON)\n"
+         "       merian-tiler replicate N IN.osm.pbf OUT.osm.pbf\n"
+         "                                         (scale test data: the extract copied N x N, new ids)\n\n"
          "INPUT: OSM .osm.pbf/.osm (buildings, building:part, multipolygons), CityJSON\n"
          "1.1/2.0 (.city.json: Buildings and BuildingParts) or any OGR vector source such as\n"
          "GeoJSON (every polygon feature is a building). Defaults in [brackets].\n" +
@@ -101,6 +114,16 @@ Result<CliArgs> parse_args(int argc, char** argv) {
   if (argc >= 2 && std::string(argv[1]) == "inspect") {
     if (argc != 3) return R::failure("usage: merian-tiler inspect TILE.glb");
     a.inspect = argv[2];
+    return R::success(a);
+  }
+  if (argc >= 2 && std::string(argv[1]) == "replicate") {
+    if (argc != 5) return R::failure("usage: merian-tiler replicate N IN.osm.pbf OUT.osm.pbf");
+    char* end = nullptr;
+    const long n = std::strtol(argv[2], &end, 10);
+    if (end == argv[2] || *end != 0 || n < 1 || n > 100) return R::failure(std::string("replicate: N must be 1..100, not '") + argv[2] + "'");
+    a.replicate.n = static_cast<int>(n);
+    a.replicate_in = argv[3];
+    a.replicate_out = argv[4];
     return R::success(a);
   }
   auto cl = cli::split_command_line(table(), std::vector<std::string>(argv + 1, argv + argc));

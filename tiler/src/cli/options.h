@@ -13,6 +13,9 @@ struct CliArgs {
   TilerOptions tiler;
   bool help = false, version = false, quiet = false;
   std::string inspect;  // `merian-tiler inspect TILE.glb`
+  // `merian-tiler replicate N IN OUT`: scale test data (replicate_osm)
+  std::string replicate_in, replicate_out;
+  ReplicateOptions replicate;
 };
 
 // Parses argv; on error returns a message (and the caller exits with

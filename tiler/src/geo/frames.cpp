@@ -44,4 +44,13 @@ void to_enu(const Frame& frame, const LonLatRing& in, Ring& out) {
   }
 }
 
+std::vector<Line> project_lines(const Frame& frame, const std::vector<SourceLine>& lines) {
+  std::vector<Line> out(lines.size());
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    out[i].kind = lines[i].kind;
+    to_enu(frame, lines[i].points, out[i].points);
+  }
+  return out;
+}
+
 }  // namespace merian

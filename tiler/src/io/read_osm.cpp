@@ -10,6 +10,11 @@
 // Objects that reference nodes or ways missing from the extract (clipped at
 // its border) are reported `incomplete` — they never stop the run, and other
 // multipolygons (coastline, landuse) are never looked at.
+// The street network goes to SourceData::lines: ways tagged with a street
+// class of kStreets, railway (rail, tram, light_rail, narrow_gauge),
+// waterway (river, canal, stream) or natural=coastline — the borders of the
+// cells that generalization aggregates (src/generalize/cells.cpp). Paths,
+// service roads and tunnels are left out: they cut blocks, not bound them.
 #include <algorithm>
 #include <cstring>
 #include <unordered_map>
@@ -30,7 +35,37 @@ namespace {
 constexpr const char* kKeys[] = {"building", "building:part", "name", "height", "min_height",
                                  "building:levels", "building:min_level", "roof:height",
                                  "roof:levels", "roof:shape", "roof:angle", "roof:direction",
-                                 "roof:orientation", "roof:colour"};
+                                 "roof:orientation", "roof:colour",
+                                 // the landmark rule's keys (config/landmarks.json)
+                                 "historic", "tourism", "amenity", "wikidata", "heritage", "man_made"};
+
+// Street classes that bound blocks (Glander & Döllner's cells).
+constexpr const char* kStreets[] = {"motorway", "trunk", "primary", "secondary", "tertiary", "unclassified",
+                                    "residential", "living_street", "pedestrian", "motorway_link", "trunk_link",
+                                    "primary_link", "secondary_link", "tertiary_link"};
+constexpr const char* kRailways[] = {"rail", "tram", "light_rail", "narrow_gauge"};
+constexpr const char* kWaterways[] = {"river", "canal", "stream"};
+
+template <std::size_t N>
+bool one_of(const char* v, const char* const (&set)[N]) {
+  if (!v) return false;
+  for (const char* s : set)
+    if (std::strcmp(v, s) == 0) return true;
+  return false;
+}
+
+// "highway=residential" etc. if the way is part of the street network, else "".
+std::string line_kind(const osmium::TagList& tags) {
+  const char* tunnel = tags.get_value_by_key("tunnel");
+  if (tunnel && std::strcmp(tunnel, "no") != 0) return "";
+  const char* area = tags.get_value_by_key("area");
+  if (area && std::strcmp(area, "yes") == 0) return "";
+  if (const char* v = tags.get_value_by_key("highway"); one_of(v, kStreets)) return std::string("highway=") + v;
+  if (const char* v = tags.get_value_by_key("railway"); one_of(v, kRailways)) return std::string("railway=") + v;
+  if (const char* v = tags.get_value_by_key("waterway"); one_of(v, kWaterways)) return std::string("waterway=") + v;
+  if (const char* v = tags.get_value_by_key("natural"); v && std::strcmp(v, "coastline") == 0) return "natural=coastline";
+  return "";
+}
 
 bool is_building(const osmium::TagList& tags, bool& part) {
   const char* b = tags.get_value_by_key("building");
@@ -76,7 +111,16 @@ class Pass : public osmium::handler::Handler {
     for (const auto& n : w.nodes()) refs.push_back(n.ref());
     ways.emplace(w.id(), std::make_pair(begin, static_cast<uint32_t>(refs.size())));
     bool part;
-    if (!is_building(w.tags(), part)) return;
+    if (!is_building(w.tags(), part)) {
+      if (std::string kind = line_kind(w.tags()); !kind.empty()) {
+        // a street clipped at the extract's border keeps the nodes it has
+        SourceLine line{std::move(kind), {}};
+        for (const auto& n : w.nodes())
+          if (n.location().valid()) line.points.push_back({n.location().lon(), n.location().lat()});
+        if (line.points.size() >= 2) out_.lines.push_back(std::move(line));
+      }
+      return;
+    }
     const std::string id = "way/" + std::to_string(w.id());
     SourceBuilding b;
     LonLatRing ring;

@@ -90,16 +90,20 @@ BuiltTile build_tile(const TileNode& leaf, const std::vector<Building>& bs, cons
     c.features.push_back(feature_row(b, roof, extra));
   }
 
+  finish_tile(c, opt, out.stats);
+  return out;
+}
+
+void finish_tile(TileContent& c, const TilerOptions& opt, TileStats& stats) {
   // 9c edge records and 9d shadow volumes of the finished tile mesh; casters
   // left out of the shadow volume are counted
   const auto t2 = Clock::now();
   c.edge_records = derive_edge_records(c);
-  out.stats.shadow = derive_shadow_volumes(c.mesh, opt.shadows, c.shadow);
-  out.stats.derive_ms += ms_between(t2, Clock::now());
-  out.stats.vertices = c.mesh.vertex_count();
-  out.stats.triangles = c.mesh.indices.size() / 3;
-  out.stats.edges = c.edges.lines.size() / 2;
-  return out;
+  stats.shadow = derive_shadow_volumes(c.mesh, opt.shadows, c.shadow);
+  stats.derive_ms += ms_between(t2, Clock::now());
+  stats.vertices = c.mesh.vertex_count();
+  stats.triangles = c.mesh.indices.size() / 3;
+  stats.edges = c.edges.lines.size() / 2;
 }
 
 }  // namespace merian

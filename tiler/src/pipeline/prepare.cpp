@@ -2,7 +2,9 @@
 // timed: what every tile is built from.
 #include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <iterator>
+#include <sstream>
 
 #include "merian/tiler.h"
 
@@ -13,6 +15,18 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+// The landmark rule of the run: --landmark-rules FILE, else the compiled-in config/landmarks.json.
+Result<LandmarkRule> landmark_rule(const GeneralizeOptions& opt) {
+  if (opt.landmark_rules.empty()) return parse_landmark_rule(default_landmark_rule_json());
+  std::ifstream in(opt.landmark_rules, std::ios::binary);
+  if (!in) return Result<LandmarkRule>::failure(opt.landmark_rules + ": cannot open the landmark rule");
+  std::stringstream text;
+  text << in.rdbuf();
+  auto r = parse_landmark_rule(text.str());
+  if (!r.ok()) return Result<LandmarkRule>::failure(opt.landmark_rules + ": " + r.errors.front());
+  return r;
 }
 
 }  // namespace
@@ -27,6 +41,7 @@ Result<Prepared> prepare(const TilerOptions& opt) {
     auto& d = *r.value;
     std::move(d.buildings.begin(), d.buildings.end(), std::back_inserter(src.buildings));
     std::move(d.incomplete.begin(), d.incomplete.end(), std::back_inserter(src.incomplete));
+    std::move(d.lines.begin(), d.lines.end(), std::back_inserter(src.lines));
     src.inputs.insert(src.inputs.end(), d.inputs.begin(), d.inputs.end());
   }
   std::stable_sort(src.buildings.begin(), src.buildings.end(),
@@ -36,9 +51,24 @@ Result<Prepared> prepare(const TilerOptions& opt) {
   auto t = Clock::now();
   p.frame = make_frame(src);
   p.buildings.reserve(src.buildings.size());
-  for (const auto& sb : src.buildings) p.buildings.push_back(build_building(sb, p.frame, opt.repair, opt.heights, p.invalid_tags));
+  LandmarkRule rule;
+  if (opt.generalize.enabled) {
+    auto r = landmark_rule(opt.generalize);
+    if (!r.ok()) return Result<Prepared>::failure(r.errors.front());
+    rule = std::move(*r.value);
+  }
+  for (const auto& sb : src.buildings) {
+    p.buildings.push_back(build_building(sb, p.frame, opt.repair, opt.heights, p.invalid_tags));
+    // the landmark rule reads tags, which only the source object still has
+    if (opt.generalize.enabled) p.buildings.back().landmark_tier = landmark_reason(sb.tags, p.buildings.back().height, rule);
+  }
   p.source_buildings = src.buildings.size();
   std::vector<SourceBuilding>().swap(src.buildings);
+  if (opt.generalize.enabled) {
+    p.lines = project_lines(p.frame, src.lines);
+    mark_landmark_parts(p.buildings);  // before the parts take the outlines' geometry
+  }
+  std::vector<SourceLine>().swap(src.lines);
   p.parts = std::count_if(p.buildings.begin(), p.buildings.end(), [](const Building& b) { return b.is_part; });
   p.represented_by_parts = apply_building_parts(p.buildings);
   for (const auto& path : opt.landmarks) {
@@ -49,6 +79,12 @@ Result<Prepared> prepare(const TilerOptions& opt) {
     p.landmarks.added += st.added, p.landmarks.replaced += st.replaced;
     p.source_buildings += st.added;  // a landmark of its own is an input building object too
     src.inputs.push_back(path);
+  }
+  if (opt.generalize.enabled) {
+    for (auto& b : p.buildings)
+      if (!b.landmark.empty()) b.landmark_tier = "cityjson";
+    p.landmark_tier = std::count_if(p.buildings.begin(), p.buildings.end(),
+                                    [](const Building& b) { return !b.landmark_tier.empty() && !b.footprint.empty(); });
   }
   // after parts and landmarks: the footprints that will be built
   if (opt.roofs.lod2) p.party_wall_buildings = find_party_walls(p.buildings);

@@ -31,7 +31,7 @@ nlohmann::json make_report(const TilerOptions& opt, const std::vector<std::strin
   for (const auto& [k, v] : fallbacks.items) fb[k] = v;
   for (const auto& [k, v] : invalid_tags.items) inv[k] = v;
   for (const auto& i : incomplete) inc.push_back({{"id", i.id}, {"reason", i.reason}});
-  return {{"input", {{"files", inputs}, {"origin", {{"lon", frame.lon0}, {"lat", frame.lat0}, {"height", frame.h0}}}}},
+  json report = {{"input", {{"files", inputs}, {"origin", {{"lon", frame.lon0}, {"lat", frame.lat0}, {"height", frame.h0}}}}},
           {"options",
            {{"max_features_per_tile", opt.partition.max_features_per_tile},
             {"max_depth", opt.partition.max_depth},
@@ -46,6 +46,20 @@ nlohmann::json make_report(const TilerOptions& opt, const std::vector<std::strin
           {"incomplete", inc},
           {"invalid_tags", inv},
           {"timings_ms", timings_ms}};
+  if (opt.generalize.enabled)
+    report["generalization"] = {{"tiles", n.generalized_tiles},
+                                {"solids", n.generalized_solids},
+                                {"triangles", n.generalized_triangles},
+                                {"glb_bytes", n.generalized_glb_bytes},
+                                {"merged", n.generalized_merged},
+                                {"outliers", n.generalized_outliers},
+                                {"below_pixel", n.generalized_below_pixel},
+                                {"landmark_tier", n.landmark_tier},
+                                {"cells", n.cells},
+                                {"cell_fallback", n.cell_fallback},
+                                {"street_segments", n.street_segments},
+                                {"pixels_per_tile", opt.generalize.pixels_per_tile}};
+  return report;
 }
 
 }  // namespace merian

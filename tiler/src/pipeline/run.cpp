@@ -33,10 +33,11 @@ struct LeafOut {
   double max_height = 0;
   std::vector<std::pair<uint32_t, std::string>> extra_fallbacks;  // building, reason
   TileStats stats;
+  double geometric_error = 0;
+  GenLevel level;  // inner tiles: counts only
 };
 
-LeafOut build_and_encode(const TileNode& leaf, const std::vector<Building>& bs, const TilerOptions& opt) {
-  BuiltTile t = build_tile(leaf, bs, opt);
+LeafOut encode(const TileNode& leaf, BuiltTile t, const TilerOptions& opt) {
   LeafOut out;
   const auto t0 = Clock::now();
   auto glb = write_glb(t.content, opt.encode);
@@ -48,12 +49,15 @@ LeafOut build_and_encode(const TileNode& leaf, const std::vector<Building>& bs, 
   out.max_height = t.max_height;
   out.extra_fallbacks = std::move(t.extra_fallbacks);
   out.stats = t.stats;
+  out.geometric_error = t.geometric_error;
+  out.level = std::move(t.level);
   return out;
 }
 
-// Stages 9-10 for every leaf; threads pick leaves in turn.
+// Stages 9-10 for every tile of `leaves` (`build` makes one); threads pick tiles in turn.
+template <class Build>
 std::vector<LeafOut> build_leaves(const std::vector<TileNode*>& leaves, const std::vector<Building>& buildings,
-                                  const TilerOptions& opt, const Progress& progress) {
+                                  const TilerOptions& opt, const Progress& progress, const char* label, Build build) {
   std::vector<LeafOut> outs(leaves.size());
   std::atomic<std::size_t> next{0}, done{0};
   unsigned nthreads = opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
@@ -69,11 +73,11 @@ std::vector<LeafOut> build_leaves(const std::vector<TileNode*>& leaves, const st
   auto worker = [&] {
     for (std::size_t k; (k = next++) < leaves.size();) {
       const std::size_t i = order[k];
-      outs[i] = build_and_encode(*leaves[i], buildings, opt);
+      outs[i] = encode(*leaves[i], build(*leaves[i]), opt);
       const std::size_t d = ++done;
       if (progress) {
         std::lock_guard lock(progress_mutex);
-        progress("tiles", d, leaves.size());
+        progress(label, d, leaves.size());
       }
     }
   };
@@ -82,6 +86,23 @@ std::vector<LeafOut> build_leaves(const std::vector<TileNode*>& leaves, const st
   worker();
   for (auto& th : pool) th.join();
   return outs;
+}
+
+void inner_nodes(TileNode& n, std::vector<TileNode*>& out) {
+  if (n.leaf()) return;
+  out.push_back(&n);
+  for (auto& k : n.children) inner_nodes(k, out);
+}
+
+// Geometric error bottom-up: leaves 0, a generalized tile its measured
+// deviation but never less than a child's (3D Tiles: refining must not
+// increase the error); inner tiles without content keep the old rule, the
+// tallest building below (a building missing from the picture).
+void finish_errors(TileNode& n) {
+  if (n.leaf()) return;
+  double kids = 0;
+  for (auto& k : n.children) finish_errors(k), kids = std::max(kids, k.geometric_error);
+  n.geometric_error = n.content ? std::max(n.geometric_error, kids) : n.max_height;
 }
 
 }  // namespace
@@ -109,8 +130,25 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   // ---- 9-10: build_tile and encode, per leaf
   const std::vector<TileNode*> leaves = tile_leaves(P.root);
   const auto t_leaves = Clock::now();
-  std::vector<LeafOut> outs = build_leaves(leaves, buildings, opt, progress);
+  std::vector<LeafOut> outs = build_leaves(leaves, buildings, opt, progress, "tiles",
+                                           [&](const TileNode& n) { return build_tile(n, buildings, opt); });
   const double leaves_wall = ms_since(t_leaves);
+
+  // ---- generalized inner tiles (docs/tile-format.md "Levels"): cells, then every inner node
+  std::vector<TileNode*> inner;
+  double cells_ms = 0, inner_wall = 0;
+  CellMap cells;
+  std::vector<LeafOut> inner_outs;
+  if (opt.generalize.enabled && !leaves.empty()) {
+    const auto tc = Clock::now();
+    cells = locate_cells(P.lines, buildings, opt.generalize.cells);
+    cells_ms = ms_since(tc);
+    inner_nodes(P.root, inner);
+    const auto ti = Clock::now();
+    inner_outs = build_leaves(inner, buildings, opt, progress, "levels",
+                              [&](const TileNode& n) { return build_generalized_tile(n, buildings, cells, opt); });
+    inner_wall = ms_since(ti);
+  }
 
   // ---- write the tiles (staging dir, swapped in at the end)
   auto t = Clock::now();
@@ -145,6 +183,37 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
       return fail(RunError::write, w.errors.front());
     std::vector<uint8_t>().swap(o.glb);
   }
+  double generalize_ms = cells_ms;
+  GenLevel gen_counts;
+  for (std::size_t i = 0; i < inner.size(); ++i) {
+    LeafOut& o = inner_outs[i];
+    TileNode& n = *inner[i];
+    generalize_ms += o.stats.model_ms;
+    derive_ms += o.stats.derive_ms, encode_ms += o.encode_ms;
+    gen_counts.merged += o.level.merged, gen_counts.outliers += o.level.outliers;
+    gen_counts.below_pixel += o.level.below_pixel, gen_counts.cells += o.level.cells;
+    if (!o.error.empty()) {
+      // an inner tile that cannot be encoded: the leaves below still show every building
+      res.warnings.push_back(o.error);
+      continue;
+    }
+    if (o.bounds.empty()) continue;  // nothing below with geometry
+    n.content = true;
+    n.content_bounds = o.bounds;
+    n.centre = o.centre;
+    n.geometric_error = o.geometric_error;
+    counts.generalized_tiles += 1;
+    counts.generalized_solids += o.level.solid_count;
+    counts.generalized_triangles += o.stats.triangles;
+    counts.generalized_glb_bytes += o.glb.size();
+    if (auto w = dir.value->write(tile_uri(n), o.glb.data(), o.glb.size()); !w.ok())
+      return fail(RunError::write, w.errors.front());
+    std::vector<uint8_t>().swap(o.glb);
+  }
+  counts.generalized_merged = gen_counts.merged, counts.generalized_outliers = gen_counts.outliers;
+  counts.generalized_below_pixel = gen_counts.below_pixel;
+  counts.cells = cells.cells, counts.cell_fallback = cells.huge + cells.outside, counts.street_segments = cells.segments;
+  counts.landmark_tier = P.landmark_tier;
   Counters fallbacks;
   for (uint32_t i = 0; i < buildings.size(); ++i) {
     for (const auto& f : buildings[i].fallbacks) fallbacks.add(f);
@@ -156,6 +225,7 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   // ---- 11: tileset
   if (leaves.empty()) res.warnings.push_back("no buildings with geometry: the tileset is empty");
   finish_bounds(P.root);
+  finish_errors(P.root);
   const json tileset = make_tileset(P.root, P.frame, "merian-tiler " MERIAN_VERSION);
   if (auto w = dir.value->write("tileset.json", canonical_json(tileset)); !w.ok()) return fail(RunError::write, w.errors.front());
   tile_ms += ms_since(t);
@@ -174,6 +244,10 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   timings["derive"] = derive_ms;
   timings["encode"] = encode_ms;
   timings["tiles_wall"] = leaves_wall;
+  // generalization: cells plus the aggregation of every inner tile (summed over threads);
+  // its edges, shadows and encoding count in derive and encode, `levels_wall` is its wall time
+  timings["generalize"] = generalize_ms;
+  timings["levels_wall"] = inner_wall;
   timings["tile"] = tile_ms;
   timings["total"] = ms_since(t_start);
   json report = make_report(opt, P.source.inputs, P.frame, counts, fallbacks, incomplete, P.invalid_tags, timings);

@@ -223,15 +223,20 @@ json scalar_property(json& views, std::vector<uint8_t>& bin, const std::vector<F
   return {{"values", add_view(views, bin, v.data(), v.size() * sizeof(T))}};
 }
 
+// Generalized tiles (any row standing for members) carry three more columns.
+bool generalized(const std::vector<FeatureRow>& rows) {
+  return std::any_of(rows.begin(), rows.end(), [](const FeatureRow& r) { return r.member_count > 0; });
+}
+
 // Every row has a source id, a height and a min_height (required). The other
 // properties are optional with a noData and a default, so that every client
 // reads a missing value alike: "" for strings (also for a column left out),
 // -1 for unknown levels.
-json schema() {
+json schema(bool with_members) {
   auto required_str = json{{"type", "STRING"}, {"required", true}};
   auto str = json{{"type", "STRING"}, {"noData", ""}, {"default", ""}};
   auto f32 = json{{"type", "SCALAR"}, {"componentType", "FLOAT32"}, {"required", true}};
-  return {{"id", "merian"},
+  json j = {{"id", "merian"},
           {"classes",
            {{"building",
              {{"properties",
@@ -244,6 +249,13 @@ json schema() {
                 {"roof_shape", str},
                 {"roof_colour", str},
                 {"fallbacks", str}}}}}}}};
+  if (with_members) {
+    auto& props = j["classes"]["building"]["properties"];
+    props["members"] = str;
+    props["member_count"] = {{"type", "SCALAR"}, {"componentType", "UINT32"}, {"required", true}};
+    props["landmark"] = str;
+  }
+  return j;
 }
 
 }  // namespace
@@ -400,6 +412,11 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   props["height"] = scalar_property<float>(views, bin, c.features, [](const FeatureRow& r) { return r.height; });
   props["min_height"] = scalar_property<float>(views, bin, c.features, [](const FeatureRow& r) { return r.min_height; });
   props["levels"] = scalar_property<int16_t>(views, bin, c.features, [](const FeatureRow& r) { return r.levels; });
+  if (generalized(c.features)) {
+    for (const auto& [key, field] : {std::pair{"members", &FeatureRow::members}, std::pair{"landmark", &FeatureRow::landmark}})
+      if (json p = string_property(views, bin, c.features, field); !p.is_null()) props[key] = std::move(p);
+    props["member_count"] = scalar_property<uint32_t>(views, bin, c.features, [](const FeatureRow& r) { return r.member_count; });
+  }
   align(bin, 8);
 
   auto minmax = [](const float* a) { return json::array({a[0], a[1], a[2]}); };
@@ -474,7 +491,7 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
       {"extensionsRequired", json::array({"KHR_draco_mesh_compression"})},
       {"extensions",
        {{"EXT_structural_metadata",
-         {{"schema", schema()},
+         {{"schema", schema(generalized(c.features))},
           {"propertyTables", json::array({{{"class", "building"}, {"count", c.features.size()}, {"properties", props}}})}}}}},
   };
   std::string text = gltf.dump();

@@ -1,7 +1,9 @@
 // tileset.json (3D Tiles 1.1, docs/tile-format.md "tileset.json"): root
-// transform ENU→ECEF; content only in leaves, each with a translation to its
-// centre; boxes in each tile's own frame; geometricError 0 for leaves and the
-// subtree's tallest building for inner tiles; refine ADD.
+// transform ENU→ECEF; every tile with content has a translation to its
+// centre (relative to its parent's frame); boxes in each tile's own frame;
+// geometricError 0 for leaves, the measured error for generalized inner
+// tiles (else the subtree's tallest building); refine REPLACE with
+// generalized levels, else ADD.
 #include <cmath>
 #include <cstdio>
 
@@ -19,24 +21,40 @@ json box(const Box& b, const Vec3& frame_origin) {
                       half(b.lo.y, b.hi.y), 0.0, 0.0, 0.0, half(b.lo.z, b.hi.z)});
 }
 
-json tile(const TileNode& n) {
+bool any_content(const TileNode& n) {
+  if (n.content) return true;
+  for (const auto& k : n.children)
+    if (any_content(k)) return true;
+  return false;
+}
+
+json translation(const Vec3& d) {
+  return json::array({1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, d.x, d.y, d.z, 1.0});
+}
+
+// `origin`: the frame the parent's transforms lead to (root frame
+// coordinates). A tile with content has its own frame at its centre; an
+// inner tile without content stays in its parent's.
+json tile(const TileNode& n, const Vec3& origin, bool replace) {
   json t;
+  const bool own_frame = n.leaf() || n.content;
+  const Vec3 o = own_frame ? n.centre : origin;
+  if (own_frame) t["transform"] = translation({o.x - origin.x, o.y - origin.y, o.z - origin.z});
+  t["boundingVolume"] = {{"box", box(n.bounds, o)}};
   if (n.leaf()) {
-    t["transform"] = json::array({1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0,
-                                  n.centre.x, n.centre.y, n.centre.z, 1.0});
-    t["boundingVolume"] = {{"box", box(n.bounds, n.centre)}};
     t["geometricError"] = 0.0;
     // a leaf whose tile could not be written (its buildings are reported
     // incomplete) keeps its place but has no content
     if (!n.buildings.empty()) t["content"] = {{"uri", tile_uri(n)}};
   } else {
-    t["boundingVolume"] = {{"box", box(n.bounds, {})}};
-    t["geometricError"] = n.max_height;
+    t["geometricError"] = n.content ? n.geometric_error : n.max_height;
+    if (n.content) t["content"] = {{"uri", tile_uri(n)}};
     json kids = json::array();
-    for (const auto& k : n.children) kids.push_back(tile(k));
+    for (const auto& k : n.children) kids.push_back(tile(k, o, replace));
     t["children"] = std::move(kids);
   }
-  t["refine"] = "ADD";
+  // generalized levels depict everything below them: children replace them
+  t["refine"] = replace ? "REPLACE" : "ADD";
   return t;
 }
 
@@ -44,7 +62,7 @@ json tile(const TileNode& n) {
 
 void finish_bounds(TileNode& n) {
   if (n.leaf()) return;
-  n.bounds = Box{};
+  n.bounds = n.content_bounds;
   n.max_height = 0;
   for (auto& k : n.children) {
     finish_bounds(k);
@@ -66,8 +84,9 @@ json make_tileset(const TileNode& root, const Frame& frame, const std::string& g
     unit.add(Vec3{-0.5, -0.5, 0});
     unit.add(Vec3{0.5, 0.5, 1});
     r = {{"transform", frame.enu_to_ecef}, {"boundingVolume", {{"box", box(unit, {})}}}, {"geometricError", 0.0}, {"refine", "ADD"}};
-  } else if (root.leaf()) {
-    r = tile(root);
+  } else if (root.leaf() || root.content) {
+    r = tile(root, root.centre, root.content);
+    r.erase("transform");
     // the root's own transform is the ENU→ECEF one; fold the leaf's
     // translation into it
     std::array<double, 16> m = frame.enu_to_ecef;
@@ -75,11 +94,17 @@ json make_tileset(const TileNode& root, const Frame& frame, const std::string& g
       m[12 + row] += m[row] * root.centre.x + m[4 + row] * root.centre.y + m[8 + row] * root.centre.z;
     r["transform"] = m;
   } else {
-    r = tile(root);
+    r = tile(root, {}, any_content(root));
     r["transform"] = frame.enu_to_ecef;
   }
+  // The error of drawing nothing at all: the old rule's tallest building, and
+  // with generalized levels the distance of the whole footprint set from
+  // nothing (half the root's diagonal), never below the root's own error.
+  double none = r["geometricError"].get<double>();
+  if (root.content)
+    none = std::max(none, 0.5 * std::hypot(root.bounds.hi.x - root.bounds.lo.x, root.bounds.hi.y - root.bounds.lo.y));
   return {{"asset", {{"version", "1.1"}, {"generator", generator}}},
-          {"geometricError", r["geometricError"]},
+          {"geometricError", none},
           {"root", r}};
 }
 
