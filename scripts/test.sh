@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds everything (scripts/setup.sh), tiles Helsinki for the tests, runs the C++
+# Builds everything (scripts/setup.sh), tiles Helsinki and a 3 × 3 Helsinki for the tests, runs the C++
 # tests (ctest) and the JS tests (node --test over tests/**/*.test.mjs), and ends
 # with one line: "N passed, N failed" (ctest and node summed). Exit status 0 only
 # when nothing failed.
@@ -9,6 +9,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ROOT=$PWD
 export MERIAN_BUILD_DIR=${MERIAN_BUILD_DIR:-$ROOT/build}
 export MERIAN_HELSINKI_TILESET=${MERIAN_HELSINKI_TILESET:-$MERIAN_BUILD_DIR/test-data/helsinki}
+export MERIAN_CITY_TILESET=${MERIAN_CITY_TILESET:-$MERIAN_BUILD_DIR/test-data/city3}
 t0=$(date +%s)
 passed=0
 failed=0
@@ -23,6 +24,12 @@ t_build=$(date +%s)
 # Tiling Helsinki is itself a check: a failure counts, and the tests that need the
 # tileset fail too (they are told to expect it through MERIAN_HELSINKI_TILESET).
 if ./scripts/tile-helsinki.sh "$MERIAN_HELSINKI_TILESET"; then
+  passed=$((passed + 1))
+else
+  failed=$((failed + 1))
+fi
+# The 3 × 3 city of tests/e2e/lod_city.test.mjs, likewise.
+if ./scripts/tile-city.sh 3 "$MERIAN_CITY_TILESET"; then
   passed=$((passed + 1))
 else
   failed=$((failed + 1))

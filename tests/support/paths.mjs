@@ -4,6 +4,7 @@
 //   MERIAN_SERVER_BIN        merian-server executable (default <build>/server/merian-server)
 //   MERIAN_TILER_BIN         merian-tiler executable (default <build>/tiler/merian-tiler)
 //   MERIAN_HELSINKI_TILESET  tiled Helsinki (default <build>/test-data/helsinki)
+//   MERIAN_CITY_TILESET      Helsinki replicated 3 × 3, tiled (default <build>/test-data/city3)
 import { existsSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -39,4 +40,9 @@ export function helsinkiTileset() {
 // (the test script always tiles it first, so in CI it is there).
 export function haveHelsinki() {
   return existsSync(path.join(helsinkiTileset(), 'tileset.json'));
+}
+
+// Helsinki replicated 3 × 3 and tiled (scripts/tile-city.sh 3, which scripts/test.sh runs).
+export function cityTileset() {
+  return path.resolve(repoRoot, process.env.MERIAN_CITY_TILESET || path.join(buildDir, 'test-data', 'city3'));
 }
