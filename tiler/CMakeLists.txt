@@ -60,6 +60,7 @@ add_library(merian_tiler_core STATIC
   src/io/read_ogr.cpp
   src/io/read_cityjson.cpp
   src/io/replicate_osm.cpp
+  src/io/coordinates.cpp
   src/geo/frames.cpp
   src/generalize/aggregate.cpp
   src/generalize/geometric_error.cpp
@@ -87,6 +88,8 @@ add_library(merian_tiler_core STATIC
   src/pipeline/build_generalized_tile.cpp
   src/pipeline/report.cpp
   src/pipeline/output_dir.cpp
+  src/pipeline/output_guard.cpp
+  src/pipeline/interrupt.cpp
   src/pipeline/run.cpp)
 target_include_directories(merian_tiler_core PUBLIC include)
 target_include_directories(merian_tiler_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})

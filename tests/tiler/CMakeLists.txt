@@ -31,3 +31,14 @@ add_executable(merian_cli_test option_table.test.cpp)
 target_link_libraries(merian_cli_test PRIVATE merian_cli GTest::gtest_main)
 merian_target(merian_cli_test)
 gtest_discover_tests(merian_cli_test)
+
+# The merian-tiler binary against hostile inputs and runs (broken-input
+# fixtures in tests/data/tiler, signals, stale staging dirs, shrink guard).
+add_executable(merian_tiler_hostile_test hostile_runs.test.cpp run_helpers.cpp metadata_conformance.cpp test_meshes.cpp)
+target_link_libraries(merian_tiler_hostile_test PRIVATE merian_tiler_core GTest::gtest_main)
+target_compile_definitions(merian_tiler_hostile_test PRIVATE
+  MERIAN_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../data"
+  MERIAN_TILER_BIN="$<TARGET_FILE:merian-tiler>")
+add_dependencies(merian_tiler_hostile_test merian-tiler)
+merian_target(merian_tiler_hostile_test)
+gtest_discover_tests(merian_tiler_hostile_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

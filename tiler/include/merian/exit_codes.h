@@ -16,6 +16,8 @@ enum ExitCode : int {
   kExitEncode = 110,   // merian-tiler: a tile could not be encoded
   kExitWrite = 120,    // merian-tiler: the output could not be written
   kExitInspect = 121,  // merian-tiler inspect: the tile does not decode
+  kExitShrink = 122,   // merian-tiler: the result is empty or far smaller than the output it would replace
+  kExitInterrupted = 123,  // merian-tiler: stopped by SIGTERM/SIGINT; the staging dir was removed
 };
 
 }  // namespace merian

@@ -95,6 +95,7 @@ struct TilerOptions {
   std::vector<std::string> inputs;
   std::vector<std::string> landmarks;  // --landmarks CityJSON files (src/model/landmarks.cpp)
   std::string output;  // directory; replaced atomically at the end
+  bool allow_shrink = false;  // replace it even with an empty or shrunken result (output_guard.h)
   RepairOptions repair;
   HeightOptions heights;
   RoofOptions roofs;
@@ -123,6 +124,10 @@ Result<SourceData> read_cityjson(const std::string& path);
 // Picks the reader by file name and content (.pbf/.osm → OSM, .city.json or
 // JSON with "type": "CityJSON" → CityJSON, anything else → OGR).
 Result<SourceData> read_input(const std::string& path);
+// Moves every building with a non-finite coordinate or one outside lon ±180 /
+// lat ±90 to `incomplete`, naming the point (src/io/coordinates.cpp); the
+// number moved. read_input applies it to every reader's result.
+std::size_t refuse_invalid_coordinates(SourceData& data);
 
 // Scale test data (src/io/replicate_osm.cpp, `merian-tiler replicate`): the
 // extract copied N × N, copy (i, j) moved i extents east and j north (plus a

@@ -12,8 +12,14 @@
 
 namespace merian {
 
+// SIGTERM/SIGINT: removes the staging dir of the output being written and
+// exits with kExitInterrupted (src/pipeline/interrupt.h). Blocks both
+// signals and starts the thread that takes them: call once from main before
+// any other thread starts (threads inherit the signal mask).
+void install_interrupt_handler();
+
 // What went wrong, for the CLI's exit code.
-enum class RunError { none, read, encode, write };
+enum class RunError { none, read, encode, write, shrink };
 
 struct RunOutcome {
   RunError error = RunError::none;

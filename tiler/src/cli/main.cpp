@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "\r%-8s %zu/%zu   ", stage, done, total);
       if (done == total) std::fputc('\n', stderr);
     };
+  install_interrupt_handler();
   auto r = run_tiler(a.tiler, progress);
   for (const auto& w : r.warnings) std::cerr << "merian-tiler: warning: " << w << "\n";
   if (!r.errors.empty()) {
@@ -76,6 +77,7 @@ int main(int argc, char** argv) {
     switch (r.value->error) {
       case RunError::read: return kExitRead;
       case RunError::encode: return kExitEncode;
+      case RunError::shrink: return kExitShrink;
       default: return kExitWrite;
     }
   }

@@ -90,6 +90,8 @@ std::string exit_codes_text(const std::vector<ExitCode>& codes) {
       case kExitEncode: return "a tile could not be encoded";
       case kExitWrite: return "output not writable";
       case kExitInspect: return "the tile does not decode";
+      case kExitShrink: return "refused to replace the output with an empty or shrunken one";
+      case kExitInterrupted: return "interrupted by a signal";
     }
     return "?";
   };

@@ -29,6 +29,9 @@ const std::vector<Opt>& table() {
   static const std::vector<Opt> t = {
       {"Output", "output", 'o', "DIR", "output directory (tileset.json, tiles/, report.json); replaced atomically",
        [](CliArgs& a, const std::string& s, const fs::path&) { a.tiler.output = s; return std::string(); }},
+      {"Output", "allow-shrink", 0, nullptr,
+       "replace a previous output even with an empty result or fewer than 90 % of its buildings_out",
+       [](CliArgs& a, const std::string&, const fs::path&) { a.tiler.allow_shrink = true; return std::string(); }},
       {"Tiling", "max-features-per-tile", 0, "N", "split a quadtree node holding more buildings",
        num(1, 65535, &O::partition, &PartitionOptions::max_features_per_tile),
        dflt(&O::partition, &PartitionOptions::max_features_per_tile)},
@@ -105,7 +108,7 @@ std::string help_text() {
          "1.1/2.0 (.city.json: Buildings and BuildingParts) or any OGR vector source such as\n"
          "GeoJSON (every polygon feature is a building). Defaults in [brackets].\n" +
          cli::help_text(table(), CliArgs{}) + "\n" +
-         cli::exit_codes_text({kExitOk, kExitArgs, kExitRead, kExitEncode, kExitWrite, kExitInspect});
+         cli::exit_codes_text({kExitOk, kExitArgs, kExitRead, kExitEncode, kExitWrite, kExitInspect, kExitShrink, kExitInterrupted});
 }
 
 Result<CliArgs> parse_args(int argc, char** argv) {

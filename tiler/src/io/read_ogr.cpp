@@ -84,9 +84,11 @@ Result<SourceData> read_input(const std::string& path) {
     const std::string e = s;
     return path.size() >= e.size() && path.compare(path.size() - e.size(), e.size(), e) == 0;
   };
-  if (ends(".pbf") || ends(".osm") || ends(".osm.bz2") || ends(".osm.gz")) return read_osm(path);
-  if (is_cityjson(path)) return read_cityjson(path);
-  return read_ogr(path);
+  auto r = (ends(".pbf") || ends(".osm") || ends(".osm.bz2") || ends(".osm.gz")) ? read_osm(path)
+           : is_cityjson(path)                                                   ? read_cityjson(path)
+                                                                                 : read_ogr(path);
+  if (r.ok()) refuse_invalid_coordinates(*r.value);
+  return r;
 }
 
 }  // namespace merian

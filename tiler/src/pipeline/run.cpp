@@ -11,6 +11,7 @@
 
 #include "merian/tiler.h"
 #include "output_dir.h"
+#include "output_guard.h"
 
 namespace merian {
 namespace {
@@ -154,6 +155,7 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   auto t = Clock::now();
   auto dir = OutputDir::begin(opt.output);
   if (!dir.ok()) return fail(RunError::write, dir.errors.front());
+  res.warnings.insert(res.warnings.end(), dir.warnings.begin(), dir.warnings.end());
   double model_ms = 0, derive_ms = 0, encode_ms = 0;
   RunCounts counts;
   std::vector<Incomplete> incomplete = P.source.incomplete;
@@ -252,6 +254,8 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   timings["total"] = ms_since(t_start);
   json report = make_report(opt, P.source.inputs, P.frame, counts, fallbacks, incomplete, P.invalid_tags, timings);
   if (auto w = dir.value->write("report.json", canonical_json(report)); !w.ok()) return fail(RunError::write, w.errors.front());
+  if (auto g = check_replacement(opt.output, counts.buildings_out, opt.allow_shrink); !g.ok())
+    return fail(RunError::shrink, g.errors.front());
   if (auto c = dir.value->commit(); !c.ok()) return fail(RunError::write, c.errors.front());
   res.value->report = std::move(report);
   return res;

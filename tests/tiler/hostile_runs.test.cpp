@@ -1,0 +1,251 @@
+// The tiler against hostile inputs and runs (the broken inputs are fixtures
+// in tests/data/tiler): each case asserts the exit code, the message, that a
+// previous output survives a refused run, and that no staging dir is left.
+// (kill -9 cannot be caught: StaleStagingDirsOfDeadRunsAreRemoved stands in
+// for it, with the dir such a run leaves.)
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "merian/exit_codes.h"
+#include "../../tiler/src/pipeline/output_dir.h"
+#include "run_helpers.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Ran {
+  int code = -1;  // exit status; 128 + signal when killed
+  std::string err;
+};
+
+// Runs merian-tiler with `args`, stderr captured (stdout discarded).
+Ran tiler(const std::string& args) {
+  const std::string cmd = std::string(MERIAN_TILER_BIN) + " " + args + " 2>&1 >/dev/null";
+  Ran r;
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  for (std::size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) r.err.append(buf, n);
+  const int st = pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : WIFSIGNALED(st) ? 128 + WTERMSIG(st) : -1;
+  return r;
+}
+
+std::string data(const std::string& name) { return std::string(MERIAN_TEST_DATA) + "/tiler/" + name; }
+
+// The reason report.json gives for `id` in `incomplete`, or "".
+std::string incomplete_reason(const nlohmann::json& report, const std::string& id) {
+  for (const auto& e : report["incomplete"])
+    if (e["id"] == id) return e["reason"];
+  return "";
+}
+
+// Hidden staging dirs (.NAME.tmp-*) beside `out`.
+std::vector<std::string> leftovers(const std::string& out) {
+  std::vector<std::string> v;
+  const std::string prefix = "." + fs::path(out).filename().string() + ".tmp";
+  for (const auto& e : fs::directory_iterator(fs::path(out).parent_path()))
+    if (e.path().filename().string().rfind(prefix, 0) == 0) v.push_back(e.path().string());
+  return v;
+}
+
+}  // namespace
+
+// Issue: one NaN or 1e308 coordinate crashed the run (SIGSEGV in leaf content
+// after a non-finite centroid). Now the building is refused with the point
+// and the reason; every other building tiles.
+TEST(HostileInput, NonFiniteCoordinatesRefuseTheBuildingOnly) {
+  struct Case {
+    std::string input;
+    std::vector<std::string> good;
+    std::vector<std::pair<std::string, std::string>> refused;  // id, reason prefix
+  };
+  const std::vector<Case> cases = {
+      {data("nonfinite_coordinates.geojson"),
+       {"good_west", "good_east"},
+       {{"huge_lon", "longitude outside ±180 (lon 1e+308"}, {"inf_lat", "non-finite coordinate (lon 24.9407, lat inf)"}}},
+      {data("out_of_range_coordinates.geojson"),
+       {"good"},
+       {{"lon_512", "longitude outside ±180 (lon 512, lat 60.17009) at outer ring 0 point 2"},
+        {"lat_95", "latitude outside ±90 (lon 24.9407, lat 95) at outer ring 0 point 3"}}},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.input);
+    const std::string out = merian::test::fresh_dir("hostile-coords");
+    const Ran r = tiler(c.input + " -q -o " + out);
+    ASSERT_EQ(r.code, merian::kExitOk) << r.err;
+    const auto back = merian::test::read_back(out);
+    EXPECT_TRUE(back.errors.empty()) << back.errors.front();
+    for (const auto& id : c.good) {
+      ASSERT_TRUE(back.features.count(id)) << id;
+      EXPECT_TRUE(back.features.at(id).geometry) << id;
+    }
+    for (const auto& [id, why] : c.refused) {
+      EXPECT_FALSE(back.features.count(id)) << id;
+      EXPECT_EQ(incomplete_reason(back.report, id).rfind(why, 0), 0u) << id << ": " << incomplete_reason(back.report, id);
+    }
+    EXPECT_EQ(back.report["counts"]["incomplete"], c.refused.size());
+    EXPECT_EQ(back.report["counts"]["buildings_out"], c.good.size());
+    // the frame comes from the good buildings only (the origin was at lon 512)
+    EXPECT_NEAR(back.report["input"]["origin"]["lon"].get<double>(), 24.94, 0.01) << back.report["input"].dump();
+    EXPECT_TRUE(leftovers(out).empty());
+  }
+}
+
+namespace {
+
+// A good previous output in a fresh dir: holes_touching_shell (its buildings).
+std::string previous_output(const std::string& name) {
+  const std::string out = merian::test::fresh_dir(name);
+  const Ran r = tiler(data("holes_touching_shell.geojson") + " -q -o " + out);
+  EXPECT_EQ(r.code, 0) << r.err;
+  return out;
+}
+
+}  // namespace
+
+// Issue: an empty or partial result (a PBF cut at a blob boundary, a GeoJSON
+// whose every feature is invalid) replaced a good tileset with exit 0.
+TEST(HostileRun, EmptyResultDoesNotReplaceAPreviousOutput) {
+  const std::string out = previous_output("guard-empty");
+  const auto before = merian::test::files_of(out);
+  const long prev = merian::test::read_back(out).report["counts"]["buildings_out"];
+  ASSERT_GT(prev, 0);
+  // every feature invalid: nothing to tile, or one building where there were four
+  for (const auto& [input, why] : {std::pair{"empty.geojson", "with an empty result (0 buildings"},
+                                   std::pair{"not_polygons.geojson", "below 90 % of it (1 buildings"}}) {
+    SCOPED_TRACE(input);
+    const Ran r = tiler(data(input) + " -q -o " + out);
+    EXPECT_EQ(r.code, merian::kExitShrink) << r.err;
+    EXPECT_NE(r.err.find(std::string(why) + ", the previous output has " + std::to_string(prev) + ")"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(merian::test::files_of(out), before);  // byte for byte
+    EXPECT_TRUE(leftovers(out).empty());
+  }
+  // into a fresh directory an empty result is still a valid (empty) tileset
+  const std::string fresh = merian::test::fresh_dir("guard-empty-fresh");
+  EXPECT_EQ(tiler(data("empty.geojson") + " -q -o " + fresh).code, 0);
+  // and --allow-shrink replaces the previous output with it
+  EXPECT_EQ(tiler(data("empty.geojson") + " -q --allow-shrink -o " + out).code, 0);
+  EXPECT_EQ(merian::test::read_back(out).report["counts"]["buildings_out"], 0);
+}
+
+// The drop guard: fewer than 90 % of the previous buildings_out is refused,
+// naming both counts; the same count replaces it.
+TEST(HostileRun, LargeDropIsRefusedUnlessAllowed) {
+  const std::string out = previous_output("guard-drop");
+  // the same count replaces it (the guard reads report.json, not the tiles)
+  EXPECT_EQ(tiler(data("holes_touching_shell.geojson") + " -q -o " + out).code, 0);
+  // pretend the previous run had 10 times the buildings (a city cut short now)
+  const std::string report = out + "/report.json";
+  auto j = merian::test::read_back(out).report;
+  const long real = j["counts"]["buildings_out"];
+  j["counts"]["buildings_out"] = real * 10;
+  std::ofstream(report) << j.dump();
+  const auto before = merian::test::files_of(out);
+  const Ran r = tiler(data("holes_touching_shell.geojson") + " -q -o " + out);
+  EXPECT_EQ(r.code, merian::kExitShrink) << r.err;
+  EXPECT_NE(r.err.find("below 90 % of it (" + std::to_string(real) + " buildings, the previous output has " +
+                       std::to_string(real * 10) + ")"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("--allow-shrink"), std::string::npos);
+  EXPECT_EQ(merian::test::files_of(out), before);
+  EXPECT_TRUE(leftovers(out).empty());
+  // with the option: replaced
+  EXPECT_EQ(tiler(data("holes_touching_shell.geojson") + " -q --allow-shrink -o " + out).code, 0);
+  EXPECT_EQ(merian::test::read_back(out).report["counts"]["buildings_out"], real);
+}
+
+// Issue: kill -9 left a hidden .OUT.tmp-* dir that no later run removed.
+// Staging dirs carry their run's pid; the next run removes those whose run
+// is gone and leaves those of live runs alone.
+TEST(HostileRun, StaleStagingDirsOfDeadRunsAreRemoved) {
+  const std::string out = previous_output("stale");
+  const pid_t dead = fork();
+  if (dead == 0) _exit(0);
+  ASSERT_GT(dead, 0);
+  waitpid(dead, nullptr, 0);  // reaped: the pid is gone
+  const fs::path parent = fs::path(out).parent_path();
+  const fs::path stale = parent / (".stale.tmp-" + std::to_string(dead) + "-a1b2c3");
+  const fs::path live = parent / (".stale.tmp-" + std::to_string(getpid()) + "-d4e5f6");
+  for (const auto& d : {stale, live}) {
+    fs::create_directories(d / "tiles");
+    std::ofstream(d / "tiles" / "0.glb") << "partial";
+  }
+  const Ran r = tiler(data("holes_touching_shell.geojson") + " -o " + out);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_NE(r.err.find("removed the stale staging dir " + stale.string()), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(live / "tiles" / "0.glb"));  // its run (this test) is alive
+  fs::remove_all(live);
+  EXPECT_TRUE(leftovers(out).empty());
+}
+
+// Issue: no SIGTERM handler. A SIGTERM while the output is being written
+// removes the staging dir and exits with kExitInterrupted; the previous
+// output is untouched. The run is a child process with the CLI's handler
+// and an output half written, so the signal lands inside the write stage.
+TEST(HostileRun, SigtermRemovesTheStagingDir) {
+  const std::string out = previous_output("sigterm");
+  const auto before = merian::test::files_of(out);
+  const std::string err = merian::test::fresh_dir("sigterm.err");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::freopen(err.c_str(), "w", stderr);
+    merian::install_interrupt_handler();
+    auto dir = merian::OutputDir::begin(out);
+    if (!dir.ok() || !dir.value->write("tiles/0/0/0.glb", std::string(1 << 20, 'x')).ok()) _exit(98);
+    kill(getpid(), SIGTERM);
+    for (int i = 0; i < 100; ++i) sleep(1);  // the handler ends the process
+    _exit(99);
+  }
+  ASSERT_GT(pid, 0);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), merian::kExitInterrupted);
+  std::ifstream in(err);
+  const std::string msg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(msg.find("merian-tiler: SIGTERM: stopped, removed " + fs::path(out).parent_path().string() + "/.sigterm.tmp-" +
+                     std::to_string(pid) + "-"),
+            std::string::npos)
+      << msg;
+  EXPECT_TRUE(leftovers(out).empty());
+  EXPECT_EQ(merian::test::files_of(out), before);
+}
+
+// Issue: a -o that is a symlink (release switching) was replaced by a real
+// directory. The link stays; the directory it points to is replaced.
+TEST(HostileRun, SymlinkedOutputStaysASymlink) {
+  const std::string target = previous_output("release-a");
+  const std::string link = merian::test::fresh_dir("current");
+  fs::create_symlink(target, link);
+  const Ran r = tiler(data("unclosed_rings.geojson") + " -q --allow-shrink -o " + link);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_EQ(fs::read_symlink(link), fs::path(target));
+  EXPECT_TRUE(merian::test::read_back(link).features.count("closed"));
+  EXPECT_TRUE(leftovers(target).empty());
+  EXPECT_TRUE(leftovers(link).empty());
+}
+
+// Output errors name the path and the errno.
+TEST(HostileRun, OutputErrorsNameTheErrno) {
+  const std::string dir = merian::test::fresh_dir("errno");
+  fs::create_directories(dir);
+  std::ofstream(dir + "/file") << "a file, not a directory";
+  const Ran r = tiler(data("unclosed_rings.geojson") + " -q -o " + dir + "/file/out");
+  EXPECT_EQ(r.code, merian::kExitWrite);
+  EXPECT_NE(r.err.find(dir + "/file: cannot create it: Not a directory"), std::string::npos) << r.err;
+}
