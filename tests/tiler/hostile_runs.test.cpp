@@ -249,3 +249,16 @@ TEST(HostileRun, OutputErrorsNameTheErrno) {
   EXPECT_EQ(r.code, merian::kExitWrite);
   EXPECT_NE(r.err.find(dir + "/file: cannot create it: Not a directory"), std::string::npos) << r.err;
 }
+
+// Issue: a 5-vertex 10° × 10° outline took 16 s and 5.7 GB in
+// apply_building_parts (a 100 m grid over its box, with no parts at all).
+// The parts stage's work is now bounded by the part count; the ctest
+// timeout is the bound this test checks.
+TEST(HostileInput, HugeOutlineWithoutPartsIsCheap) {
+  const std::string out = merian::test::fresh_dir("huge-outline");
+  const Ran r = tiler(data("huge_outline.geojson") + " -q --lod1 -o " + out);
+  ASSERT_EQ(r.code, merian::kExitOk) << r.err;
+  const auto back = merian::test::read_back(out);
+  EXPECT_TRUE(back.features.count("small") && back.features.at("small").geometry);
+  EXPECT_EQ(back.report["counts"]["buildings_out"], 2);
+}

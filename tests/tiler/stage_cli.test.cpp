@@ -81,7 +81,8 @@ TEST(Cli, ReplacesAPreviousOutputAndInspects) {
   const std::string out = merian::test::fresh_dir("cli-replace");
   ASSERT_EQ(sh(fixture("holes_touching_shell") + " -o " + out).code, 0);
   std::ofstream(out + "/tiles/stale.glb") << "old";
-  ASSERT_EQ(sh(fixture("unclosed_rings") + " -q -o " + out).code, 0);
+  // fewer buildings than before: replacing on purpose (the shrink guard is tests/tiler/hostile_runs.test.cpp)
+  ASSERT_EQ(sh(fixture("unclosed_rings") + " -q --allow-shrink -o " + out).code, 0);
   EXPECT_FALSE(fs::exists(out + "/tiles/stale.glb"));  // a swap, not a merge
   for (const auto& e : fs::directory_iterator(fs::path(out).parent_path()))
     EXPECT_EQ(e.path().filename().string().find(".cli-replace.tmp"), std::string::npos) << "staging dir left behind";

@@ -56,37 +56,54 @@ Building build_building(const SourceBuilding& src, const Frame& frame, const Rep
 }
 
 long apply_building_parts(std::vector<Building>& buildings) {
-  // Uniform grid over outline bounding boxes, to find the outline that holds
-  // a part's centroid without testing every pair.
+  // Each part belongs to the lowest-index outline holding its centroid. The
+  // parts are indexed on a uniform grid by centroid cell; an outline visits
+  // the cells of its bounding box, or, when it covers more cells than there
+  // are parts (a 10° × 10° outline is 10^8 cells of 100 m), tests every
+  // part's centroid against its box instead: the work per outline is bounded
+  // by the part count, and zero when there are no parts.
   constexpr double cell = 100.0;
   auto key = [](long i, long j) { return (static_cast<uint64_t>(i + (1 << 30)) << 32) | static_cast<uint32_t>(j + (1 << 30)); };
+  auto cell_of = [&](double v) { return static_cast<long>(std::floor(v / cell)); };
+  std::vector<uint32_t> parts;
   std::unordered_map<uint64_t, std::vector<uint32_t>> grid;
   for (uint32_t i = 0; i < buildings.size(); ++i) {
-    const Building& b = buildings[i];
+    const Building& part = buildings[i];
+    if (!part.is_part || part.footprint.empty()) continue;
+    parts.push_back(i);
+    grid[key(cell_of(part.centroid.x), cell_of(part.centroid.y))].push_back(i);
+  }
+  std::vector<int64_t> owner(buildings.size(), -1);
+  for (uint32_t o = 0; o < buildings.size() && !parts.empty(); ++o) {
+    const Building& b = buildings[o];
     if (b.is_part || b.footprint.empty()) continue;
     double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
     for (const auto& p : b.footprint)
       for (const auto& v : p.outer) x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
-    for (long gi = static_cast<long>(std::floor(x0 / cell)); gi <= static_cast<long>(std::floor(x1 / cell)); ++gi)
-      for (long gj = static_cast<long>(std::floor(y0 / cell)); gj <= static_cast<long>(std::floor(y1 / cell)); ++gj)
-        grid[key(gi, gj)].push_back(i);
+    auto claim = [&](uint32_t i) {
+      if (owner[i] >= 0) return;
+      for (const auto& poly : b.footprint)
+        if (geo2::inside(poly.outer, buildings[i].centroid)) return void(owner[i] = o);
+    };
+    const long gi0 = cell_of(x0), gi1 = cell_of(x1), gj0 = cell_of(y0), gj1 = cell_of(y1);
+    if (double(gi1 - gi0 + 1) * double(gj1 - gj0 + 1) > double(parts.size())) {
+      for (uint32_t i : parts) {
+        const long ci = cell_of(buildings[i].centroid.x), cj = cell_of(buildings[i].centroid.y);
+        if (ci >= gi0 && ci <= gi1 && cj >= gj0 && cj <= gj1) claim(i);
+      }
+      continue;
+    }
+    for (long gi = gi0; gi <= gi1; ++gi)
+      for (long gj = gj0; gj <= gj1; ++gj)
+        if (auto it = grid.find(key(gi, gj)); it != grid.end())
+          for (uint32_t i : it->second) claim(i);
   }
   std::vector<double> covered(buildings.size(), 0.0);
   std::vector<int64_t> first_part(buildings.size(), -1);
-  for (uint32_t i = 0; i < buildings.size(); ++i) {
-    const Building& part = buildings[i];
-    if (!part.is_part || part.footprint.empty()) continue;
-    auto it = grid.find(key(static_cast<long>(std::floor(part.centroid.x / cell)),
-                            static_cast<long>(std::floor(part.centroid.y / cell))));
-    if (it == grid.end()) continue;
-    for (uint32_t o : it->second) {
-      bool in = false;
-      for (const auto& poly : buildings[o].footprint) in = in || geo2::inside(poly.outer, part.centroid);
-      if (!in) continue;
-      covered[o] += part.area;
-      if (first_part[o] < 0) first_part[o] = i;  // buildings are sorted by source id
-      break;
-    }
+  for (uint32_t i : parts) {  // ascending: buildings are sorted by source id
+    if (owner[i] < 0) continue;
+    covered[owner[i]] += buildings[i].area;
+    if (first_part[owner[i]] < 0) first_part[owner[i]] = i;
   }
   long n = 0;
   for (uint32_t o = 0; o < buildings.size(); ++o) {
