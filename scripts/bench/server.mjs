@@ -11,6 +11,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { startServer } from '../../tests/support/server.mjs';
 import { buildDir, helsinkiTileset } from '../../tests/support/paths.mjs';
+import { tilesetOrigin } from '../../tests/support/tileset_origin.mjs';
 
 function arg(name, fallback) {
   const i = process.argv.indexOf(`--${name}`);
@@ -50,15 +51,6 @@ const median = (xs) => {
   return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
 };
 
-// Origin of the root frame from its ECEF translation (Bowring), for a thumbnail camera.
-function originOf(dir) {
-  const m = JSON.parse(readFileSync(path.join(dir, 'tileset.json'), 'utf8')).root.transform;
-  const [x, y, z] = [m[12], m[13], m[14]];
-  const a = 6378137, f = 1 / 298.257223563, b = a * (1 - f), e2 = f * (2 - f), ep2 = (a * a - b * b) / (b * b);
-  const p = Math.hypot(x, y), th = Math.atan2(z * a, p * b);
-  const lat = Math.atan2(z + ep2 * b * Math.sin(th) ** 3, p - e2 * a * Math.cos(th) ** 3);
-  return { lon: Math.atan2(y, x) * 180 / Math.PI, lat: lat * 180 / Math.PI };
-}
 
 const srv = await startServer({ tilesets: { bench: tilesetDir } });
 try {
@@ -82,7 +74,7 @@ try {
   const seconds = Number(process.hrtime.bigint() - t0) / 1e9;
   agent.destroy();
 
-  const { lon, lat } = originOf(tilesetDir);
+  const { lon, lat } = tilesetOrigin(tilesetDir);
   const thumbUrl = `${srv.url}/thumbnail.png?tileset=bench&lon=${lon}&lat=${lat}&height=1200&pitch=-50&w=512&h=512`;
   const first = process.hrtime.bigint();
   const cold = await request(false, thumbUrl);

@@ -13,6 +13,7 @@ import path from 'node:path';
 import { startServer } from '../../tests/support/server.mjs';
 import { buildDir, helsinkiTileset } from '../../tests/support/paths.mjs';
 import { ensureTools, glbFiles, median, rssKiB, runWrk, totalErrors } from './wrk.mjs';
+import { tilesetOrigin } from '../../tests/support/tileset_origin.mjs';
 
 function arg(name, fallback) {
   const i = process.argv.indexOf(`--${name}`);
@@ -27,14 +28,6 @@ if (!existsSync(path.join(tilesetDir, 'tileset.json'))) {
 }
 ensureTools({ wrk: 'wrk' });
 
-function originOf(dir) {
-  const m = JSON.parse(readFileSync(path.join(dir, 'tileset.json'), 'utf8')).root.transform;
-  const [x, y, z] = [m[12], m[13], m[14]];
-  const a = 6378137, f = 1 / 298.257223563, b = a * (1 - f), e2 = f * (2 - f), ep2 = (a * a - b * b) / (b * b);
-  const p = Math.hypot(x, y), th = Math.atan2(z * a, p * b);
-  const lat = Math.atan2(z + ep2 * b * Math.sin(th) ** 3, p - e2 * a * Math.cos(th) ** 3);
-  return { lon: Math.atan2(y, x) * 180 / Math.PI, lat: lat * 180 / Math.PI };
-}
 
 function timedGet(url) {
   const t0 = performance.now();
@@ -48,7 +41,7 @@ function timedGet(url) {
 
 const work = mkdtempSync(path.join(os.tmpdir(), 'merian-soak-'));
 const srv = await startServer({ tilesets: { bench: tilesetDir }, args: ['--thumbnail-cache-mb', '0'] });
-const { lon, lat } = originOf(tilesetDir);
+const { lon, lat } = tilesetOrigin(tilesetDir);
 const paths = [...glbFiles(tilesetDir).map((t) => `/tilesets/bench/${t}`), '/tilesets/bench/tileset.json'];
 const slices = [];
 let side = { thumbs: [], thumbErrors: 0, probes: [], probeErrors: 0 };

@@ -13,6 +13,7 @@ import path from 'node:path';
 import { startServer } from '../support/server.mjs';
 import { helsinkiTileset } from '../support/paths.mjs';
 import { get, parseResponses } from './http-helpers.mjs';
+import { tilesetOrigin } from '../support/tileset_origin.mjs';
 
 const HEADER_TIMEOUT_MS = 1500;
 let srv;
@@ -135,15 +136,6 @@ test('an idle keep-alive connection outlives the header deadline and is served',
   c.sock.destroy();
 });
 
-// Camera over the tileset's origin (root transform's ECEF translation, Bowring).
-function originOf(tilesetDir) {
-  const m = JSON.parse(readFileSync(path.join(tilesetDir, 'tileset.json'), 'utf8')).root.transform;
-  const [x, y, z] = [m[12], m[13], m[14]];
-  const a = 6378137, f = 1 / 298.257223563, b = a * (1 - f), e2 = f * (2 - f), ep2 = (a * a - b * b) / (b * b);
-  const p = Math.hypot(x, y), th = Math.atan2(z * a, p * b);
-  const lat = Math.atan2(z + ep2 * b * Math.sin(th) ** 3, p - e2 * a * Math.cos(th) ** 3);
-  return { lon: Math.atan2(y, x) * 180 / Math.PI, lat: lat * 180 / Math.PI };
-}
 
 test('a thumbnail flood: 503 + Retry-After beyond the queue, /healthz and tiles stay fast', async (t) => {
   const helsinki = helsinkiTileset();
@@ -154,7 +146,7 @@ test('a thumbnail flood: 503 + Retry-After beyond the queue, /healthz and tiles 
   const busy = await startServer({ tilesets: { helsinki, t: dir },
     args: ['--thumbnail-concurrency', '1', '--thumbnail-queue', '3', '--thumbnail-cache-mb', '0'] });
   try {
-    const { lon, lat } = originOf(helsinki);
+    const { lon, lat } = tilesetOrigin(helsinki);
     // Distinct views, so that no two requests share a render.
     const urls = Array.from({ length: 16 }, (_, i) => `${busy.url}/thumbnail.png?tileset=helsinki&lon=${lon}&lat=${lat}` +
       `&height=900&pitch=-50&heading=${i * 7}&w=384&h=384`);

@@ -9,6 +9,7 @@ import { PNG } from 'pngjs';
 import { startServer } from '../support/server.mjs';
 import { helsinkiTileset } from '../support/paths.mjs';
 import { get, getJson } from './http-helpers.mjs';
+import { tilesetOrigin } from '../support/tileset_origin.mjs';
 
 const helsinki = helsinkiTileset();
 const haveHelsinki = existsSync(path.join(helsinki, 'tileset.json'));
@@ -30,19 +31,6 @@ after(async () => {
   if (empty) rmSync(empty, { recursive: true, force: true });
 });
 
-// Camera over the tileset's origin: lon/lat from the root transform's ECEF
-// translation (WGS84, Bowring's formula; docs/tile-format.md, "Frames").
-function originOf(dir) {
-  const ts = JSON.parse(readFileSync(path.join(dir, 'tileset.json'), 'utf8'));
-  const m = ts.root.transform;
-  const [x, y, z] = [m[12], m[13], m[14]];
-  const a = 6378137, f = 1 / 298.257223563, b = a * (1 - f);
-  const e2 = f * (2 - f), ep2 = (a * a - b * b) / (b * b);
-  const p = Math.hypot(x, y);
-  const th = Math.atan2(z * a, p * b);
-  const lat = Math.atan2(z + ep2 * b * Math.sin(th) ** 3, p - e2 * a * Math.cos(th) ** 3);
-  return { lon: Math.atan2(y, x) * 180 / Math.PI, lat: lat * 180 / Math.PI };
-}
 
 const q = (params) => '/thumbnail.png?' + new URLSearchParams(params).toString();
 const cam = { tileset: 'empty', lon: '24.94', lat: '60.17', height: '800' };
@@ -96,7 +84,7 @@ test('Helsinki thumbnails: PNG of the asked size, cache headers, ETag/304', asyn
   }
   const health = await getJson(`${srv.url}/healthz`);
   assert.equal(health.json.thumbnails, true, health.json.thumbnails_reason);
-  const { lon, lat } = originOf(helsinki);
+  const { lon, lat } = tilesetOrigin(helsinki);
   const url = srv.url + q({ tileset: 'helsinki', lon, lat, height: 1200, pitch: -60, heading: 20, w: 320, h: 200 });
   const r = await get(url);
   assert.equal(r.status, 200, r.body.toString().slice(0, 300));
@@ -133,7 +121,7 @@ test('8 concurrent thumbnails all succeed with identical bytes', async (t) => {
     if (requireHelsinki) assert.fail(`no tileset at ${helsinki}`);
     return t.skip(`no Helsinki tileset at ${helsinki}`);
   }
-  const { lon, lat } = originOf(helsinki);
+  const { lon, lat } = tilesetOrigin(helsinki);
   const url = srv.url + q({ tileset: 'helsinki', lon, lat, height: 900, pitch: -50, w: 256, h: 256 });
   const results = await Promise.all(Array.from({ length: 8 }, () => get(url)));
   for (const r of results) assert.equal(r.status, 200, r.body.toString().slice(0, 300));
@@ -153,7 +141,7 @@ test('a full render queue answers 503 with Retry-After, and recovers', async (t)
   }
   const busy = await startServer({ tilesets: { helsinki }, args: ['--thumbnail-concurrency', '1', '--thumbnail-queue', '0'] });
   try {
-    const { lon, lat } = originOf(helsinki);
+    const { lon, lat } = tilesetOrigin(helsinki);
     const url = busy.url + q({ tileset: 'helsinki', lon, lat, height: 900, pitch: -50, w: 1024, h: 1024 });
     const results = await Promise.all(Array.from({ length: 6 }, () => get(url)));
     const codes = results.map((r) => r.status);

@@ -8,18 +8,11 @@ import path from 'node:path';
 import { startServer } from '../support/server.mjs';
 import { helsinkiTileset } from '../support/paths.mjs';
 import { get } from './http-helpers.mjs';
+import { tilesetOrigin } from '../support/tileset_origin.mjs';
 
 const helsinki = helsinkiTileset();
 const have = existsSync(path.join(helsinki, 'tileset.json'));
 
-function originOf(dir) {
-  const m = JSON.parse(readFileSync(path.join(dir, 'tileset.json'), 'utf8')).root.transform;
-  const [x, y, z] = [m[12], m[13], m[14]];
-  const a = 6378137, f = 1 / 298.257223563, b = a * (1 - f), e2 = f * (2 - f), ep2 = (a * a - b * b) / (b * b);
-  const p = Math.hypot(x, y), th = Math.atan2(z * a, p * b);
-  const lat = Math.atan2(z + ep2 * b * Math.sin(th) ** 3, p - e2 * a * Math.cos(th) ** 3);
-  return { lon: Math.atan2(y, x) * 180 / Math.PI, lat: lat * 180 / Math.PI };
-}
 
 async function counters(srv) {
   const text = (await get(`${srv.url}/metrics`)).body.toString();
@@ -33,7 +26,7 @@ test('ETag from the canonical request: 304 without a render, repeats from the ca
     if (process.env.MERIAN_HELSINKI_TILESET) assert.fail(`no tileset at ${helsinki}`);
     return t.skip('no Helsinki tileset');
   }
-  const { lon, lat } = originOf(helsinki);
+  const { lon, lat } = tilesetOrigin(helsinki);
   const q = `/thumbnail.png?tileset=helsinki&lon=${lon}&lat=${lat}&height=900&pitch=-50&w=128&h=96`;
   let srv = await startServer({ tilesets: { helsinki } });
   let etag;
