@@ -6,12 +6,13 @@
 // Writes build/bench/server.json and prints the figures.
 //   node scripts/bench/server.mjs [--requests 2000] [--thumbnails 9] [--tileset DIR]
 import http from 'node:http';
-import { mkdirSync, readdirSync, readFileSync, statSync, writeFileSync, renameSync, existsSync } from 'node:fs';
+import { mkdirSync, readFileSync, statSync, writeFileSync, renameSync, existsSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { startServer } from '../../tests/support/server.mjs';
 import { buildDir, helsinkiTileset } from '../../tests/support/paths.mjs';
 import { tilesetOrigin } from '../../tests/support/tileset_origin.mjs';
+import { glbFiles } from './wrk.mjs';
 
 function arg(name, fallback) {
   const i = process.argv.indexOf(`--${name}`);
@@ -23,16 +24,6 @@ const tilesetDir = path.resolve(arg('tileset', helsinkiTileset()));
 if (!existsSync(path.join(tilesetDir, 'tileset.json'))) {
   console.error(`bench: no tileset.json in ${tilesetDir} (run scripts/tile-helsinki.sh ${tilesetDir})`);
   process.exit(1);
-}
-
-function glbFiles(dir, rel = '') {
-  const out = [];
-  for (const e of readdirSync(path.join(dir, rel), { withFileTypes: true })) {
-    const r = path.posix.join(rel, e.name);
-    if (e.isDirectory()) out.push(...glbFiles(dir, r));
-    else if (e.name.endsWith('.glb')) out.push(r);
-  }
-  return out.sort();
 }
 
 function request(agent, url) {
