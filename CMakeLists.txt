@@ -32,18 +32,21 @@ add_subdirectory(server)
 # Every shader of shaders/ is compiled at build time (after filament): one that
 # does not compile fails the build, not a draw in the client or the renderer.
 # glslangValidator (Debian glslang-tools) takes the stage from the extension and
-# the language from `#version 300 es`; the files are self-contained
-# (shaders/README.md), so each compiles alone.
+# the language from `#version 300 es`; each stage file compiles alone once its
+# `#include "NAME.glsl"` lines are expanded (shaders/README.md "Includes";
+# cmake/shader_check.cmake).
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 file(GLOB MERIAN_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.vert ${PROJECT_SOURCE_DIR}/shaders/*.frag)
+file(GLOB MERIAN_SHADER_SNIPPETS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.glsl)
 set(MERIAN_SHADER_STAMPS)
 foreach(shader ${MERIAN_SHADERS})
   get_filename_component(name ${shader} NAME)
   set(stamp ${CMAKE_BINARY_DIR}/shader-check/${name}.ok)
   add_custom_command(OUTPUT ${stamp}
-    COMMAND ${GLSLANG_VALIDATOR} ${shader}
+    COMMAND ${CMAKE_COMMAND} -DSHADER=${shader} -DOUT=${CMAKE_BINARY_DIR}/shader-check/${name}
+            -DVALIDATOR=${GLSLANG_VALIDATOR} -P ${PROJECT_SOURCE_DIR}/cmake/shader_check.cmake
     COMMAND ${CMAKE_COMMAND} -E touch ${stamp}
-    DEPENDS ${shader}
+    DEPENDS ${shader} ${MERIAN_SHADER_SNIPPETS} ${PROJECT_SOURCE_DIR}/cmake/shader_check.cmake
     COMMENT "glslangValidator shaders/${name}"
     VERBATIM)
   list(APPEND MERIAN_SHADER_STAMPS ${stamp})

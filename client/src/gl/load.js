@@ -26,7 +26,12 @@ export async function loadPassGraph(base = '/shaders/', doFetch = (...a) => glob
   const files = new Set();
   for (const p of passGraph.passes) { files.add(p.vertex); files.add(p.fragment); }
   const shaderSources = {};
-  await Promise.all([...files].map(async (f) => { shaderSources[f] = await get(f); }));
+  const snippets = new Map();  // file → Promise of its text, fetched once
+  const snippet = (file) => {
+    if (!snippets.has(file)) snippets.set(file, get(file));
+    return snippets.get(file);
+  };
+  await Promise.all([...files].map(async (f) => { shaderSources[f] = await expandIncludes(f, await get(f), snippet); }));
   // passes.json "textures": PNGs decoded to exact RGBA bytes (no premultiplication,
   // no colour-space conversion), as stb_image gives the OSMesa runner.
   const images = {};
@@ -37,6 +42,34 @@ export async function loadPassGraph(base = '/shaders/', doFetch = (...a) => glob
     images[f] = await decodeImage(await res.blob(), `${root}${f}`);
   }));
   return { passGraph, passSchema, shaderSources, images };
+}
+
+// The include rule of shaders/README.md "Includes" (as pass_graph.cpp's
+// expand_includes): a line `#include "NAME.glsl"` (a plain file of the shader
+// folder) is replaced by that file's text; snippets include nothing themselves.
+const DIRECTIVE = '#include "';
+export async function expandIncludes(name, text, fetchSnippet) {
+  const lines = text.split('\n');
+  if (lines[lines.length - 1] === '') lines.pop();
+  let out = '';
+  for (let n = 0; n < lines.length; n++) {
+    const line = lines[n];
+    if (!line.startsWith(DIRECTIVE)) { out += `${line}\n`; continue; }
+    const where = `shader ${name}:${n + 1}: `;
+    const end = line.indexOf('"', DIRECTIVE.length);
+    const file = end < 0 ? '' : line.slice(DIRECTIVE.length, end);
+    const plain = file.length > 5 && file.endsWith('.glsl') && !/[\/\\]/.test(file) && file[0] !== '.';
+    if (!plain || /[^ \t\r]/.test(line.slice(end + 1))) throw new Error(`${where}#include takes one plain .glsl file name in quotes`);
+    let snippet;
+    try {
+      snippet = await fetchSnippet(file);
+    } catch (err) {
+      throw new Error(`${where}cannot read ${file} (${err.message})`);
+    }
+    if (snippet.startsWith(DIRECTIVE) || snippet.includes(`\n${DIRECTIVE}`)) throw new Error(`${where}${file} includes another file (snippets include nothing)`);
+    out += snippet.endsWith('\n') || snippet === '' ? snippet : `${snippet}\n`;
+  }
+  return out;
 }
 
 async function decodeImage(blob, name) {

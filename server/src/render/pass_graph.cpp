@@ -40,6 +40,37 @@ bool read_text(const std::string& path, std::string& out) {
   return true;
 }
 
+// The include rule of shaders/README.md "Includes": a line `#include "NAME.glsl"`
+// (a plain file of the shader folder) is replaced by that file's text; snippets
+// include nothing themselves. Returns "" or the reason, naming the line.
+std::string expand_includes(const std::string& shader_dir, const std::string& name, std::string& text) {
+  static const std::string kDirective = "#include \"";
+  std::string out;
+  std::istringstream lines(text);
+  std::string line;
+  for (int n = 1; std::getline(lines, line); ++n) {
+    if (line.rfind(kDirective, 0) != 0) {
+      out += line + "\n";
+      continue;
+    }
+    const std::string where = name + ":" + std::to_string(n) + ": ";
+    const std::size_t end = line.find('"', kDirective.size());
+    const std::string file = end == std::string::npos ? "" : line.substr(kDirective.size(), end - kDirective.size());
+    const bool plain = file.size() > 5 && file.compare(file.size() - 5, 5, ".glsl") == 0 &&
+                       file.find_first_of("/\\") == std::string::npos && file[0] != '.';
+    if (!plain || line.find_first_not_of(" \t\r", end + 1) != std::string::npos)
+      return where + "#include takes one plain .glsl file name in quotes";
+    std::string snippet;
+    if (!read_text(shader_dir + "/" + file, snippet)) return where + "cannot read " + shader_dir + "/" + file;
+    if (snippet.find("\n" + kDirective) != std::string::npos || snippet.rfind(kDirective, 0) == 0)
+      return where + file + " includes another file (snippets include nothing)";
+    out += snippet;
+    if (!snippet.empty() && snippet.back() != '\n') out += "\n";
+  }
+  text = std::move(out);
+  return "";
+}
+
 }  // namespace
 
 const json* style_lookup(const json& style, const std::string& path) {
@@ -142,6 +173,7 @@ Result<PassGraph> parse_pass_graph(const json& doc, const std::string& shader_di
   for (const auto& f : files) {
     std::string text;
     if (!read_text(shader_dir + "/" + f, text)) return R::failure("shader " + shader_dir + "/" + f + ": cannot read");
+    if (const std::string why = expand_includes(shader_dir, f, text); !why.empty()) return R::failure("shader " + why);
     g.sources[f] = std::move(text);
   }
   for (const auto& f : images) {
