@@ -1,16 +1,53 @@
 // The shadow-volume primitive of a .glb (docs/tile-format.md "Shadow-volume
 // primitive"): Draco with the main primitive's quantisation rule. Nothing
 // beside the Draco buffer indexes its vertices, so Draco may reorder freely.
+// The accessors' counts and POSITION bounds are those of the decoded mesh,
+// found without decoding it: the counts from the encoder, the bounds through
+// Draco's own quantiser (decoding took a third of this primitive's time).
 #include <algorithm>
 
-#include <draco/compression/decode.h>
+#include <draco/attributes/attribute_quantization_transform.h>
 #include <draco/compression/encode.h>
+#include <draco/core/quantization_utils.h>
 #include <draco/mesh/mesh.h>
 
 #include "gltf_enums.h"
 #include "merian/shadow_volume.h"
 
 namespace merian {
+namespace {
+
+// The bounds of the positions a decoder gives back (glTF 2.0 §5.1.1: min/max
+// of the decoded values): the points of every face edgebreaker keeps (three
+// distinct position values, draco::CornerTable::IsDegenerated; points on no
+// such face are not encoded), each quantised and dequantised with the float
+// operations of draco::AttributeQuantizationTransform, in the same order.
+void decoded_bounds(const draco::Mesh& dm, int pos_id, int bits, float lo[3], float hi[3]) {
+  const draco::PointAttribute& pa = *dm.attribute(pos_id);
+  draco::AttributeQuantizationTransform qt;
+  qt.ComputeParameters(pa, bits);
+  const float max_q = static_cast<float>((1u << bits) - 1);
+  draco::Quantizer quantizer;
+  quantizer.Init(qt.range(), static_cast<int32_t>(max_q));
+  draco::Dequantizer dequantizer;
+  dequantizer.Init(qt.range(), static_cast<int32_t>(max_q));
+  for (int k = 0; k < 3; ++k) lo[k] = 1e30f, hi[k] = -1e30f;
+  for (draco::FaceIndex f(0); f < dm.num_faces(); ++f) {
+    const auto& face = dm.face(f);
+    const draco::AttributeValueIndex a = pa.mapped_index(face[0]), b = pa.mapped_index(face[1]), c = pa.mapped_index(face[2]);
+    if (a == b || b == c || a == c) continue;
+    for (const draco::AttributeValueIndex& v : {a, b, c}) {
+      float p[3];
+      pa.GetValue(v, p);
+      for (int k = 0; k < 3; ++k) {
+        const float d = dequantizer.DequantizeFloat(quantizer.QuantizeFloat(p[k] - qt.min_value(k))) + qt.min_value(k);
+        lo[k] = std::min(lo[k], d), hi[k] = std::max(hi[k], d);
+      }
+    }
+  }
+}
+
+}  // namespace
 
 nlohmann::json write_shadow_primitive(const Mesh& s, int position_bits, int normal_bits, int speed,
                                       nlohmann::json& views, nlohmann::json& accessors,
@@ -43,6 +80,7 @@ nlohmann::json write_shadow_primitive(const Mesh& s, int position_bits, int norm
   enc.SetAttributeQuantization(draco::GeometryAttribute::NORMAL, normal_bits);
   enc.SetSpeedOptions(speed, speed);
   enc.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
+  enc.SetTrackEncodedProperties(true);
   draco::EncoderBuffer eb;
   if (auto st = enc.EncodeMeshToBuffer(dm, &eb); !st.ok()) {
     error = std::string("shadow volume draco encode: ") + st.error_msg();
@@ -53,32 +91,19 @@ nlohmann::json write_shadow_primitive(const Mesh& s, int position_bits, int norm
   const int view = static_cast<int>(views.size() - 1);
   bin.insert(bin.end(), eb.data(), eb.data() + eb.size());
 
-  // Edgebreaker may split points at non-manifold spots: counts and POSITION
-  // min/max (glTF 2.0 §5.1.1) come from decoding what was written.
-  draco::DecoderBuffer db;
-  db.Init(eb.data(), eb.size());
-  draco::Decoder dec;
-  auto decoded = dec.DecodeMeshFromBuffer(&db);
-  if (!decoded.ok()) {
-    error = "shadow volume: draco decode of own output failed";
-    return nullptr;
-  }
-  const draco::Mesh& d = *decoded.value();
-  const auto* pa = d.GetAttributeByUniqueId(dm.attribute(pos_id)->unique_id());
-  float lo[3] = {1e30f, 1e30f, 1e30f}, hi[3] = {-1e30f, -1e30f, -1e30f};
-  for (draco::PointIndex p(0); p < d.num_points(); ++p) {
-    float v[3];
-    pa->ConvertValue<float>(pa->mapped_index(p), 3, v);
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], v[k]), hi[k] = std::max(hi[k], v[k]);
-  }
-  const std::size_t np = d.num_points();
+  // Edgebreaker may split points at non-manifold spots and drops degenerate
+  // faces: the counts are the encoder's account of what it wrote.
+  const std::size_t np = enc.num_encoded_points();
+  const std::size_t nf = enc.num_encoded_faces();
+  float lo[3], hi[3];
+  decoded_bounds(dm, pos_id, position_bits, lo, hi);
   const int a0 = static_cast<int>(accessors.size());
   accessors.push_back({{"componentType", gltf_enum::component_f32}, {"count", np}, {"type", "VEC3"},
                        {"min", {lo[0], lo[1], lo[2]}}, {"max", {hi[0], hi[1], hi[2]}}});
   accessors.push_back({{"componentType", gltf_enum::component_f32}, {"count", np}, {"type", "VEC3"}});
   // UINT16 as Draco stores it (KHR_draco_mesh_compression: the accessor matches the decoded data).
   accessors.push_back({{"componentType", gltf_enum::component_u16}, {"count", np}, {"type", "SCALAR"}});
-  accessors.push_back({{"componentType", np <= 65535 ? gltf_enum::component_u16 : gltf_enum::component_u32}, {"count", 3 * d.num_faces()}, {"type", "SCALAR"}});
+  accessors.push_back({{"componentType", np <= 65535 ? gltf_enum::component_u16 : gltf_enum::component_u32}, {"count", 3 * nf}, {"type", "SCALAR"}});
   return {{"attributes", {{"POSITION", a0}, {"NORMAL", a0 + 1}, {"_FEATURE_ID_0", a0 + 2}}},
           {"indices", a0 + 3},
           {"mode", gltf_enum::mode_triangles},
