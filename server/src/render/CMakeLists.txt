@@ -4,7 +4,16 @@ find_package(GeographicLib REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(ZLIB REQUIRED)
 
+# The CSS colour keywords of color() are client/src/style/css_colors.json, compiled in.
+file(READ ${PROJECT_SOURCE_DIR}/client/src/style/css_colors.json MERIAN_CSS_COLORS)
+configure_file(css_color.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/css_color.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/client/src/style/css_colors.json)
+
 add_library(merian_render STATIC
+  ${CMAKE_CURRENT_BINARY_DIR}/css_color.cpp
+  feature_style.cpp
+  style_expr_eval.cpp
+  style_expr_parse.cpp
   camera.cpp
   offscreen.cpp
   pass_graph.cpp
