@@ -9,7 +9,7 @@ namespace merian::render {
 namespace {
 
 TEST(RenderStyle, ShippedStylesAreValid) {
-  for (const char* name : {"default", "two-tone"}) {
+  for (const char* name : {"default", "two-tone", "strokes", "shadows", "hatched"}) {
     auto errors = validate_style(test::style(name));
     EXPECT_TRUE(errors.empty()) << name << ": " << (errors.empty() ? "" : errors[0]);
   }

@@ -1,14 +1,14 @@
 // A JSON Schema (draft 7) validator for the keywords merian's schemas use
 // (shaders/passes.schema.json): type, enum, const, properties, required,
 // additionalProperties, propertyNames, minProperties, maxProperties, items,
-// minItems, maxItems, minimum, maximum, pattern, allOf, if/then/else and local
+// minItems, maxItems, minimum, maximum, exclusiveMinimum, pattern, allOf, if/then/else and local
 // $ref to #/definitions. A schema using any other keyword is refused, so a
 // schema can never say more than this file checks. Runs in node and the browser;
 // the C++ runner checks the same schemas with valijson (server/src/render/pass_schema.cpp).
 
 const ANNOTATIONS = new Set(['$schema', '$comment', '$id', 'title', 'description', 'definitions', 'default', 'examples']);
 const KEYWORDS = new Set(['type', 'enum', 'const', 'properties', 'required', 'additionalProperties', 'propertyNames',
-  'minProperties', 'maxProperties', 'items', 'minItems', 'maxItems', 'minimum', 'maximum', 'pattern', 'allOf',
+  'minProperties', 'maxProperties', 'items', 'minItems', 'maxItems', 'minimum', 'maximum', 'exclusiveMinimum', 'pattern', 'allOf',
   'if', 'then', 'else', '$ref']);
 
 // RFC 6901 escaping of one pointer segment.
@@ -77,6 +77,7 @@ export function schemaErrors(rootSchema, value) {
     if (typeof v === 'number') {
       if (schema.minimum !== undefined && v < schema.minimum) fail(path, `must be at least ${schema.minimum}, is ${v}`);
       if (schema.maximum !== undefined && v > schema.maximum) fail(path, `must be at most ${schema.maximum}, is ${v}`);
+      if (schema.exclusiveMinimum !== undefined && v <= schema.exclusiveMinimum) fail(path, `must be greater than ${schema.exclusiveMinimum}, is ${v}`);
     }
     if (Array.isArray(v)) {
       if (schema.minItems !== undefined && v.length < schema.minItems) fail(path, `must have at least ${schema.minItems} items, has ${v.length}`);

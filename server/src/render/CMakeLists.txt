@@ -7,7 +7,11 @@ find_package(ZLIB REQUIRED)
 # The CSS colour keywords of color() are client/src/style/css_colors.json, compiled in.
 file(READ ${PROJECT_SOURCE_DIR}/client/src/style/css_colors.json MERIAN_CSS_COLORS)
 configure_file(css_color.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/css_color.cpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/client/src/style/css_colors.json)
+# The style schema likewise (client/src/gl/style.js imports the same file).
+file(READ ${PROJECT_SOURCE_DIR}/client/src/style/style.schema.json MERIAN_STYLE_SCHEMA)
+configure_file(style.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/style.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/client/src/style/css_colors.json ${PROJECT_SOURCE_DIR}/client/src/style/style.schema.json)
 
 add_library(merian_render STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/css_color.cpp
@@ -20,7 +24,7 @@ add_library(merian_render STATIC
   pass_runner.cpp
   pass_schema.cpp
   png.cpp
-  style.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/style.cpp
   thumbnail.cpp
   tile_mesh.cpp
   tileset.cpp)
