@@ -104,7 +104,7 @@ add_library(merian_cli STATIC src/cli/option_table.cpp)
 target_include_directories(merian_cli PUBLIC include)
 merian_target(merian_cli)
 
-add_executable(merian-tiler src/cli/main.cpp src/cli/options.cpp)
+add_executable(merian-tiler src/cli/main.cpp src/cli/options.cpp src/cli/progress.cpp)
 target_link_libraries(merian-tiler PRIVATE merian_tiler_core merian_cli)
 merian_target(merian-tiler)
 

@@ -7,6 +7,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "merian/exit_codes.h"
 #include "run_helpers.h"
@@ -96,4 +99,57 @@ TEST(Cli, ReplacesAPreviousOutputAndInspects) {
   EXPECT_EQ(j["properties"]["properties"]["source_id"][0], "closed");
   EXPECT_FALSE(j["primitives"][0]["outline"].empty());
   EXPECT_EQ(r.out, merian::canonical_json(j));  // canonical: sorted keys, fixed layout
+}
+
+// --progress json: one JSON object a line on stderr, for batch logs; each stage
+// starts and ends with a line, `done` and `buildings_done` never go back, and the
+// leaves end with every building done.
+TEST(Cli, ProgressJsonLines) {
+  const std::string out = merian::test::fresh_dir("cli-progress");
+  const std::string cmd = std::string(MERIAN_TILER_BIN) + " " + fixture("building_parts") + " --max-features-per-tile 1 -o " +
+                          out + " --progress json 2>&1 >/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string err;
+  char buf[4096];
+  for (std::size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) err.append(buf, n);
+  ASSERT_EQ(pclose(p), 0) << err;
+  std::vector<nlohmann::json> lines;
+  std::istringstream in(err);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("merian-tiler: ", 0) == 0) continue;  // the summary
+    auto j = nlohmann::json::parse(line, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << "not JSON: " << line;
+    lines.push_back(j);
+  }
+  std::vector<std::string> stages;
+  for (const auto& j : lines)
+    if (stages.empty() || stages.back() != j["stage"]) stages.push_back(j["stage"]);
+  EXPECT_EQ(stages, (std::vector<std::string>{"read", "tiles", "write"}));
+  std::size_t tiles = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const auto& j = lines[i];
+    for (const char* k : {"done", "total", "buildings_done", "buildings_total", "elapsed_s", "eta_s"})
+      EXPECT_TRUE(j.contains(k)) << k << " in " << j.dump();
+    EXPECT_LE(j["done"], j["total"]);
+    EXPECT_LE(j["buildings_done"], j["buildings_total"]);
+    if (i > 0 && lines[i - 1]["stage"] == j["stage"]) {
+      EXPECT_GE(j["done"], lines[i - 1]["done"]);
+      EXPECT_GE(j["buildings_done"], lines[i - 1]["buildings_done"]);
+    }
+    if (j["stage"] == "tiles") tiles = j["total"];
+  }
+  EXPECT_GT(tiles, 1u);  // one building a tile: more than one leaf
+  const auto last_tiles = *std::find_if(lines.rbegin(), lines.rend(), [](const auto& j) { return j["stage"] == "tiles"; });
+  EXPECT_EQ(last_tiles["done"], last_tiles["total"]);
+  EXPECT_EQ(last_tiles["buildings_done"], last_tiles["buildings_total"]);
+  EXPECT_EQ(last_tiles["eta_s"], 0);
+  std::ifstream report(out + "/report.json");
+  const auto counts = nlohmann::json::parse(report)["counts"];
+  EXPECT_EQ(last_tiles["total"], counts["tiles"]);
+  EXPECT_EQ(lines.back()["stage"], "write");
+}
+
+TEST(Cli, ProgressModeIsChecked) {
+  EXPECT_EQ(sh(fixture("building_parts") + " -o " + merian::test::fresh_dir("cli-progress-bad") + " --progress loud").code,
+            merian::kExitArgs);
 }

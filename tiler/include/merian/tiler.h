@@ -45,8 +45,18 @@ struct Prepared {
 };
 Result<Prepared> prepare(const TilerOptions& opt);
 
-// Progress callback: (stage, done, total).
-using Progress = std::function<void(const char*, std::size_t, std::size_t)>;
+// One progress report of a run: the stage ("read" once the buildings are
+// prepared, "tiles" per leaf, "levels" per generalized inner tile, "write" once
+// the output is in place), its tiles done of total, the buildings in the
+// leaves done so far of all buildings, and the seconds since the run and the
+// stage started. Reports of one stage come in order of `done`.
+struct ProgressEvent {
+  const char* stage = "";
+  std::size_t done = 0, total = 0;
+  std::size_t buildings_done = 0, buildings_total = 0;
+  double elapsed_s = 0, stage_elapsed_s = 0;
+};
+using Progress = std::function<void(const ProgressEvent&)>;
 
 Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress = {});
 

@@ -1,6 +1,4 @@
 // merian-tiler: OSM / GeoJSON buildings → Draco 3D Tiles 1.1 (see --help).
-#include <unistd.h>
-
 #include <cstdio>
 #include <iostream>
 
@@ -62,13 +60,7 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
 
-  const bool tty = !a.quiet && isatty(STDERR_FILENO);
-  Progress progress;
-  if (tty)
-    progress = [](const char* stage, std::size_t done, std::size_t total) {
-      std::fprintf(stderr, "\r%-8s %zu/%zu   ", stage, done, total);
-      if (done == total) std::fputc('\n', stderr);
-    };
+  const Progress progress = make_progress(a.quiet ? ProgressMode::none : a.progress, stderr);
   install_interrupt_handler();
   auto r = run_tiler(a.tiler, progress);
   for (const auto& w : r.warnings) std::cerr << "merian-tiler: warning: " << w << "\n";

@@ -90,7 +90,14 @@ const std::vector<Opt>& table() {
        num(100, 1e9, &O::generalize, &GeneralizeOptions::cells, &CellOptions::max_cell_area),
        dflt(&O::generalize, &GeneralizeOptions::cells, &CellOptions::max_cell_area)},
       {"Run", "threads", 'j', "N", "worker threads (default: one per CPU)", num(1, 256, &O::threads)},
-      {"Run", "quiet", 'q', nullptr, "no progress on the terminal", set_true(&CliArgs::quiet)},
+      {"Run", "quiet", 'q', nullptr, "no progress and no summary on stderr", set_true(&CliArgs::quiet)},
+      {"Run", "progress", 0, "MODE",
+       "progress on stderr: auto (a line on a terminal, else none), terminal, json (JSON lines for batch logs: "
+       "stage, done/total tiles, buildings_done/total, elapsed_s, eta_s), none",
+       [](CliArgs& a, const std::string& v, const fs::path&) -> std::string {
+         if (!parse_progress_mode(v, a.progress)) return "expects auto, terminal, json or none, got '" + v + "'";
+         return {};
+       }},
       {"Run", "help", 'h', nullptr, "this text", set_true(&CliArgs::help)},
       {"Run", "version", 0, nullptr, "print the version", set_true(&CliArgs::version)},
   };

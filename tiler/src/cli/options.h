@@ -6,12 +6,14 @@
 
 #include "merian/option_table.h"
 #include "merian/tiler.h"
+#include "progress.h"
 
 namespace merian {
 
 struct CliArgs {
   TilerOptions tiler;
   bool help = false, version = false, quiet = false;
+  ProgressMode progress = ProgressMode::automatic;  // --progress; --quiet is none
   std::string inspect;  // `merian-tiler inspect TILE.glb`
   // `merian-tiler replicate N IN OUT`: scale test data (replicate_osm)
   std::string replicate_in, replicate_out;

@@ -55,12 +55,28 @@ LeafOut encode(const TileNode& leaf, BuiltTile t, const TilerOptions& opt) {
   return out;
 }
 
+// Reports a stage's progress with the run's clock; `base` holds the stage and
+// its totals (and, for the levels, every building already done).
+struct StageClock {
+  const Progress& progress;
+  ProgressEvent base;
+  Clock::time_point run_start, stage_start = Clock::now();
+  void report(std::size_t done, std::size_t buildings_done) const {
+    if (!progress) return;
+    ProgressEvent e = base;
+    e.done = done, e.buildings_done += buildings_done;
+    e.elapsed_s = ms_since(run_start) / 1000, e.stage_elapsed_s = ms_since(stage_start) / 1000;
+    progress(e);
+  }
+};
+
 // Stages 9-10 for every tile of `leaves` (`build` makes one); threads pick tiles in turn.
 template <class Build>
 std::vector<LeafOut> build_leaves(const std::vector<TileNode*>& leaves, const std::vector<Building>& buildings,
-                                  const TilerOptions& opt, const Progress& progress, const char* label, Build build) {
+                                  const TilerOptions& opt, const StageClock& clock, Build build) {
   std::vector<LeafOut> outs(leaves.size());
-  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<std::size_t> next{0};
+  std::size_t done = 0, buildings_done = 0;
   unsigned nthreads = opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
   nthreads = std::min<unsigned>(nthreads, std::max<std::size_t>(1, leaves.size()));
   std::mutex progress_mutex;
@@ -75,11 +91,9 @@ std::vector<LeafOut> build_leaves(const std::vector<TileNode*>& leaves, const st
     for (std::size_t k; (k = next++) < leaves.size();) {
       const std::size_t i = order[k];
       outs[i] = encode(*leaves[i], build(*leaves[i]), opt);
-      const std::size_t d = ++done;
-      if (progress) {
-        std::lock_guard lock(progress_mutex);
-        progress(label, d, leaves.size());
-      }
+      std::lock_guard lock(progress_mutex);
+      if (leaves[i]->leaf()) buildings_done += leaves[i]->buildings.size();
+      clock.report(++done, buildings_done);
     }
   };
   std::vector<std::thread> pool;
@@ -130,8 +144,17 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
 
   // ---- 9-10: build_tile and encode, per leaf
   const std::vector<TileNode*> leaves = tile_leaves(P.root);
+  ProgressEvent totals;
+  totals.total = leaves.size();
+  for (const TileNode* l : leaves) totals.buildings_total += l->buildings.size();
+  auto stage = [&](const char* name, std::size_t total, std::size_t buildings_before = 0) {
+    ProgressEvent e = totals;
+    e.stage = name, e.total = total, e.buildings_done = buildings_before;
+    return StageClock{progress, e, t_start};
+  };
+  stage("read", leaves.size()).report(0, 0);
   const auto t_leaves = Clock::now();
-  std::vector<LeafOut> outs = build_leaves(leaves, buildings, opt, progress, "tiles",
+  std::vector<LeafOut> outs = build_leaves(leaves, buildings, opt, stage("tiles", leaves.size()),
                                            [&](const TileNode& n) { return build_tile(n, buildings, opt); });
   const double leaves_wall = ms_since(t_leaves);
 
@@ -146,7 +169,7 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
     cells_ms = ms_since(tc);
     inner_nodes(P.root, inner);
     const auto ti = Clock::now();
-    inner_outs = build_leaves(inner, buildings, opt, progress, "levels",
+    inner_outs = build_leaves(inner, buildings, opt, stage("levels", inner.size(), totals.buildings_total),
                               [&](const TileNode& n) { return build_generalized_tile(n, buildings, cells, opt); });
     inner_wall = ms_since(ti);
   }
@@ -257,6 +280,7 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   if (auto g = check_replacement(opt.output, counts.buildings_out, opt.allow_shrink); !g.ok())
     return fail(RunError::shrink, g.errors.front());
   if (auto c = dir.value->commit(); !c.ok()) return fail(RunError::write, c.errors.front());
+  stage("write", leaves.size()).report(leaves.size(), totals.buildings_total);
   res.value->report = std::move(report);
   return res;
 }
