@@ -66,6 +66,7 @@ add_library(merian_tiler_core STATIC
   src/generalize/geometric_error.cpp
   src/generalize/landmark_rule.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/landmark_rule_default.cpp
+  src/model/ground.cpp
   src/model/footprint_repair.cpp
   src/model/heights.cpp
   src/model/building.cpp

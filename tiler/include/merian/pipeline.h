@@ -2,6 +2,7 @@
 // the order a run (tiler.h run_tiler) chains them:
 //
 //   read → frame → repair → heights      per source object (build_building)
+//   → ground                              the ground (merian/ground.h): the plane z = 0
 //   → parts → landmarks → party walls     over all buildings
 //   → partition                           quadtree of leaves
 //   → build_tile                          per leaf: model (roofs / prisms / landmarks),
@@ -20,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "merian/ground.h"
 #include "merian/model.h"
 #include "merian/result.h"
 #include "merian/shadow_volume.h"
@@ -172,6 +174,11 @@ void resolve_heights(const Tags& tags, const HeightOptions& opt, Building& b,
 Building build_building(const SourceBuilding& src, const Frame& frame,
                         const RepairOptions& ropt, const HeightOptions& hopt,
                         Counters& invalid_tags);
+
+// ---- 4b ground (merian/ground.h, src/model/ground.cpp), over all footprints
+// The one ground every later stage stands things on (docs/tile-format.md
+// "Ground"): the plane z = 0 (Ground{}) until a DEM gives a heightfield; the
+// queries ground_height, ground_has_data and ground_range are in ground.h.
 
 // ---- 5 parts, 6 landmarks, 7 party walls (src/model), over all buildings ---
 

@@ -32,6 +32,7 @@ struct Prepared {
   SourceData source;  // buildings moved out; inputs and incomplete kept
   std::size_t source_buildings = 0;
   Frame frame;
+  Ground ground;  // the ground of the run (merian/ground.h): the plane z = 0 without --dem
   std::vector<Building> buildings;  // sorted by source id
   TileNode root;
   Counters invalid_tags;
