@@ -1,12 +1,14 @@
 #version 300 es
 // G-buffer pass, vertex stage. Attribute locations are part of the drawable
 // contract (client/src/gl/README.md): 0 position, 1 normal, 2 feature id,
-// 3 roof colour (RGBA8 normalized: the feature's roof_colour on roof vertices,
-// alpha 1 there, else 0; docs/rendering.md "Roof colours").
+// 3 style colour (RGBA8 normalized: the feature style's color, or roofColor on roof
+// vertices; alpha the weight over the palette), 4 style flags (x: shown);
+// docs/styling.md "In the passes".
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in float a_feature_id;
-layout(location = 3) in vec4 a_roof_colour;
+layout(location = 3) in vec4 a_style_colour;
+layout(location = 4) in vec4 a_style_flags;
 
 uniform mat4 u_model_view;   // tile → root frame → view, composed in double on the CPU
 uniform mat4 u_projection;
@@ -14,7 +16,8 @@ uniform mat4 u_projection;
 out vec3 v_normal;           // view space
 out float v_depth;           // linear view depth, metres
 flat out uint v_feature;
-out vec4 v_roof_colour;
+out vec4 v_style_colour;
+flat out float v_show;
 
 void main() {
   vec4 p = u_model_view * vec4(a_position, 1.0);
@@ -23,6 +26,7 @@ void main() {
   v_normal = mat3(u_model_view) * a_normal;
   v_depth = -p.z;
   v_feature = uint(a_feature_id + 0.5);
-  v_roof_colour = a_roof_colour;
+  v_style_colour = a_style_colour;
+  v_show = a_style_flags.x;
   gl_Position = u_projection * p;
 }

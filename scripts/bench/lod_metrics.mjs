@@ -23,7 +23,7 @@ export function maskStyle(base) {
   s.fog = { color: [0, 0, 1], start: 1e9, end: 2e9 };
   s.edges = { ...s.edges, strength: 0 };
   if (s.strokes) s.strokes = { ...s.strokes, weight: 0 };
-  if (s.thematic) s.thematic = { ...s.thematic, roof_colour: 0 };
+  delete s.features;  // no feature colours: buildings stay pure red
   delete s.shadows;
   return s;
 }

@@ -2,7 +2,7 @@
 // one (tests/server/render_style_cases.json, render_style.test.cpp).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
+import { readdirSync, readFileSync } from 'node:fs';
 import path from 'node:path';
 import { validateStyle } from '../../client/src/gl/style.js';
 import { repoRoot } from '../support/paths.mjs';
@@ -21,7 +21,9 @@ function mergePatch(target, patch) {
 }
 
 test('shipped styles are valid', () => {
-  for (const name of ['default', 'two-tone', 'strokes', 'shadows', 'hatched']) assert.deepEqual(validateStyle(read(`config/styles/${name}.json`)), [], name);
+  const names = readdirSync(path.join(repoRoot, 'config/styles')).filter((f) => f.endsWith('.json'));
+  assert.ok(names.length >= 8);
+  for (const f of names) assert.deepEqual(validateStyle(read(`config/styles/${f}`)), [], f);
 });
 
 test('bad styles are rejected naming the field, as in C++', () => {

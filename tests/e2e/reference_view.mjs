@@ -11,5 +11,9 @@ export const REFERENCE_VIEWS = [
   // the sun of a midsummer evening (time=: NREL SPA in JS and in C++), long shadows
   { name: 'hatched-north', style: 'hatched', camera: REFERENCE_CAMERA, ...REFERENCE_SIZE },
   { name: 'shadows-evening', style: 'shadows', camera: REFERENCE_CAMERA, time: '2026-06-21T20:15+03:00', ...REFERENCE_SIZE },
+  // the shipped feature styles (docs/styling.md): thematic colour from the tiles' metadata
+  { name: 'by-use-north', style: 'by-use', camera: REFERENCE_CAMERA, ...REFERENCE_SIZE },
+  { name: 'landmarks-north', style: 'landmarks', camera: REFERENCE_CAMERA, ...REFERENCE_SIZE },
+  { name: 'planning-north', style: 'planning', camera: REFERENCE_CAMERA, ...REFERENCE_SIZE },
   { name: 'two-tone-south', style: 'two-tone', camera: { lon: 24.9455, lat: 60.1775, height: 600, heading: 185, pitch: -50, fov: 50 }, width: 480, height: 360 },
 ];

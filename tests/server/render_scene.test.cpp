@@ -9,6 +9,7 @@
 
 #include "offscreen.h"
 #include "png.h"
+#include "feature_attributes.h"
 #include "render_test_util.h"
 #include "tile_mesh.h"
 
@@ -94,20 +95,34 @@ TEST(RenderScene, BoxCoversItsProjectionAndNothingElse) {
   EXPECT_LT(alpha[3], 0.5f);
 }
 
-// Thematic roof colour (docs/rendering.md "Roof colours"): the box's top tagged
-// roof with roof_colour #ff0000 takes it by the style's weight; walls keep the
-// palette.
-TEST(RenderScene, RoofColourWeightedIntoTheBaseColour) {
-  for (double weight : {1.0, 0.0}) {
-    Scene s;
+// Thematic roof colour by a feature style (docs/styling.md "In the passes"): the box's
+// top, tagged roof, of a feature whose roof_colour is #ff0000 takes it by the rule's
+// alpha; walls keep the palette. With show false the box is not drawn at all.
+struct StyledBox {
+  Scene s;
+  explicit StyledBox(const nlohmann::json& features) {
     std::vector<uint8_t> surfaces;
     std::vector<uint32_t> fids;
     for (size_t v = 0; v < s.mesh_data.feature_ids.size(); ++v) {
       surfaces.push_back(s.mesh_data.normals[3 * v + 2] > 0.5f ? 2 : s.mesh_data.normals[3 * v + 2] < -0.5f ? 0 : 1);
       fids.push_back(0);
     }
-    append_roof_colours(fids.size(), surfaces, fids, nlohmann::json::array({"#ff0000"}), s.mesh_data.roof_colours);
-    s.style["thematic"] = {{"roof_colour", weight}};
+    auto compiled = style::compile_feature_style(features, "test");
+    EXPECT_TRUE(compiled.errors.empty());
+    const nlohmann::json properties = {{"roof_colour", {"#ff0000"}}, {"height", {20.0}}};
+    auto a = feature_attributes(fids.size(), surfaces, fids, properties, compiled.style);
+    EXPECT_TRUE(a.errors.empty());
+    s.mesh_data.style_colours = a.colours;
+    s.mesh_data.style_flags = a.flags;
+    s.style["features"] = features;
+  }
+};
+
+TEST(RenderScene, RoofColourRuleWeightedIntoTheBaseColour) {
+  for (double weight : {1.0, 0.0}) {
+    const std::string rule = "color(${roof_colour}, " + std::to_string(weight) + ")";
+    StyledBox box(nlohmann::json::parse(R"({"roofColor": {"conditions": [["${roof_colour} !== ''", ")" + rule + R"("]]}})"));
+    Scene& s = box.s;
     s.render();
     if (HasFatalFailure()) return;
     const auto col = s.gl->runner().read_float("gb_color", 4);
@@ -122,6 +137,22 @@ TEST(RenderScene, RoofColourWeightedIntoTheBaseColour) {
     const glm::dvec3 want = weight > 0 ? glm::dvec3(1, 0, 0) : palette;
     EXPECT_LT(glm::length(top - want), 0.02) << "weight " << weight;
     EXPECT_LT(glm::length(west - palette), 0.02) << "weight " << weight << ": walls keep the palette";
+  }
+}
+
+TEST(RenderScene, ShowFalseHidesTheFeature) {
+  for (bool shown : {true, false}) {
+    nlohmann::json features;
+    features["show"] = shown ? "${height} > 10" : "${height} > 30";
+    StyledBox box(features);
+    Scene& s = box.s;
+    s.render();
+    if (HasFatalFailure()) return;
+    const auto ids = s.gl->runner().read_uint("gb_feature", 2);
+    size_t covered = 0;
+    for (size_t i = 1; i < ids.size(); i += 2) covered += ids[i] != 0;
+    if (shown) EXPECT_GT(covered, 1000u);
+    else EXPECT_EQ(covered, 0u) << "a hidden feature leaves no G-buffer pixel";
   }
 }
 

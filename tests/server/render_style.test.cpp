@@ -2,6 +2,8 @@
 // with an error naming the broken field.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "render_test_util.h"
 #include "style.h"
 
@@ -9,10 +11,14 @@ namespace merian::render {
 namespace {
 
 TEST(RenderStyle, ShippedStylesAreValid) {
-  for (const char* name : {"default", "two-tone", "strokes", "shadows", "hatched"}) {
-    auto errors = validate_style(test::style(name));
-    EXPECT_TRUE(errors.empty()) << name << ": " << (errors.empty() ? "" : errors[0]);
+  size_t n = 0;
+  for (const auto& f : std::filesystem::directory_iterator(test::source_dir() + "/config/styles")) {
+    if (f.path().extension() != ".json") continue;
+    auto errors = validate_style(test::style(f.path().stem().string()));
+    EXPECT_TRUE(errors.empty()) << f.path() << ": " << (errors.empty() ? "" : errors[0]);
+    ++n;
   }
+  EXPECT_GE(n, 8u);
 }
 
 TEST(RenderStyle, BadStylesAreRejectedNamingTheField) {

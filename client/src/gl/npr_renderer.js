@@ -6,7 +6,8 @@ import { ScenePass } from './scene_pass.js';
 import { FullscreenPass } from './fullscreen_pass.js';
 import { EdgesPass } from './edges_pass.js';
 import { validateStyle } from './style.js';
-import { uploadPrimitive, disposeDrawable } from './upload.js';
+import { uploadPrimitive, disposeDrawable, styleDrawable } from './upload.js';
+import { compileFeatureStyle } from '../style/feature_style.js';
 import { loadPassGraph } from './load.js';
 import { passGraphFailure } from './pass_graph.js';
 
@@ -35,11 +36,12 @@ class NprRenderer {
       throw new Error('createNprRenderer: WebGL2 extension EXT_float_blend (blending into float targets) is missing');
     }
     this.gl = gl;
-    // a drawable without a roof-colour array reads this constant: no roof colour
-    // (the GL default, (0, 0, 0, 1), would paint it black)
+    // a drawable without style arrays reads these constants: the palette's colour
+    // (the GL default, (0, 0, 0, 1), would paint it black) and shown
     gl.vertexAttrib4f(3, 0, 0, 0, 0);
+    gl.vertexAttrib4f(4, 1, 0, 0, 0);
     this.graph = passGraph;
-    this.style = checkedStyle(style);
+    this.setStyle(style);
     this.targets = new Targets(gl, passGraph.targets);
     this.passes = passGraph.passes.map((desc) => new PASS_TYPES[desc.type](gl, desc, shaderSources, this.targets, images));
   }
@@ -50,6 +52,25 @@ class NprRenderer {
 
   setStyle(style) {
     this.style = checkedStyle(style);
+    // the feature style, compiled once (validateStyle has refused a malformed one)
+    const key = JSON.stringify(this.style.features ?? null);
+    if (key !== this.featureKey) {
+      this.featureKey = key;
+      this.featureStyle = this.style.features ? compileFeatureStyle(this.style.features, this.style.name ?? '').style : null;
+      this.styleWarnings = [];
+    }
+  }
+
+  // Evaluation failures of the feature style (docs/styling.md): the feature keeps the
+  // defaults; the first failure of each drawable is kept here and logged once.
+  styleDrawables(drawables) {
+    for (const d of drawables) {
+      if (!d || d.styleKey === this.featureKey) continue;
+      for (const e of styleDrawable(this.gl, d, this.featureStyle, this.featureKey)) {
+        if (this.styleWarnings.length === 0) console.warn(`merian: drawable ${d.id}: ${e}`);
+        this.styleWarnings.push(`drawable ${d.id}: ${e}`);
+      }
+    }
   }
 
   createDrawable({ id = 0, content, matrix = null }) {
@@ -67,6 +88,7 @@ class NprRenderer {
     this.setSize(camera.width, camera.height);
     gl.viewport(0, 0, camera.width, camera.height);
     gl.disable(gl.SCISSOR_TEST);
+    this.styleDrawables(drawables);
     const frame = { camera, style: this.style, drawables };
     for (const p of this.passes) p.render(frame);
     gl.disable(gl.STENCIL_TEST);

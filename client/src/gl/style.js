@@ -1,9 +1,11 @@
 // Style validation against the one style schema (client/src/style/style.schema.json),
-// as server/src/render/style.cpp does with valijson; both run
+// as server/src/render/style.cpp.in does with valijson; both run
 // tests/server/render_style_cases.json. Returns the broken rule as
-// ["style.<path>: <reason>"]; [] when valid.
+// ["style.<path>: <reason>"], or the feature style's malformed expressions
+// ('style "<name>": features.<path>: col N: …'); [] when valid.
 import STYLE_SCHEMA from '../style/style.schema.json' with { type: 'json' };
 import { schemaFailure } from '../core/json_schema.js';
+import { compileFeatureStyle } from '../style/feature_style.js';
 
 export { STYLE_SCHEMA };
 
@@ -33,5 +35,9 @@ export function validateStyle(s) {
     const path = stylePath(failure.slice(0, at));
     return [`style${path ? `.${path}` : ''}: ${failure.slice(at + 2)}`];
   }
-  return relations(s);
+  const broken = relations(s);
+  if (broken.length || !s.features) return broken;
+  // the feature style's expressions (docs/styling.md): every malformed one, with its column
+  const c = compileFeatureStyle(s.features, s.name ?? '');
+  return c.ok ? [] : c.errors;
 }

@@ -1,7 +1,8 @@
 // Upload of a decoded primitive (client/src/core/glb.js parseGlb output) into the
 // drawable format of README.md: attribute locations 0 position, 1 normal, 2 feature id,
-// 3 roof colour (RGBA8 normalized; core/roof_colours.js; zeros when the tile has none).
-import { roofColourAttribute } from '../core/roof_colours.js';
+// 3 style colour and 4 style flags (RGBA8 normalized; style/feature_attributes.js; the
+// constants (0, 0, 0, 0) and (1, 0, 0, 0) — palette, shown — without a feature style).
+import { featureAttributes } from '../style/feature_attributes.js';
 
 export function uploadPrimitive(gl, prim, { id = 0, matrix = null } = {}) {
   const n = prim.positions ? prim.positions.length / 3 : 0;
@@ -24,15 +25,6 @@ export function uploadPrimitive(gl, prim, { id = 0, matrix = null } = {}) {
   attrib(0, prim.positions, 3);
   attrib(1, prim.normals, 3);
   attrib(2, fids, 1);
-  {
-    const colours = roofColourAttribute(prim) || new Uint8Array(4 * n);
-    const b = gl.createBuffer();
-    gl.bindBuffer(gl.ARRAY_BUFFER, b);
-    gl.bufferData(gl.ARRAY_BUFFER, colours, gl.STATIC_DRAW);
-    gl.enableVertexAttribArray(3);
-    gl.vertexAttribPointer(3, 4, gl.UNSIGNED_BYTE, true, 0, 0);
-    buffers.push(b);
-  }
   const ibo = gl.createBuffer();
   gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, ibo);
   gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, prim.indices instanceof Uint32Array ? prim.indices : Uint32Array.from(prim.indices), gl.STATIC_DRAW);
@@ -51,6 +43,9 @@ export function uploadPrimitive(gl, prim, { id = 0, matrix = null } = {}) {
     shadow,
     id,
     vao,
+    content: prim,        // kept for styleDrawable: a new feature style re-derives locations 3 and 4
+    styleKey: undefined,  // the feature style the style buffers hold
+    styleBuffers: null,
     count: prim.indices.length,
     indexType: gl.UNSIGNED_INT,
     modelMatrix: matrix ? Float64Array.from(matrix) : identity,
@@ -93,6 +88,36 @@ function uploadEdges(gl, positions, e) {
   return { vao, buffer, count: e.count };
 }
 
+// Derives locations 3 and 4 of d from a compiled feature style (null: none, the
+// constants apply), remembering `key`. Returns the evaluation failures (featureAttributes).
+export function styleDrawable(gl, d, compiled, key) {
+  d.styleKey = key;
+  if (!d.vao) return [];
+  gl.bindVertexArray(d.vao);
+  let errors = [];
+  if (!compiled) {
+    gl.disableVertexAttribArray(3);
+    gl.disableVertexAttribArray(4);
+  } else {
+    const a = featureAttributes(d.content, compiled);
+    if (!d.styleBuffers) {
+      d.styleBuffers = [gl.createBuffer(), gl.createBuffer()];
+      d.buffers.push(...d.styleBuffers);
+      d.byteLength += 2 * a.colours.length;
+    }
+    [a.colours, a.flags].forEach((data, k) => {
+      gl.bindBuffer(gl.ARRAY_BUFFER, d.styleBuffers[k]);
+      gl.bufferData(gl.ARRAY_BUFFER, data, gl.STATIC_DRAW);
+      gl.enableVertexAttribArray(3 + k);
+      gl.vertexAttribPointer(3 + k, 4, gl.UNSIGNED_BYTE, true, 0, 0);
+    });
+    errors = a.errors;
+  }
+  gl.bindVertexArray(null);
+  gl.bindBuffer(gl.ARRAY_BUFFER, null);
+  return errors;
+}
+
 export function disposeDrawable(gl, d) {
   if (!d) return;
   if (d.shadow) disposeDrawable(gl, d.shadow);
@@ -102,6 +127,8 @@ export function disposeDrawable(gl, d) {
   d.edgeCount = 0;
   for (const b of d.buffers || []) gl.deleteBuffer(b);
   d.vao = null;
+  d.content = null;
+  d.styleBuffers = null;
   d.buffers = [];
   d.count = 0;
 }

@@ -13,8 +13,6 @@ export const FEATURE_PROPERTIES = {
   edgeColor: 'vec4',      // merian: stroke colour of the feature's edges (alpha: how much)
   edgeWidth: 'number',    // merian: factor on strokes.width for the feature's edges
   strokeTexture: 'number', // merian: atlas row 0..3 for the feature's strokes
-  tone: 'number',         // merian: 0..1, how far the shading moves to the lightest tone (0 = as the palette)
-  emphasis: 'number',     // merian: landmark emphasis 0..1 (edge strength and saturation)
 };
 
 const isObject = (v) => v !== null && typeof v === 'object' && !Array.isArray(v);

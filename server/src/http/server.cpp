@@ -1,6 +1,7 @@
 #include "http/server.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <system_error>
@@ -389,6 +390,9 @@ void App::handle_thumbnail(const Request& req, Reply reply) {
     auto png = renderer_->render_png(rq);
     if (!png.ok())
       return shared_reply->send(with_route(error_response(500, "render failed: " + join(png.errors)), Route::kThumbnail));
+    // A feature style that fails on some feature's data (docs/styling.md): the feature
+    // keeps the defaults and the failure is logged, never dropped silently.
+    for (const auto& w : png.warnings) std::fprintf(stderr, "merian-server: thumbnail: %s\n", w.c_str());
     auto body = std::make_shared<const std::string>(png.value->begin(), png.value->end());
     thumbnails_->put(canonical, body);
     shared_reply->send(png_response(std::move(body)));

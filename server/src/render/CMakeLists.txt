@@ -15,6 +15,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 
 add_library(merian_render STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/css_color.cpp
+  feature_attributes.cpp
   feature_style.cpp
   style_expr_eval.cpp
   style_expr_parse.cpp

@@ -54,7 +54,7 @@ void references(const Node& n, std::set<std::string>& out) {
 const std::map<std::string, std::string>& feature_properties() {
   static const std::map<std::string, std::string> p = {
       {"show", "boolean"},     {"color", "vec4"}, {"roofColor", "vec4"}, {"edgeColor", "vec4"},
-      {"edgeWidth", "number"}, {"strokeTexture", "number"}, {"tone", "number"}, {"emphasis", "number"}};
+      {"edgeWidth", "number"}, {"strokeTexture", "number"}};
   return p;
 }
 

@@ -84,7 +84,7 @@ std::vector<float> to_floats(const glm::dmat4& m) {
 
 void GpuMesh::release() {
   if (vao) glDeleteVertexArrays(1, &vao);
-  glDeleteBuffers(5, buffers);
+  glDeleteBuffers(6, buffers);
   if (edge_vao) glDeleteVertexArrays(1, &edge_vao);
   if (edge_buffer) glDeleteBuffers(1, &edge_buffer);
   vao = edge_vao = edge_buffer = 0;
@@ -96,7 +96,7 @@ GpuMesh upload_mesh(const MeshData& m) {
   GpuMesh g;
   glGenVertexArrays(1, &g.vao);
   glBindVertexArray(g.vao);
-  glGenBuffers(5, g.buffers);
+  glGenBuffers(6, g.buffers);
   const std::vector<float>* attrs[3] = {&m.positions, &m.normals, &m.feature_ids};
   const int sizes[3] = {3, 3, 1};
   for (int i = 0; i < 3; ++i) {
@@ -106,15 +106,16 @@ GpuMesh upload_mesh(const MeshData& m) {
     glVertexAttribPointer(GLuint(i), sizes[i], GL_FLOAT, GL_FALSE, 0, nullptr);
     g.bytes += attrs[i]->size() * sizeof(float);
   }
-  {
-    const size_t n = m.positions.size() / 3;
-    const std::vector<uint8_t> zeros(m.roof_colours.size() == 4 * n ? 0 : 4 * n, 0);
-    const std::vector<uint8_t>& c = zeros.empty() ? m.roof_colours : zeros;
-    glBindBuffer(GL_ARRAY_BUFFER, g.buffers[4]);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(c.size()), c.data(), GL_STATIC_DRAW);
-    glEnableVertexAttribArray(3);
-    glVertexAttribPointer(3, 4, GL_UNSIGNED_BYTE, GL_TRUE, 0, nullptr);
-    g.bytes += c.size();
+  const size_t n = m.positions.size() / 3;
+  if (m.style_colours.size() == 4 * n && m.style_flags.size() == 4 * n) {
+    const std::vector<uint8_t>* style[2] = {&m.style_colours, &m.style_flags};
+    for (int k = 0; k < 2; ++k) {
+      glBindBuffer(GL_ARRAY_BUFFER, g.buffers[4 + k]);
+      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(style[k]->size()), style[k]->data(), GL_STATIC_DRAW);
+      glEnableVertexAttribArray(GLuint(3 + k));
+      glVertexAttribPointer(GLuint(3 + k), 4, GL_UNSIGNED_BYTE, GL_TRUE, 0, nullptr);
+      g.bytes += style[k]->size();
+    }
   }
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.buffers[3]);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(m.indices.size() * 4), m.indices.data(), GL_STATIC_DRAW);
@@ -201,9 +202,10 @@ Result<std::unique_ptr<PassRunner>> PassRunner::create(const PassGraph& graph) {
     r->passes_.push_back(std::move(p));
   }
   glGenVertexArrays(1, &r->empty_vao_);
-  // A mesh without a roof-colour array reads this constant: no roof colour
-  // (the GL default, (0, 0, 0, 1), would paint it black).
+  // A mesh without style arrays reads these constants: the palette's colour (the GL
+  // default, (0, 0, 0, 1), would paint it black) and shown.
   glVertexAttrib4f(3, 0.f, 0.f, 0.f, 0.f);
+  glVertexAttrib4f(4, 1.f, 0.f, 0.f, 0.f);
   glGenFramebuffers(1, &r->read_fbo_);
   return R::success(std::move(r));
 }

@@ -24,9 +24,9 @@ struct MeshData {
   std::vector<float> normals;      // xyz
   std::vector<float> feature_ids;  // one per vertex
   std::vector<uint32_t> indices;   // triangles
-  // Roof colour per vertex, RGBA8 (tile_mesh.cpp; docs/rendering.md "Roof colours");
-  // empty: none (uploaded as zeros, location 3).
-  std::vector<uint8_t> roof_colours;
+  // The feature style's colour and flags per vertex, RGBA8 each (feature_attributes.h;
+  // docs/styling.md): locations 3 and 4; empty: none (the constants: palette, shown).
+  std::vector<uint8_t> style_colours, style_flags;
   // MERIAN_npr_edges for "edges" passes: 13 floats per edge, p0 xyz, p1 xyz,
   // face A normal, face B normal, info (class | smooth << 3 | seed << 4).
   std::vector<float> edges;
@@ -34,7 +34,7 @@ struct MeshData {
 
 // GL buffers of one mesh; release() needs the owning context current.
 struct GpuMesh {
-  GLuint vao = 0, buffers[5] = {0, 0, 0, 0, 0};  // position, normal, feature id, indices, roof colour
+  GLuint vao = 0, buffers[6] = {0, 0, 0, 0, 0, 0};  // position, normal, feature id, indices, style colour, flags
   GLsizei count = 0;
   GLuint edge_vao = 0, edge_buffer = 0;  // instanced attributes 3..7 (shaders/strokes.vert)
   GLsizei edge_count = 0;

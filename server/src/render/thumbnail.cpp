@@ -34,7 +34,9 @@ class OsmesaRenderer final : public Renderer {
   Result<std::vector<uint8_t>> render_png(const ThumbnailRequest& req) override {
     auto rgba = render_rgba(req);
     if (!rgba.ok()) return rgba;
-    return Result<std::vector<uint8_t>>::success(encode_png(*rgba.value, req.width, req.height));
+    auto png = Result<std::vector<uint8_t>>::success(encode_png(*rgba.value, req.width, req.height));
+    png.warnings = std::move(rgba.warnings);
+    return png;
   }
 
   Result<std::vector<uint8_t>> render_rgba(const ThumbnailRequest& req) override {
@@ -61,6 +63,14 @@ class OsmesaRenderer final : public Renderer {
     if (!bound.ok()) return R::failure(bound.errors[0]);
     std::vector<Drawable> drawables;
     R result;
+    // The feature style (docs/styling.md; validate_style refused a malformed one): its
+    // attributes are part of a mesh, so a mesh is cached per tile file and feature style.
+    std::optional<style::FeatureStyle> features;
+    std::string features_key;
+    if (req.style.contains("features")) {
+      features = style::compile_feature_style(req.style["features"], req.style.value("name", "")).style;
+      features_key = "|features " + std::to_string(std::hash<std::string>{}(req.style["features"].dump()));
+    }
     for (int i : selected) {
       const TileNode& n = tiles.nodes[size_t(i)];
       // Mesh and shadow volume are cached apart but come from one decode of the
@@ -68,11 +78,14 @@ class OsmesaRenderer final : public Renderer {
       const std::string key = file_key(n.content);
       std::optional<Result<TileMeshes>> decoded;
       auto part = [&](MeshData TileMeshes::*which) {
-        if (!decoded) decoded = load_tile_meshes(n.content);
+        if (!decoded) {
+          decoded = load_tile_meshes(n.content, features ? &*features : nullptr);
+          for (auto& w : decoded->warnings) result.warnings.push_back(w);
+        }
         if (!decoded->ok()) return Result<MeshData>::failure(decoded->errors[0]);
         return Result<MeshData>::success(std::move((*decoded->value).*which));
       };
-      auto mesh = o.mesh(key, [&] { return part(&TileMeshes::mesh); });
+      auto mesh = o.mesh(key + features_key, [&] { return part(&TileMeshes::mesh); });
       if (!mesh.ok()) {
         result.errors = mesh.errors;
         break;
@@ -85,7 +98,9 @@ class OsmesaRenderer final : public Renderer {
       drawables.push_back({*mesh.value, n.transform * y_up_to_z_up(), *shadow.value});
     }
     if (result.errors.empty()) {
+      auto warnings = std::move(result.warnings);
       result = o.render(drawables, cam, req.style);
+      result.warnings.insert(result.warnings.begin(), warnings.begin(), warnings.end());
       o.trim(2 * drawables.size());  // each drawable: its mesh and its shadow volume
     }
     o.unbind();

@@ -1,6 +1,7 @@
 // A tile's .glb decoded (merian_tiles_io) into the runner's MeshData.
 #include "tile_mesh.h"
 
+#include "feature_attributes.h"
 #include "merian/tile_reader.h"
 
 namespace merian::render {
@@ -20,45 +21,15 @@ void append_edges(const DecodedPrimitive& p, std::vector<float>& out) {
   }
 }
 
-// "#rrggbb" → true and the bytes.
-bool hex_colour(const nlohmann::json& v, uint8_t rgb[3]) {
-  if (!v.is_string()) return false;
-  const std::string& s = v.get_ref<const std::string&>();
-  if (s.size() != 7 || s[0] != '#') return false;
-  for (int k = 0; k < 3; ++k) {
-    unsigned x = 0;
-    for (int j = 1 + 2 * k; j < 3 + 2 * k; ++j) {
-      const char c = s[size_t(j)];
-      const int d = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
-      if (d < 0) return false;
-      x = x * 16 + unsigned(d);
-    }
-    rgb[k] = uint8_t(x);
-  }
-  return true;
-}
-
 }  // namespace
-
-void append_roof_colours(size_t vertices, const std::vector<uint8_t>& surfaces, const std::vector<uint32_t>& feature_ids,
-                         const nlohmann::json& roof_colour, std::vector<uint8_t>& out) {
-  const size_t n = vertices, at = out.size();
-  out.resize(at + 4 * n, 0);
-  if (surfaces.size() != n || feature_ids.size() != n || !roof_colour.is_array()) return;
-  for (size_t i = 0; i < n; ++i) {
-    uint8_t rgb[3];
-    if (surfaces[i] != 2 || feature_ids[i] >= roof_colour.size() || !hex_colour(roof_colour[feature_ids[i]], rgb)) continue;
-    std::copy(rgb, rgb + 3, &out[at + 4 * i]);
-    out[at + 4 * i + 3] = 255;
-  }
-}
 
 namespace {
 
-// Primitives merged into one mesh; with `colours` (the property table's
-// roof_colour array) the roof colour attribute too.
-Result<MeshData> merge(const std::string& path, const std::vector<DecodedPrimitive>& prims, const nlohmann::json* colours) {
+// Primitives merged into one mesh; with a feature style its attributes too.
+Result<MeshData> merge(const std::string& path, const std::vector<DecodedPrimitive>& prims,
+                       const nlohmann::json& properties, const style::FeatureStyle* features) {
   MeshData m;
+  Result<MeshData> out;
   for (const auto& p : prims) {
     const uint32_t base = uint32_t(m.positions.size() / 3);
     const size_t n = p.positions.size() / 3;
@@ -73,14 +44,20 @@ Result<MeshData> merge(const std::string& path, const std::vector<DecodedPrimiti
       m.indices.push_back(base + i);
     }
     append_edges(p, m.edges);
-    if (colours) append_roof_colours(n, p.surfaces, p.feature_ids, *colours, m.roof_colours);
+    if (features) {
+      FeatureAttributes a = feature_attributes(n, p.surfaces, p.feature_ids, properties, *features);
+      m.style_colours.insert(m.style_colours.end(), a.colours.begin(), a.colours.end());
+      m.style_flags.insert(m.style_flags.end(), a.flags.begin(), a.flags.end());
+      for (auto& e : a.errors) out.warnings.push_back(path + ": " + e);
+    }
   }
-  return Result<MeshData>::success(std::move(m));
+  out.value = std::move(m);
+  return out;
 }
 
 }  // namespace
 
-Result<TileMeshes> load_tile_meshes(const std::string& path) {
+Result<TileMeshes> load_tile_meshes(const std::string& path, const style::FeatureStyle* features) {
   auto tile = read_glb_file(path);
   if (!tile.ok()) {
     Result<TileMeshes> r;
@@ -90,13 +67,14 @@ Result<TileMeshes> load_tile_meshes(const std::string& path) {
   }
   const nlohmann::json none;
   const auto& props = tile.value->properties;
-  const nlohmann::json& colours = props.is_object() && props.contains("properties") && props["properties"].contains("roof_colour")
-                                      ? props["properties"]["roof_colour"] : none;
-  auto mesh = merge(path, tile.value->primitives, &colours);
+  const nlohmann::json& table = props.is_object() && props.contains("properties") ? props["properties"] : none;
+  auto mesh = merge(path, tile.value->primitives, table, features);
   if (!mesh.ok()) return Result<TileMeshes>::failure(mesh.errors[0]);
-  auto shadow = merge(path, {tile.value->shadow_volume}, nullptr);
+  auto shadow = merge(path, {tile.value->shadow_volume}, none, nullptr);
   if (!shadow.ok()) return Result<TileMeshes>::failure(shadow.errors[0]);
-  return Result<TileMeshes>::success(TileMeshes{std::move(*mesh.value), std::move(*shadow.value)});
+  auto out = Result<TileMeshes>::success(TileMeshes{std::move(*mesh.value), std::move(*shadow.value)});
+  out.warnings = mesh.warnings;
+  return out;
 }
 
 }  // namespace merian::render

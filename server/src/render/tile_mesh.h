@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "feature_style.h"
 #include "merian/result.h"
 #include "pass_runner.h"
 
@@ -16,13 +17,8 @@ namespace merian::render {
 struct TileMeshes {
   MeshData mesh, shadow;
 };
-Result<TileMeshes> load_tile_meshes(const std::string& path);
-
-// Roof colours (docs/rendering.md "Roof colours"; client/src/core/roof_colours.js):
-// appends 4 bytes for each of `vertices` — the feature's roof_colour ("#rrggbb", from the
-// property table array `roof_colour`) with alpha 255 where the surface tag is roof
-// (2), else zeros.
-void append_roof_colours(size_t vertices, const std::vector<uint8_t>& surfaces, const std::vector<uint32_t>& feature_ids,
-                         const nlohmann::json& roof_colour, std::vector<uint8_t>& out);
+// With a feature style, the mesh carries its style attributes (feature_attributes.h);
+// evaluation failures are the result's warnings (the features keep the defaults).
+Result<TileMeshes> load_tile_meshes(const std::string& path, const style::FeatureStyle* features = nullptr);
 
 }  // namespace merian::render
