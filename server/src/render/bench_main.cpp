@@ -14,6 +14,8 @@
 #include <vector>
 
 #include "bench_scenes.h"
+#include "feature_attributes.h"
+#include "merian/tile_reader.h"
 #include "offscreen.h"
 #include "png.h"
 #include "thumbnail.h"
@@ -117,8 +119,50 @@ int render_boxes(const std::string& shaders, const nlohmann::json& style, int w,
   return 0;
 }
 
+// The feature style's cost (docs/styling.md "In the passes"): feature_attributes over
+// every tile of the tileset (decoded once, outside the clock), `rounds` times; prints
+// microseconds per feature and per vertex (medians of the rounds) as JSON.
+int style_eval(const std::string& dir, const nlohmann::json& style, int rounds) {
+  using namespace merian::render;
+  if (!style.contains("features")) { std::cerr << "merian-render-bench: the style has no features block\n"; return 2; }
+  auto compiled = merian::style::compile_feature_style(style["features"], style.value("name", ""));
+  if (!compiled.errors.empty()) { std::cerr << compiled.errors[0] << "\n"; return 1; }
+  auto ts = load_tileset(dir);
+  if (!ts.ok()) { std::cerr << ts.errors[0] << "\n"; return 1; }
+  std::vector<merian::DecodedTile> tiles;
+  size_t features = 0, vertices = 0;
+  for (const auto& n : ts.value->nodes) {
+    if (n.content.empty()) continue;
+    auto t = merian::read_glb_file(n.content);
+    if (!t.ok()) { std::cerr << t.errors[0] << "\n"; return 1; }
+    features += t.value->properties.value("count", size_t(0));
+    for (const auto& p : t.value->primitives) vertices += p.positions.size() / 3;
+    tiles.push_back(std::move(*t.value));
+  }
+  std::vector<double> ms;
+  for (int r = 0; r < rounds; ++r) {
+    auto t0 = std::chrono::steady_clock::now();
+    for (const auto& t : tiles) {
+      const nlohmann::json& table = t.properties.contains("properties") ? t.properties["properties"] : nlohmann::json();
+      for (const auto& p : t.primitives) {
+        auto a = feature_attributes(p.positions.size() / 3, p.surfaces, p.feature_ids, table, compiled.style);
+        if (a.colours.empty() && !p.positions.empty()) return 1;
+      }
+    }
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  const double m = median(ms);
+  std::cout << nlohmann::json{{"runner", "osmesa"}, {"style", style.value("name", "")}, {"tiles", tiles.size()},
+                              {"features", features}, {"vertices", vertices}, {"rounds", rounds}, {"median_ms", m},
+                              {"us_per_feature", features ? 1000 * m / double(features) : 0.0},
+                              {"us_per_vertex", vertices ? 1000 * m / double(vertices) : 0.0}}
+                   .dump(2)
+            << "\n";
+  return 0;
+}
+
 int usage() {
-  std::cerr << "usage: merian-render-bench --tileset DIR [--select] | --boxes OUT.png [--scene boxes|cube|cylinder]\n"
+  std::cerr << "usage: merian-render-bench --tileset DIR [--select | --style-eval] | --boxes OUT.png [--scene boxes|cube|cylinder]\n"
                "       [--eye X,Y,Z (root frame; with --heading --pitch --fov)] [--strokes-alpha OUT.png] [--edges-mask OUT.png]\n"
                "       [--shaders DIR] [--style FILE] [--lon L --lat L --height H\n"
                "       --heading H --pitch P --fov F] [--size WxH]... [--frames N] [--png FILE] [--json FILE]\n";
@@ -135,11 +179,12 @@ int main(int argc, char** argv) {
   req.camera = {24.9443, 60.1626, 600, 0, -35, 45};
   std::vector<std::pair<int, int>> sizes;
   int frames = 10;
-  bool boxes = false, select = false;
+  bool boxes = false, select = false, eval_style = false;
   SceneOptions so;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--select") { select = true; continue; }
+    if (a == "--style-eval") { eval_style = true; continue; }
     if (i + 1 >= argc) return usage();
     std::string v = argv[++i];
     if (a == "--boxes") { boxes = true; png_path = v; }
@@ -176,6 +221,7 @@ int main(int argc, char** argv) {
                         png_path, so);
   }
   if (req.tileset_dir.empty()) return usage();
+  if (eval_style) return style_eval(req.tileset_dir, req.style, frames);
   if (sizes.empty()) sizes = {{512, 512}, {1280, 720}};
   if (select) {  // the tiles the thumbnail would draw, for tests/e2e/reference_selection.test.mjs
     auto ts = load_tileset(req.tileset_dir);
