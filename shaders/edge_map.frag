@@ -1,6 +1,7 @@
 #version 300 es
 // Image-space edge map (Saito & Takahashi 1990 style G-buffer discontinuities, as
-// used by Döllner & Walther 2003): normal creases, depth steps, feature borders.
+// used by Döllner & Walther 2003): normal creases, depth steps, feature borders,
+// ground class borders (docs/rendering.md "Ground features").
 // Weight fades out between edges.fade_start and edges.fade_end metres.
 // texelFetch only: both GL implementations read exactly the same texels.
 precision highp float;
@@ -29,7 +30,9 @@ void main() {
   float raw = texelFetch(u_depth, p, 0).r;
   bool geo = raw > 0.0;
   float d = geo ? raw : u_far;
-  vec3 n = texelFetch(u_normal, p, 0).xyz;
+  vec4 nw = texelFetch(u_normal, p, 0);
+  vec3 n = nw.xyz;
+  float s = nw.w;  // 1 + surface tag, 0 where nothing was drawn (gbuffer.frag)
   uvec2 f = texelFetch(u_feature, p, 0).xy;
 
   float edge = 0.0;
@@ -39,7 +42,15 @@ void main() {
     float r = texelFetch(u_depth, q[i], 0).r;
     dq[i] = r > 0.0 ? r : u_far;
     nearest = min(nearest, dq[i]);
-    if (texelFetch(u_feature, q[i], 0).xy != f) edge = 1.0;
+    // Ground features (surface tag >= 3) border where the class changes: the
+    // street network reads as one area and ground tile seams draw nothing;
+    // elsewhere every feature (and drawable) has its outline.
+    float sq = texelFetch(u_normal, q[i], 0).w;
+    if (s > 3.5 || sq > 3.5) {
+      if (abs(s - sq) > 0.5) edge = 1.0;
+    } else if (texelFetch(u_feature, q[i], 0).xy != f) {
+      edge = 1.0;
+    }
     if (geo && r > 0.0 && 1.0 - dot(n, texelFetch(u_normal, q[i], 0).xyz) > u_normal_threshold) edge = 1.0;
   }
   // Second differences: zero on planes seen head-on, large at depth steps.

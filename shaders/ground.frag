@@ -1,6 +1,7 @@
 #version 300 es
 // Ground: where no building was drawn, the ground plane z = 0 of the root frame
-// (the surface terrain will replace) or the sky. The ground carries the shadows:
+// (the surface terrain will replace) or the sky; ground features (surface tag >= 3,
+// docs/rendering.md "Ground features") are the ground in their class colour. The ground carries the shadows:
 // the stencil shadow-volume mask and the ground shadows (hard, soft, hatched), a
 // tint of the shadow colour, never black. Writes the colour to `lit` and the
 // ground's distance along the view ray to gb_depth, which the fog pass reads (the
@@ -10,6 +11,7 @@ precision highp int;
 precision highp sampler2D;
 
 uniform sampler2D u_color;
+uniform sampler2D u_normal;        // w: 1 + surface tag (gbuffer.frag)
 uniform sampler2D u_shadow;        // 1 inside a shadow volume
 uniform sampler2D u_ground_shadow; // r coverage, g caster height (m)
 
@@ -100,7 +102,10 @@ float groundShadow(ivec2 p, vec2 g, float volume) {
 
 void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
-  if (texelFetch(u_color, p, 0).a >= 0.5) discard;  // a building: the tones pass's
+  vec4 base = texelFetch(u_color, p, 0);
+  bool feature = texelFetch(u_normal, p, 0).w > 3.5;  // a ground feature: the ground, in its colour
+  if (base.a >= 0.5 && !feature) discard;  // a building: the tones pass's
+  vec3 ground = feature ? base.rgb : u_ground_color;
   float volume = u_shadow_volumes * step(0.5, texelFetch(u_shadow, p, 0).r);
   vec2 ndc = gl_FragCoord.xy / u_viewport * 2.0 - 1.0;
   vec4 v = u_inv_projection * vec4(ndc, -1.0, 1.0);  // on the near plane (no far plane: docs/rendering.md)
@@ -110,7 +115,7 @@ void main() {
     float t = -u_eye.z / dir.z;
     vec3 g = u_eye + dir * t;
     float s = groundShadow(p, g.xy, volume);
-    o_lit = vec4(mix(u_ground_color, u_ground_color * u_shadow_color, u_shadow_intensity * s), 1.0);
+    o_lit = vec4(mix(ground, ground * u_shadow_color, u_shadow_intensity * s), 1.0);
     o_depth = t;
   } else {
     o_lit = vec4(mix(u_fog_color, u_sky_color, clamp(dir.z * 4.0, 0.0, 1.0)), 1.0);

@@ -26,7 +26,8 @@ out vec4 o_lit;
 void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
   vec4 base = texelFetch(u_color, p, 0);
-  if (base.a < 0.5) discard;  // no building: the ground pass's
+  // no building, or a ground feature (surface tag >= 3): the ground pass's
+  if (base.a < 0.5 || texelFetch(u_normal, p, 0).w > 3.5) discard;
   vec3 n = normalize(texelFetch(u_normal, p, 0).xyz);
   vec3 l = normalize(mat3(u_view) * u_light_dir);
   float ndl = dot(n, l);

@@ -53,6 +53,11 @@ file(READ ${PROJECT_SOURCE_DIR}/config/landmarks.json MERIAN_LANDMARK_RULES)
 configure_file(src/generalize/landmark_rule_default.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/landmark_rule_default.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/config/landmarks.json)
 
+# The ground rules are config/ground.json itself, compiled in.
+file(READ ${PROJECT_SOURCE_DIR}/config/ground.json MERIAN_GROUND_RULES)
+configure_file(src/model/ground_rules_default.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/ground_rules_default.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/config/ground.json)
+
 # merian_tiler_core: every stage of pipeline.h plus the run; the CLI and the
 # tests link it.
 add_library(merian_tiler_core STATIC
@@ -79,6 +84,10 @@ add_library(merian_tiler_core STATIC
   src/model/roofs_mesh.cpp
   src/model/landmarks.cpp
   src/model/skeleton_pool.cpp
+  src/model/ground_rules.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/ground_rules_default.cpp
+  src/model/ground_features.cpp
+  src/model/ground_sea.cpp
   src/derive/edges.cpp
   src/derive/edge_records.cpp
   src/derive/shadow_volumes.cpp
@@ -87,6 +96,7 @@ add_library(merian_tiler_core STATIC
   src/pipeline/prepare.cpp
   src/pipeline/build_tile.cpp
   src/pipeline/build_generalized_tile.cpp
+  src/pipeline/build_ground_tile.cpp
   src/pipeline/report.cpp
   src/pipeline/output_dir.cpp
   src/pipeline/output_guard.cpp

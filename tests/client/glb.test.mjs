@@ -117,7 +117,7 @@ const broken = {
   'bufferview-outside-bin.glb': /outside the .*BIN chunk/,
   'unknown-required-extension.glb': /EXT_meshopt_compression/,
   'feature-id-out-of-range.glb': /_FEATURE_ID_0 value/,
-  'surface-set-malformed.glb': /"surface" set needs an attribute and featureCount 3/,
+  'surface-set-malformed.glb': /"surface" set needs an attribute and featureCount 3 or 9/,
   'surface-out-of-range.glb': /_FEATURE_ID_1 \(surface\) value 4/,
 };
 

@@ -6,7 +6,7 @@ import assert from 'node:assert/strict';
 import { readFileSync, existsSync } from 'node:fs';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { parseGlb } from '../../client/src/core/glb.js';
+import { parseGlb, SURFACE_NAMES } from '../../client/src/core/glb.js';
 import { loadTileset, TileState } from '../../client/src/core/tileset.js';
 import { makeFileFetch } from './helpers/file_fetch.mjs';
 import { dracoDecoder } from './helpers/glb_builder.mjs';
@@ -25,6 +25,7 @@ test('every Helsinki tile parses and is consistent', { skip }, async () => {
   assert.ok(content.length > 0, 'tileset has content tiles');
   let empty = 0;
   let features = 0, vertices = 0, triangles = 0, lines = 0, bytes = 0;
+  let groundTiles = 0, groundRows = 0;
   const sources = new Set();
   const t0 = performance.now();
   for (const tile of content) {
@@ -33,6 +34,19 @@ test('every Helsinki tile parses and is consistent', { skip }, async () => {
     const g = parseGlb(buf, { draco, name: tile.contentUri, requireDraco: true });
     assert.ok(g.ok, g.error);
     const c = g.value;
+    if (tile.contentUri.startsWith('tiles/ground/')) {
+      // ground tiles (docs/tile-format.md "Ground features"): a feature clipped by the squares is
+      // in each square it touches; every vertex carries a ground class, every row its OSM id
+      groundTiles++;
+      groundRows += c.featureCount;
+      assert.equal(c.propertyTable.count, c.featureCount, `${tile.contentUri}: rows vs features`);
+      for (const s of c.surfaces) assert.ok(s >= 3 && s < SURFACE_NAMES.length, `${tile.contentUri}: surface ${s} is no ground class`);
+      for (const [i, b] of c.propertyTable.properties.building.entries()) {
+        assert.match(b, /^ground:(street|rail|pedestrian|water|green|wood)$/, `${tile.contentUri}: row ${i}`);
+        assert.match(c.propertyTable.properties.source_id[i], /^((way|relation)\/\d+|coastline)$/, `${tile.contentUri}: row ${i}`);
+      }
+      continue;
+    }
     assert.ok(c.featureCount > 0, `${tile.contentUri}: no features`);
     assert.equal(c.propertyTable.count, c.featureCount, `${tile.contentUri}: rows vs features`);
     assert.ok(c.outlineIndices && c.outlineIndices.length > 0, `${tile.contentUri}: no outline`);
@@ -77,6 +91,8 @@ test('every Helsinki tile parses and is consistent', { skip }, async () => {
     if (rep.counts && Number.isInteger(rep.counts.buildings_out)) assert.equal(features, rep.counts.buildings_out, 'features = report buildings_out');
   }
   assert.equal(sources.size, features);
+  assert.ok(groundTiles > 0 && groundRows > 0, 'Helsinki has ground tiles');
+  console.log(`# helsinki ground: ${groundTiles} tiles, ${groundRows} rows`);
   console.log(`# helsinki: ${content.length} tiles, ${features} features, ${vertices} vertices, ${triangles} triangles, ${lines} outline lines, ${empty} features without geometry, ${(bytes / 1e6).toFixed(2)} MB, parsed in ${ms.toFixed(0)} ms`);
   assert.ok(ts.tiles.every((t) => t.state === TileState.UNLOADED));
 });

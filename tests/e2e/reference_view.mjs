@@ -15,5 +15,8 @@ export const REFERENCE_VIEWS = [
   { name: 'by-use-north', style: 'by-use', camera: REFERENCE_CAMERA, ...REFERENCE_SIZE },
   { name: 'landmarks-north', style: 'landmarks', camera: REFERENCE_CAMERA, ...REFERENCE_SIZE },
   { name: 'planning-north', style: 'planning', camera: REFERENCE_CAMERA, ...REFERENCE_SIZE },
+  // ground features (docs/rendering.md "Ground features"): the rail yard, parks, the bay and
+  // the streets with shadow volumes and soft ground shadows on them
+  { name: 'ground-rails-shadows', style: 'shadows', camera: { lon: 24.937, lat: 60.1695, height: 380, heading: 25, pitch: -40, fov: 50 }, width: 480, height: 360 },
   { name: 'two-tone-south', style: 'two-tone', camera: { lon: 24.9455, lat: 60.1775, height: 600, heading: 185, pitch: -50, fov: 50 }, width: 480, height: 360 },
 ];

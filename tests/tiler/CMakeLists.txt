@@ -3,6 +3,12 @@ target_link_libraries(merian_tiles_io_test PRIVATE merian_tiles_io merian_tiler_
 merian_target(merian_tiles_io_test)
 gtest_discover_tests(merian_tiles_io_test)
 
+add_executable(merian_ground_test ground.test.cpp)
+target_link_libraries(merian_ground_test PRIVATE merian_tiles_io merian_tiler_core GTest::gtest_main)
+target_compile_definitions(merian_ground_test PRIVATE MERIAN_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../data")
+merian_target(merian_ground_test)
+gtest_discover_tests(merian_ground_test)
+
 add_executable(merian_sun_test sun.test.cpp)
 target_link_libraries(merian_sun_test PRIVATE merian_sun GTest::gtest_main)
 merian_target(merian_sun_test)

@@ -26,6 +26,8 @@ export const goldenCases = [
   ['self_intersecting.geojson', []],
   ['unparseable_tags.geojson', []],
   ['empty.geojson', []],
+  ['ground_features.osm', []],
+  ['ground_features.osm', ['--no-ground']],
 ];
 
 // The file name is the command line's flags: "--lod1" → "lod1", "--a b" → "a=b",

@@ -62,6 +62,11 @@ ReadBack read_back(const std::string& dir) {
       const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
       for (const auto& e : check_structural_metadata(bytes)) r.errors.push_back(rel + ": " + e);
     }
+    // ground tiles (docs/tile-format.md "Ground features") hold flat areas clipped per square, not building solids
+    if (rel.rfind("tiles/ground/", 0) == 0) {
+      ++r.ground_tiles;
+      continue;
+    }
     auto t = read_glb_file(dir + "/" + rel);
     if (!t.ok()) {
       r.errors.push_back(t.errors.front());

@@ -56,6 +56,12 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
+// The ground subtree (docs/tile-format.md "Ground features"): refine ADD over flat ground tiles, no buildings.
+bool ground_subtree(const json& t) {
+  return !t.contains("content") && t.contains("children") && !t["children"].empty() && t["children"][0].contains("content") &&
+         t["children"][0]["content"]["uri"].get<std::string>().rfind("tiles/ground/", 0) == 0;
+}
+
 // source ids with geometry below a tile (its leaves), and the tile's depicted members
 void leaves_below(const json& t, const std::string& dir, std::set<std::string>& ids) {
   if (!t.contains("children")) {
@@ -66,13 +72,16 @@ void leaves_below(const json& t, const std::string& dir, std::set<std::string>& 
     for (uint32_t f : drawn) ids.insert(sid[f].get<std::string>());
     return;
   }
-  for (const auto& k : t["children"]) leaves_below(k, dir, ids);
+  for (const auto& k : t["children"])
+    if (!ground_subtree(k)) leaves_below(k, dir, ids);
 }
 
+// The building tiles of the tree, parents before children (the ground subtree left out).
 void walk(const json& t, const std::function<void(const json&, const json*)>& f, const json* parent = nullptr) {
   f(t, parent);
   if (t.contains("children"))
-    for (const auto& k : t["children"]) walk(k, f, &t);
+    for (const auto& k : t["children"])
+      if (!ground_subtree(k)) walk(k, f, &t);
 }
 
 }  // namespace
@@ -155,7 +164,8 @@ TEST(Levels, LandmarkIsInEveryLevel) {
   std::function<void(const json&, std::vector<std::string>&)> visit = [&](const json& t, std::vector<std::string>& path) {
     path.push_back(t["content"]["uri"].get<std::string>());
     if (t.contains("children")) {
-      for (const auto& k : t["children"]) visit(k, path);
+      for (const auto& k : t["children"])
+        if (!ground_subtree(k)) visit(k, path);
     } else {
       auto leaf = read_glb_file(c.dir + "/" + path.back());
       ASSERT_TRUE(leaf.ok());

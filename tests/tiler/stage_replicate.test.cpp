@@ -21,8 +21,11 @@ TEST(ReadOsm, ReadsTheStreetNetwork) {
   }
   EXPECT_GT(r.value->lines.size(), 100u);
   EXPECT_TRUE(kinds.count("highway"));
-  // footways and service roads cut blocks: they are not read
-  for (const auto& l : r.value->lines) EXPECT_NE(l.kind, "highway=footway");
+  // footways and service roads cut blocks: they are read as ground lines, never as cell borders
+  std::size_t footways = 0;
+  for (const auto& l : r.value->lines)
+    if (l.kind == "highway=footway") EXPECT_FALSE(l.cell_border) << l.source_id, ++footways;
+  EXPECT_GT(footways, 0u);
 }
 
 TEST(Replicate, CopiesTheExtractNByNWithNewIds) {

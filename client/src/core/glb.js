@@ -115,8 +115,11 @@ const ATTRIBUTE_COMPONENTS = { POSITION: 3, NORMAL: 3, _FEATURE_ID_0: 1 };
 // The shadow volume carries exactly these (docs/tile-format.md "Shadow-volume primitive").
 const SHADOW_ATTRIBUTE_COMPONENTS = { POSITION: 3, NORMAL: 3, _FEATURE_ID_0: 1 };
 
-// Surface tag → name (docs/tile-format.md "Surface tags").
-export const SURFACE_NAMES = ['ground', 'wall', 'roof'];
+// Surface tag → name (docs/tile-format.md "Surface tags"): the building surfaces,
+// then the ground classes of ground tiles (config/ground.json "classes").
+export const SURFACE_NAMES = ['ground', 'wall', 'roof', 'street', 'rail', 'pedestrian', 'water', 'green', 'wood'];
+// Building tiles count 3 surfaces, ground tiles every class.
+const SURFACE_COUNTS = [3, SURFACE_NAMES.length];
 
 // The attribute of the EXT_mesh_features feature id set labelled "surface"
 // ("_FEATURE_ID_<n>"), or null when the primitive has none.
@@ -125,10 +128,10 @@ function findSurfaceSet(prim, what) {
   if (!Array.isArray(sets)) return ok(null);
   const set = sets.find((f) => f && f.label === 'surface');
   if (!set) return ok(null);
-  if (!Number.isInteger(set.attribute) || set.attribute < 0 || set.featureCount !== 3) {
-    return fail(`${what} EXT_mesh_features: the "surface" set needs an attribute and featureCount 3`);
+  if (!Number.isInteger(set.attribute) || set.attribute < 0 || !SURFACE_COUNTS.includes(set.featureCount)) {
+    return fail(`${what} EXT_mesh_features: the "surface" set needs an attribute and featureCount ${SURFACE_COUNTS.join(' or ')}`);
   }
-  return ok(`_FEATURE_ID_${set.attribute}`);
+  return ok({ attribute: `_FEATURE_ID_${set.attribute}`, count: set.featureCount });
 }
 
 // Parses a merian tile .glb. Returns Result<{
@@ -180,18 +183,22 @@ function parseGlbUnsafe(buffer, options, name) {
   // "Surface tags"), read with the other attributes.
   const surfaceSet = findSurfaceSet(prim, what);
   if (!surfaceSet.ok) return surfaceSet;
-  const semantics = surfaceSet.value ? { ...ATTRIBUTE_COMPONENTS, [surfaceSet.value]: 1 } : ATTRIBUTE_COMPONENTS;
+  const surfaceAttr = surfaceSet.value && surfaceSet.value.attribute;
+  const semantics = surfaceAttr ? { ...ATTRIBUTE_COMPONENTS, [surfaceAttr]: 1 } : ATTRIBUTE_COMPONENTS;
   const geometry = readPrimitiveGeometry(json, bin, prim, semantics, options, what);
   if (!geometry.ok) return geometry;
   const { data, indices, vertexCount } = geometry.value;
   let surfaces = null;
-  if (surfaceSet.value) {
-    const tags = data[surfaceSet.value];
-    if (!tags) return fail(`${what}: the "surface" feature id set names ${surfaceSet.value}, which the primitive lacks`);
+  if (surfaceAttr) {
+    const tags = data[surfaceAttr];
+    if (!tags) return fail(`${what}: the "surface" feature id set names ${surfaceAttr}, which the primitive lacks`);
+    const count = surfaceSet.value.count;
     surfaces = new Uint8Array(tags.length);
     for (let i = 0; i < tags.length; i++) {
       const v = tags[i];
-      if (!(v === 0 || v === 1 || v === 2)) return fail(`${what}: ${surfaceSet.value} (surface) value ${v} at vertex ${i} is not 0, 1 or 2`);
+      if (!(Number.isInteger(v) && v >= 0 && v < count)) {
+        return fail(`${what}: ${surfaceAttr} (surface) value ${v} at vertex ${i} is not below its featureCount ${count}`);
+      }
       surfaces[i] = v;
     }
   }

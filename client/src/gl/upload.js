@@ -1,7 +1,8 @@
 // Upload of a decoded primitive (client/src/core/glb.js parseGlb output) into the
 // drawable format of README.md: attribute locations 0 position, 1 normal, 2 feature id,
 // 3 style colour and 4 style flags (RGBA8 normalized; style/feature_attributes.js; the
-// constants (0, 0, 0, 0) and (1, 0, 0, 0) — palette, shown — without a feature style).
+// constants (0, 0, 0, 0) and (1, 0, 0, 0) — palette, shown — without a feature style),
+// 5 surface tag (float; zeros without tags).
 import { featureAttributes } from '../style/feature_attributes.js';
 
 export function uploadPrimitive(gl, prim, { id = 0, matrix = null } = {}) {
@@ -25,6 +26,8 @@ export function uploadPrimitive(gl, prim, { id = 0, matrix = null } = {}) {
   attrib(0, prim.positions, 3);
   attrib(1, prim.normals, 3);
   attrib(2, fids, 1);
+  // location 5: the surface tag (docs/rendering.md "Ground features"), zeros without tags
+  attrib(5, prim.surfaces && prim.surfaces.length === n ? Float32Array.from(prim.surfaces) : new Float32Array(n), 1);
   const ibo = gl.createBuffer();
   gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, ibo);
   gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, prim.indices instanceof Uint32Array ? prim.indices : Uint32Array.from(prim.indices), gl.STATIC_DRAW);
@@ -52,7 +55,7 @@ export function uploadPrimitive(gl, prim, { id = 0, matrix = null } = {}) {
     buffers,
     edgeVao: edges ? edges.vao : null,
     edgeCount: edges ? edges.count : 0,
-    byteLength: n * 32 + prim.indices.length * 4 + (edges ? edges.count * 52 : 0) + (shadow ? shadow.byteLength : 0),
+    byteLength: n * 36 + prim.indices.length * 4 + (edges ? edges.count * 52 : 0) + (shadow ? shadow.byteLength : 0),
   };
 }
 

@@ -84,7 +84,7 @@ std::vector<float> to_floats(const glm::dmat4& m) {
 
 void GpuMesh::release() {
   if (vao) glDeleteVertexArrays(1, &vao);
-  glDeleteBuffers(6, buffers);
+  glDeleteBuffers(7, buffers);
   if (edge_vao) glDeleteVertexArrays(1, &edge_vao);
   if (edge_buffer) glDeleteBuffers(1, &edge_buffer);
   vao = edge_vao = edge_buffer = 0;
@@ -96,7 +96,7 @@ GpuMesh upload_mesh(const MeshData& m) {
   GpuMesh g;
   glGenVertexArrays(1, &g.vao);
   glBindVertexArray(g.vao);
-  glGenBuffers(6, g.buffers);
+  glGenBuffers(7, g.buffers);
   const std::vector<float>* attrs[3] = {&m.positions, &m.normals, &m.feature_ids};
   const int sizes[3] = {3, 3, 1};
   for (int i = 0; i < 3; ++i) {
@@ -116,6 +116,17 @@ GpuMesh upload_mesh(const MeshData& m) {
       glVertexAttribPointer(GLuint(3 + k), 4, GL_UNSIGNED_BYTE, GL_TRUE, 0, nullptr);
       g.bytes += style[k]->size();
     }
+  }
+  {
+    const size_t n = m.positions.size() / 3;
+    const std::vector<float> zeros(m.surfaces.size() == n ? 0 : n, 0.0f);
+    const std::vector<float>& s = zeros.empty() ? m.surfaces : zeros;
+    // location 5: the surface tag (docs/rendering.md "Ground features"), zeros without tags
+    glBindBuffer(GL_ARRAY_BUFFER, g.buffers[6]);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(s.size() * sizeof(float)), s.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(5);
+    glVertexAttribPointer(5, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
+    g.bytes += s.size() * sizeof(float);
   }
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.buffers[3]);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(m.indices.size() * 4), m.indices.data(), GL_STATIC_DRAW);

@@ -27,6 +27,8 @@ struct MeshData {
   // The feature style's colour and flags per vertex, RGBA8 each (feature_attributes.h;
   // docs/styling.md): locations 3 and 4; empty: none (the constants: palette, shown).
   std::vector<uint8_t> style_colours, style_flags;
+  // Surface tag per vertex (docs/tile-format.md "Surface tags"); empty: none (zeros, location 5).
+  std::vector<float> surfaces;
   // MERIAN_npr_edges for "edges" passes: 13 floats per edge, p0 xyz, p1 xyz,
   // face A normal, face B normal, info (class | smooth << 3 | seed << 4).
   std::vector<float> edges;
@@ -34,7 +36,7 @@ struct MeshData {
 
 // GL buffers of one mesh; release() needs the owning context current.
 struct GpuMesh {
-  GLuint vao = 0, buffers[6] = {0, 0, 0, 0, 0, 0};  // position, normal, feature id, indices, style colour, flags
+  GLuint vao = 0, buffers[7] = {0, 0, 0, 0, 0, 0, 0};  // position, normal, feature id, indices, style colour, flags, surface
   GLsizei count = 0;
   GLuint edge_vao = 0, edge_buffer = 0;  // instanced attributes 3..7 (shaders/strokes.vert)
   GLsizei edge_count = 0;

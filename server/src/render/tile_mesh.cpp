@@ -44,6 +44,8 @@ Result<MeshData> merge(const std::string& path, const std::vector<DecodedPrimiti
       m.indices.push_back(base + i);
     }
     append_edges(p, m.edges);
+    // surface tags: one per vertex when every primitive so far had them
+    if (p.surfaces.size() == n && m.surfaces.size() == base) m.surfaces.insert(m.surfaces.end(), p.surfaces.begin(), p.surfaces.end());
     if (features) {
       FeatureAttributes a = feature_attributes(n, p.surfaces, p.feature_ids, properties, *features);
       m.style_colours.insert(m.style_colours.end(), a.colours.begin(), a.colours.end());

@@ -47,17 +47,40 @@ struct Incomplete {
   std::string reason;
 };
 
-// A line of the input's street network (OSM highway, railway, waterway,
-// natural=coastline): the borders of cells (src/generalize/cells.cpp).
+// A line of the input (OSM highway, railway, waterway, natural=coastline):
+// the ground features drawn as areas of a width (src/model/ground.cpp) and,
+// those with `cell_border`, the borders of cells (src/generalize/cells.cpp).
 struct SourceLine {
   std::string kind;  // "highway=residential", "railway=rail", "waterway=river", "natural=coastline"
   LonLatRing points;
+  std::string source_id;     // "way/123"
+  std::string width;         // the `width` tag as given, "" if none
+  bool cell_border = true;   // bounds blocks (streets, rails, rivers, coastline; not paths or service roads)
+};
+
+// A ground area of the input (natural=water, leisure=park, ...; config/ground.json
+// says which): rings in lon/lat as read, `cls` the ground class it was read as.
+struct SourceArea {
+  std::string source_id;
+  std::string cls;
+  std::vector<LonLatRing> outers;
+  std::vector<LonLatRing> inners;
+};
+
+// A tree of the input: natural=tree nodes and the nodes of tree_row ways.
+struct SourceTree {
+  std::string source_id;  // "node/123"
+  LonLat at;
+  std::string height;     // the `height` tag as given, "" if none
 };
 
 struct SourceData {
   std::vector<SourceBuilding> buildings;
   std::vector<SourceLine> lines;
-  std::vector<Incomplete> incomplete;
+  std::vector<SourceArea> areas;
+  std::vector<SourceTree> trees;
+  std::vector<Incomplete> incomplete;         // buildings only (report: buildings_in counts them)
+  std::vector<Incomplete> ground_incomplete;  // ground areas that cannot be assembled
   std::vector<std::string> inputs;  // paths read, for the report
 };
 
@@ -82,6 +105,9 @@ struct Polygon {
 struct Line {
   std::string kind;
   Ring points;
+  std::string source_id;
+  std::string width;
+  bool cell_border = true;
 };
 
 // The root frame of a dataset (docs/tile-format.md "Frames").
@@ -152,8 +178,14 @@ struct Mesh {
   std::size_t vertex_count() const { return feature_ids.size(); }
 };
 
-// Which part of a building a face belongs to.
-enum class Surface : uint8_t { ground = 0, wall = 1, roof = 2 };
+// Which part of a building a face belongs to, or which ground class
+// (docs/tile-format.md "Surface tags"; the ground classes in the order of
+// config/ground.json "classes").
+enum class Surface : uint8_t {
+  ground = 0, wall = 1, roof = 2,
+  street = 3, rail = 4, pedestrian = 5, water = 6, green = 7, wood = 8
+};
+constexpr int kSurfaceCount = 9;
 
 enum class EdgeClass : uint8_t { crease = 0, border = 1 };
 

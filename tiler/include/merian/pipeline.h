@@ -92,6 +92,12 @@ struct GeneralizeOptions {
   double grid_pixels = 32;        // fallback grid cell = this × the tolerance
   double min_grid = 60;           // m, smallest fallback grid cell
 };
+struct GroundOptions {
+  bool enabled = true;            // --no-ground: buildings alone
+  double tile_size = 500;         // m, side of a ground tile (a grid over the extent)
+  double lift = 0.05;             // m above the ground plane (drawn over it, under every wall)
+  double max_segment_error = 0.1; // m: round joins of street areas approximate the circle this closely
+};
 // The whole run's options (the CLI's option table fills them, tiler.h runs them).
 struct TilerOptions {
   std::vector<std::string> inputs;
@@ -106,6 +112,7 @@ struct TilerOptions {
   PartitionOptions partition;
   EncodeOptions encode;
   GeneralizeOptions generalize;
+  GroundOptions ground;
   int threads = 0;  // 0: one per CPU
   static TilerOptions defaults() { return {}; }
 };
@@ -355,6 +362,91 @@ nlohmann::json make_tileset(const TileNode& root, const Frame& frame,
                             const std::string& generator);
 std::string tile_uri(const TileNode& node);
 
+
+// ---- ground (src/model/ground*.cpp, src/pipeline/build_ground_tile.cpp) ---
+// Streets, rails, water and green as flat areas under the buildings
+// (docs/tile-format.md "Ground features"), read from the same OSM input.
+
+// config/ground.json: which ways and areas become which class, line widths,
+// the overlap priority.
+struct GroundRules {
+  struct LineRule {
+    std::string key, value;
+    Surface cls = Surface::street;
+    double width = 0;  // m, when the way has no usable width tag
+  };
+  struct AreaRule {
+    std::string key, value;
+    Surface cls = Surface::green;
+  };
+  std::vector<LineRule> lines;
+  std::vector<AreaRule> areas;
+  std::vector<Surface> priority;  // first wins an overlap
+  Surface coastline = Surface::water;
+};
+// Parses the rules' JSON text; errors name the offending member.
+Result<GroundRules> parse_ground_rules(const std::string& json_text);
+// config/ground.json as compiled in, parsed once.
+const GroundRules& default_ground_rules();
+// The ground class name of a surface ("street", ...), "" for building surfaces.
+const char* ground_class_name(Surface s);
+// The rule a line's kind ("highway=footway") matches, or null.
+const GroundRules::LineRule* ground_line_rule(const GroundRules& rules, const std::string& kind);
+
+// One ground feature in the root frame: an OSM object (or the sea of the
+// coastline) as polygons, before overlaps are resolved.
+struct GroundFeature {
+  std::string source_id;
+  Surface cls = Surface::street;
+  std::vector<Polygon> area;  // outer CCW, holes CW
+  Box bounds;                 // xy of `area`
+};
+struct GroundStats {
+  long lines = 0, areas = 0, sea = 0;  // features made from each source
+  long width_tag = 0;                  // lines whose width tag gave the width
+  Counters invalid;                    // reason → objects left out (also in ground_incomplete)
+};
+// Areas and lines (buffered by their width tag, else the class width) as
+// ground features, plus the sea from the coastline within `extent`
+// (make_sea). Objects that give no area go to `incomplete` with the reason.
+std::vector<GroundFeature> make_ground_features(const std::vector<Line>& lines, const std::vector<SourceArea>& areas,
+                                                const Frame& frame, const Box& extent, const GroundRules& rules,
+                                                const GroundOptions& opt, GroundStats& stats,
+                                                std::vector<Incomplete>& incomplete);
+// The sea (src/model/ground_sea.cpp): natural=coastline ways have the land
+// on their left (OSM). Ways are joined end to end into chains; a closed
+// chain is an island (or a lake-like water ring when clockwise); an open
+// chain, clipped by the extract, is extended from its ends straight to the
+// nearest side of `extent` and the sea is closed along the extent's border
+// clockwise from a chain's end to the next chain's start. Coastline islands
+// alone (no open chain) leave the sea all around them. Empty without a coastline.
+std::vector<Polygon> make_sea(const std::vector<Line>& lines, const Box& extent);
+
+// One ground tile: the features clipped to the square, overlaps resolved by
+// the priority (then by source id), triangulated at `lift`, feature rows
+// (source id, class in `building`), surface = class, border edges (except
+// along the square's border, where the clip cut them).
+struct GroundTile {
+  int x = 0, y = 0;                 // grid cell
+  double x0 = 0, y0 = 0, size = 0;  // the square in the root frame
+  std::vector<uint32_t> features;   // indices into the feature list whose bounds touch the square
+};
+BuiltTile build_ground_tile(const GroundTile& tile, const std::vector<GroundFeature>& features,
+                            const GroundRules& rules, const TilerOptions& opt);
+// The grid over `extent` (tile_size squares) with the features touching each
+// square; squares without features are left out.
+std::vector<GroundTile> ground_grid(const std::vector<GroundFeature>& features, const Box& extent, double tile_size);
+std::string ground_tile_uri(const GroundTile& t);
+// A written ground tile, for the tileset.
+struct GroundTileOut {
+  std::string uri;
+  Box bounds;   // root frame
+  Vec3 centre;  // tile frame origin in the root frame
+};
+// Appends the ground subtree to tileset.json's root (tileset_writer.cpp): one
+// node without content (refine ADD) over the ground tiles; a root without
+// children gets a geometric error so that clients refine into it.
+void add_ground(nlohmann::json& tileset, const std::vector<GroundTileOut>& tiles, const Box& bounds, const TileNode& root);
 
 // ---- 12 report (src/pipeline/report.cpp) -----------------------------------
 

@@ -41,6 +41,7 @@ struct Prepared {
   long party_wall_buildings = 0;  // buildings with Roof::party_ridge (find_party_walls)
   LandmarkStats landmarks;
   std::vector<Line> lines;  // the street network in the root frame (cells of the generalization)
+  std::vector<Line> ground_lines;  // every line in the root frame (ground features); areas stay in `source`
   long landmark_tier = 0;   // buildings in the landmark tier (Building::landmark_tier)
   double read_ms = 0, repair_ms = 0, partition_ms = 0;
 };

@@ -48,6 +48,9 @@ std::vector<Line> project_lines(const Frame& frame, const std::vector<SourceLine
   std::vector<Line> out(lines.size());
   for (std::size_t i = 0; i < lines.size(); ++i) {
     out[i].kind = lines[i].kind;
+    out[i].source_id = lines[i].source_id;
+    out[i].width = lines[i].width;
+    out[i].cell_border = lines[i].cell_border;
     to_enu(frame, lines[i].points, out[i].points);
   }
   return out;

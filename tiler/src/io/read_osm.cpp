@@ -10,11 +10,16 @@
 // Objects that reference nodes or ways missing from the extract (clipped at
 // its border) are reported `incomplete` — they never stop the run, and other
 // multipolygons (coastline, landuse) are never looked at.
-// The street network goes to SourceData::lines: ways tagged with a street
-// class of kStreets, railway (rail, tram, light_rail, narrow_gauge),
-// waterway (river, canal, stream) or natural=coastline — the borders of the
-// cells that generalization aggregates (src/generalize/cells.cpp). Paths,
-// service roads and tunnels are left out: they cut blocks, not bound them.
+// Lines go to SourceData::lines: ways tagged with a street class of kStreets,
+// railway (rail, tram, light_rail, narrow_gauge), waterway (river, canal,
+// stream) or natural=coastline are the borders of the cells that
+// generalization aggregates (src/generalize/cells.cpp, `cell_border`); the
+// other line kinds of config/ground.json (paths, service roads, ...) are
+// ground features only: they cut blocks, not bound them. Tunnels are left out.
+// Ground areas (config/ground.json "areas": closed ways and multipolygons)
+// go to SourceData::areas, those that cannot be assembled to
+// ground_incomplete; natural=tree nodes and the nodes of natural=tree_row
+// ways to SourceData::trees.
 #include <algorithm>
 #include <cstring>
 #include <unordered_map>
@@ -54,8 +59,10 @@ bool one_of(const char* v, const char* const (&set)[N]) {
   return false;
 }
 
-// "highway=residential" etc. if the way is part of the street network, else "".
-std::string line_kind(const osmium::TagList& tags) {
+// "highway=residential" etc. if the way is a line of the street network
+// (`border`: it bounds cells) or a ground line of config/ground.json, else "".
+std::string line_kind(const osmium::TagList& tags, bool& border) {
+  border = true;
   const char* tunnel = tags.get_value_by_key("tunnel");
   if (tunnel && std::strcmp(tunnel, "no") != 0) return "";
   const char* area = tags.get_value_by_key("area");
@@ -64,6 +71,25 @@ std::string line_kind(const osmium::TagList& tags) {
   if (const char* v = tags.get_value_by_key("railway"); one_of(v, kRailways)) return std::string("railway=") + v;
   if (const char* v = tags.get_value_by_key("waterway"); one_of(v, kWaterways)) return std::string("waterway=") + v;
   if (const char* v = tags.get_value_by_key("natural"); v && std::strcmp(v, "coastline") == 0) return "natural=coastline";
+  border = false;
+  for (const char* key : {"highway", "railway", "waterway"})
+    if (const char* v = tags.get_value_by_key(key)) {
+      std::string kind = std::string(key) + "=" + v;
+      if (ground_line_rule(default_ground_rules(), kind)) return kind;
+    }
+  return "";
+}
+
+// The ground class name of an area (config/ground.json "areas"), "" if none.
+// highway areas need area=yes (a closed highway way is a loop of street otherwise).
+std::string area_class(const osmium::TagList& tags) {
+  const char* area = tags.get_value_by_key("area");
+  for (const auto& r : default_ground_rules().areas) {
+    const char* v = tags.get_value_by_key(r.key.c_str());
+    if (!v || r.value != v) continue;
+    if (r.key == "highway" && !(area && std::strcmp(area, "yes") == 0)) continue;
+    return ground_class_name(r.cls);
+  }
   return "";
 }
 
@@ -92,6 +118,7 @@ struct MemberWay {
 struct Relation {
   osmium::object_id_type id;
   bool part;
+  std::string ground;  // ground class of a ground multipolygon, "" for buildings
   Tags tags;
   std::vector<std::pair<osmium::object_id_type, bool>> members;  // way id, inner?
 };
@@ -106,19 +133,20 @@ class Pass : public osmium::handler::Handler {
   std::unordered_map<osmium::object_id_type, std::pair<uint32_t, uint32_t>> ways;
   std::vector<osmium::object_id_type> refs;
 
+  void node(const osmium::Node& n) {
+    const char* natural = n.tags().get_value_by_key("natural");
+    if (!natural || std::strcmp(natural, "tree") != 0 || !n.location().valid()) return;
+    const char* h = n.tags().get_value_by_key("height");
+    out_.trees.push_back({"node/" + std::to_string(n.id()), {n.location().lon(), n.location().lat()}, h ? h : ""});
+  }
+
   void way(const osmium::Way& w) {
     const auto begin = static_cast<uint32_t>(refs.size());
     for (const auto& n : w.nodes()) refs.push_back(n.ref());
     ways.emplace(w.id(), std::make_pair(begin, static_cast<uint32_t>(refs.size())));
     bool part;
     if (!is_building(w.tags(), part)) {
-      if (std::string kind = line_kind(w.tags()); !kind.empty()) {
-        // a street clipped at the extract's border keeps the nodes it has
-        SourceLine line{std::move(kind), {}};
-        for (const auto& n : w.nodes())
-          if (n.location().valid()) line.points.push_back({n.location().lon(), n.location().lat()});
-        if (line.points.size() >= 2) out_.lines.push_back(std::move(line));
-      }
+      ground_way(w);
       return;
     }
     const std::string id = "way/" + std::to_string(w.id());
@@ -140,11 +168,57 @@ class Pass : public osmium::handler::Handler {
     out_.buildings.push_back(std::move(b));
   }
 
+  // A way that is no building: a line, a ground area or a tree row.
+  void ground_way(const osmium::Way& w) {
+    const std::string id = "way/" + std::to_string(w.id());
+    bool border;
+    if (std::string kind = line_kind(w.tags(), border); !kind.empty()) {
+      // a street clipped at the extract's border keeps the nodes it has
+      const char* width = w.tags().get_value_by_key("width");
+      SourceLine line{std::move(kind), {}, id, width ? width : "", border};
+      for (const auto& n : w.nodes())
+        if (n.location().valid()) line.points.push_back({n.location().lon(), n.location().lat()});
+      if (line.points.size() >= 2) out_.lines.push_back(std::move(line));
+      return;
+    }
+    if (std::string cls = area_class(w.tags()); !cls.empty()) {
+      SourceArea a{id, std::move(cls), {}, {}};
+      LonLatRing ring;
+      for (const auto& n : w.nodes()) {
+        if (!n.location().valid()) {
+          out_.ground_incomplete.push_back({id, "nodes missing from the extract"});
+          return;
+        }
+        ring.push_back({n.location().lon(), n.location().lat()});
+      }
+      if (w.nodes().size() < 4 || w.nodes().front().ref() != w.nodes().back().ref()) {
+        out_.ground_incomplete.push_back({id, "area way is not closed"});
+        return;
+      }
+      a.outers.push_back(std::move(ring));
+      out_.areas.push_back(std::move(a));
+      return;
+    }
+    const char* natural = w.tags().get_value_by_key("natural");
+    if (natural && std::strcmp(natural, "tree_row") == 0) {
+      // every node of a tree row is a tree (the row's id and the node's place in it)
+      const char* h = w.tags().get_value_by_key("height");
+      std::size_t k = 0;
+      for (const auto& n : w.nodes()) {
+        ++k;
+        if (!n.location().valid()) continue;
+        out_.trees.push_back({id + "/" + std::to_string(k), {n.location().lon(), n.location().lat()}, h ? h : ""});
+      }
+    }
+  }
+
   void relation(const osmium::Relation& r) {
     const char* type = r.tags().get_value_by_key("type");
-    bool part;
-    if (!type || std::strcmp(type, "multipolygon") != 0 || !is_building(r.tags(), part)) return;
-    Relation rel{r.id(), part, copy_tags(r.tags()), {}};
+    bool part = false;
+    if (!type || std::strcmp(type, "multipolygon") != 0) return;
+    std::string ground;
+    if (!is_building(r.tags(), part) && (ground = area_class(r.tags())).empty()) return;
+    Relation rel{r.id(), part, std::move(ground), copy_tags(r.tags()), {}};
     for (const auto& m : r.members())
       if (m.type() == osmium::item_type::way) rel.members.emplace_back(m.ref(), std::strcmp(m.role(), "inner") == 0);
     relations.push_back(std::move(rel));
@@ -235,7 +309,11 @@ Result<SourceData> read_osm(const std::string& path) {
         reason = "member ways do not form closed rings";
       if (reason.empty() && b.outers.empty()) reason = "no outer ring";
       if (!reason.empty()) {
-        out.incomplete.push_back({id, reason});
+        (rel.ground.empty() ? out.incomplete : out.ground_incomplete).push_back({id, reason});
+        continue;
+      }
+      if (!rel.ground.empty()) {
+        out.areas.push_back({id, rel.ground, std::move(b.outers), std::move(b.inners)});
         continue;
       }
       b.source_id = id;

@@ -42,6 +42,9 @@ Result<Prepared> prepare(const TilerOptions& opt) {
     std::move(d.buildings.begin(), d.buildings.end(), std::back_inserter(src.buildings));
     std::move(d.incomplete.begin(), d.incomplete.end(), std::back_inserter(src.incomplete));
     std::move(d.lines.begin(), d.lines.end(), std::back_inserter(src.lines));
+    std::move(d.areas.begin(), d.areas.end(), std::back_inserter(src.areas));
+    std::move(d.trees.begin(), d.trees.end(), std::back_inserter(src.trees));
+    std::move(d.ground_incomplete.begin(), d.ground_incomplete.end(), std::back_inserter(src.ground_incomplete));
     src.inputs.insert(src.inputs.end(), d.inputs.begin(), d.inputs.end());
   }
   std::stable_sort(src.buildings.begin(), src.buildings.end(),
@@ -64,10 +67,14 @@ Result<Prepared> prepare(const TilerOptions& opt) {
   }
   p.source_buildings = src.buildings.size();
   std::vector<SourceBuilding>().swap(src.buildings);
-  if (opt.generalize.enabled) {
-    p.lines = project_lines(p.frame, src.lines);
-    mark_landmark_parts(p.buildings);  // before the parts take the outlines' geometry
+  if (opt.generalize.enabled || opt.ground.enabled) {
+    std::vector<Line> all = project_lines(p.frame, src.lines);
+    // cells are bounded by the street network alone; the ground draws every line
+    if (opt.generalize.enabled)
+      std::copy_if(all.begin(), all.end(), std::back_inserter(p.lines), [](const Line& l) { return l.cell_border; });
+    if (opt.ground.enabled) p.ground_lines = std::move(all);
   }
+  if (opt.generalize.enabled) mark_landmark_parts(p.buildings);  // before the parts take the outlines' geometry
   std::vector<SourceLine>().swap(src.lines);
   p.parts = std::count_if(p.buildings.begin(), p.buildings.end(), [](const Building& b) { return b.is_part; });
   p.represented_by_parts = apply_building_parts(p.buildings);

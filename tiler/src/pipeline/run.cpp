@@ -38,12 +38,22 @@ struct LeafOut {
   GenLevel level;  // inner tiles: counts only
 };
 
-LeafOut encode(const TileNode& leaf, BuiltTile t, const TilerOptions& opt) {
+std::string uri_of(const TileNode& n) { return tile_uri(n); }
+std::string uri_of(const GroundTile& t) { return ground_tile_uri(t); }
+std::size_t size_of(const TileNode& n) { return n.buildings.size(); }
+std::size_t size_of(const GroundTile& t) { return t.features.size(); }
+// buildings a finished tile adds to the progress: a leaf's own
+std::size_t buildings_of(const TileNode& n) { return n.leaf() ? n.buildings.size() : 0; }
+std::size_t buildings_of(const GroundTile&) { return 0; }
+
+template <class Node>
+LeafOut encode(const Node& leaf, BuiltTile t, const TilerOptions& opt) {
   LeafOut out;
   const auto t0 = Clock::now();
-  auto glb = write_glb(t.content, opt.encode);
+  // a ground square whose features all lie under others' has nothing to encode
+  auto glb = t.content.features.empty() && t.bounds.empty() ? Result<std::vector<uint8_t>>::success({}) : write_glb(t.content, opt.encode);
   out.encode_ms = ms_since(t0);
-  if (!glb.ok()) out.error = tile_uri(leaf) + ": " + glb.errors.front();
+  if (!glb.ok()) out.error = uri_of(leaf) + ": " + glb.errors.front();
   else out.glb = std::move(*glb.value);
   out.bounds = t.bounds;
   out.centre = t.centre;
@@ -71,9 +81,8 @@ struct StageClock {
 };
 
 // Stages 9-10 for every tile of `leaves` (`build` makes one); threads pick tiles in turn.
-template <class Build>
-std::vector<LeafOut> build_leaves(const std::vector<TileNode*>& leaves, const std::vector<Building>& buildings,
-                                  const TilerOptions& opt, const StageClock& clock, Build build) {
+template <class Node, class Build>
+std::vector<LeafOut> build_leaves(const std::vector<Node*>& leaves, const TilerOptions& opt, const StageClock& clock, Build build) {
   std::vector<LeafOut> outs(leaves.size());
   std::atomic<std::size_t> next{0};
   std::size_t done = 0, buildings_done = 0;
@@ -85,14 +94,14 @@ std::vector<LeafOut> build_leaves(const std::vector<TileNode*>& leaves, const st
   std::vector<std::size_t> order(leaves.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return leaves[a]->buildings.size() > leaves[b]->buildings.size();
+    return size_of(*leaves[a]) > size_of(*leaves[b]);
   });
   auto worker = [&] {
     for (std::size_t k; (k = next++) < leaves.size();) {
       const std::size_t i = order[k];
       outs[i] = encode(*leaves[i], build(*leaves[i]), opt);
       std::lock_guard lock(progress_mutex);
-      if (leaves[i]->leaf()) buildings_done += leaves[i]->buildings.size();
+      buildings_done += buildings_of(*leaves[i]);
       clock.report(++done, buildings_done);
     }
   };
@@ -118,6 +127,54 @@ void finish_errors(TileNode& n) {
   double kids = 0;
   for (auto& k : n.children) finish_errors(k), kids = std::max(kids, k.geometric_error);
   n.geometric_error = n.content ? std::max(n.geometric_error, kids) : n.max_height;
+}
+
+// The ground stage of a run: features from the lines and areas, then one
+// tile per grid square with features (built and encoded like the leaves).
+struct GroundRun {
+  GroundStats stats;
+  std::vector<Incomplete> incomplete;
+  std::vector<GroundTile> tiles;
+  std::vector<LeafOut> outs;
+  std::size_t features = 0, trees = 0, glb_bytes = 0, triangles = 0;
+  Counters by_class;
+};
+
+template <class ClockFor>
+GroundRun build_ground(Prepared& P, const TilerOptions& opt, ClockFor clock_for) {
+  GroundRun g;
+  g.incomplete = P.source.ground_incomplete;
+  g.trees = P.source.trees.size();
+  // the extent: the buildings and every line (the sea is closed along its border)
+  Box extent;
+  for (const auto& b : P.buildings)
+    for (const auto& p : b.footprint)
+      for (const auto& v : p.outer) extent.add(Vec3{v.x, v.y, 0});
+  for (const auto& l : P.ground_lines)
+    for (const auto& v : l.points) extent.add(Vec3{v.x, v.y, 0});
+  const GroundRules& rules = default_ground_rules();
+  std::vector<GroundFeature> features =
+      make_ground_features(P.ground_lines, P.source.areas, P.frame, extent, rules, opt.ground, g.stats, g.incomplete);
+  g.features = features.size();
+  for (const auto& f : features) g.by_class.add(ground_class_name(f.cls)), extent.add(f.bounds);
+  g.tiles = ground_grid(features, extent, opt.ground.tile_size);
+  std::vector<GroundTile*> ptrs;
+  for (auto& t : g.tiles) ptrs.push_back(&t);
+  g.outs = build_leaves(ptrs, opt, clock_for(ptrs.size()),
+                        [&](const GroundTile& t) { return build_ground_tile(t, features, rules, opt); });
+  std::sort(g.incomplete.begin(), g.incomplete.end(), [](const Incomplete& a, const Incomplete& b) { return a.id < b.id; });
+  return g;
+}
+
+json ground_report(const GroundRun& g, std::size_t tiles) {
+  json incomplete = json::array();
+  for (const auto& i : g.incomplete) incomplete.push_back({{"id", i.id}, {"reason", i.reason}});
+  json classes = json::object(), invalid = json::object();
+  for (const auto& [k, n] : g.by_class.items) classes[k] = n;
+  for (const auto& [k, n] : g.stats.invalid.items) invalid[k] = n;
+  return {{"features", g.features}, {"from_lines", g.stats.lines}, {"from_areas", g.stats.areas}, {"sea", g.stats.sea},
+          {"width_tag", g.stats.width_tag}, {"classes", classes}, {"left_out", invalid}, {"incomplete", incomplete},
+          {"tiles", tiles}, {"glb_bytes", g.glb_bytes}, {"triangles", g.triangles}, {"trees_in", g.trees}};
 }
 
 }  // namespace
@@ -154,7 +211,7 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   };
   stage("read", leaves.size()).report(0, 0);
   const auto t_leaves = Clock::now();
-  std::vector<LeafOut> outs = build_leaves(leaves, buildings, opt, stage("tiles", leaves.size()),
+  std::vector<LeafOut> outs = build_leaves(leaves, opt, stage("tiles", leaves.size()),
                                            [&](const TileNode& n) { return build_tile(n, buildings, opt); });
   const double leaves_wall = ms_since(t_leaves);
 
@@ -169,10 +226,17 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
     cells_ms = ms_since(tc);
     inner_nodes(P.root, inner);
     const auto ti = Clock::now();
-    inner_outs = build_leaves(inner, buildings, opt, stage("levels", inner.size(), totals.buildings_total),
+    inner_outs = build_leaves(inner, opt, stage("levels", inner.size(), totals.buildings_total),
                               [&](const TileNode& n) { return build_generalized_tile(n, buildings, cells, opt); });
     inner_wall = ms_since(ti);
   }
+
+  // ---- ground features and their tiles (docs/tile-format.md "Ground features")
+  const auto tg = Clock::now();
+  GroundRun ground;
+  if (opt.ground.enabled)
+    ground = build_ground(P, opt, [&](std::size_t n) { return stage("ground", n, totals.buildings_total); });
+  const double ground_ms = ms_since(tg);
 
   // ---- write the tiles (staging dir, swapped in at the end)
   auto t = Clock::now();
@@ -235,6 +299,27 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
       return fail(RunError::write, w.errors.front());
     std::vector<uint8_t>().swap(o.glb);
   }
+  Box ground_bounds;
+  std::vector<GroundTileOut> ground_tiles;
+  for (std::size_t i = 0; i < ground.tiles.size(); ++i) {
+    LeafOut& o = ground.outs[i];
+    encode_ms += o.encode_ms;
+    for (const auto& fb : o.extra_fallbacks) ground.stats.invalid.add(fb.second);
+    if (!o.error.empty()) {
+      // the square's features are reported, the other squares still show theirs
+      res.warnings.push_back(o.error);
+      ground.incomplete.push_back({ground_tile_uri(ground.tiles[i]), "ground tile encoding failed: " + o.error});
+      continue;
+    }
+    if (o.glb.empty()) continue;
+    ground.glb_bytes += o.glb.size();
+    ground.triangles += o.stats.triangles;
+    ground_bounds.add(o.bounds);
+    ground_tiles.push_back({ground_tile_uri(ground.tiles[i]), o.bounds, o.centre});
+    if (auto w = dir.value->write(ground_tile_uri(ground.tiles[i]), o.glb.data(), o.glb.size()); !w.ok())
+      return fail(RunError::write, w.errors.front());
+    std::vector<uint8_t>().swap(o.glb);
+  }
   counts.generalized_merged = gen_counts.merged, counts.generalized_outliers = gen_counts.outliers;
   counts.generalized_below_pixel = gen_counts.below_pixel;
   counts.cells = cells.cells, counts.cell_fallback = cells.huge + cells.outside, counts.street_segments = cells.segments;
@@ -251,7 +336,9 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   if (leaves.empty()) res.warnings.push_back("no buildings with geometry: the tileset is empty");
   finish_bounds(P.root);
   finish_errors(P.root);
-  const json tileset = make_tileset(P.root, P.frame, "merian-tiler " MERIAN_VERSION);
+  P.root.bounds.add(ground_bounds);
+  json tileset = make_tileset(P.root, P.frame, "merian-tiler " MERIAN_VERSION);
+  if (!ground_tiles.empty()) add_ground(tileset, ground_tiles, ground_bounds, P.root);
   if (auto w = dir.value->write("tileset.json", canonical_json(tileset)); !w.ok()) return fail(RunError::write, w.errors.front());
   tile_ms += ms_since(t);
 
@@ -274,8 +361,10 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   timings["generalize"] = generalize_ms;
   timings["levels_wall"] = inner_wall;
   timings["tile"] = tile_ms;
+  timings["ground"] = ground_ms;
   timings["total"] = ms_since(t_start);
   json report = make_report(opt, P.source.inputs, P.frame, counts, fallbacks, incomplete, P.invalid_tags, timings);
+  if (opt.ground.enabled) report["ground"] = ground_report(ground, ground_tiles.size());
   if (auto w = dir.value->write("report.json", canonical_json(report)); !w.ok()) return fail(RunError::write, w.errors.front());
   if (auto g = check_replacement(opt.output, counts.buildings_out, opt.allow_shrink); !g.ok())
     return fail(RunError::shrink, g.errors.front());

@@ -271,11 +271,17 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   const std::size_t nv = m.vertex_count();
   if (nv == 0 || m.indices.empty()) return Result<std::vector<uint8_t>>::failure("tile has no triangles");
   if (c.features.size() > 65535) return Result<std::vector<uint8_t>>::failure("more than 65535 features in a tile");
-  // Surface tags (_FEATURE_ID_1: 0 ground, 1 wall, 2 roof) when the model gave them.
+  // Surface tags (_FEATURE_ID_1: 0 ground, 1 wall, 2 roof, 3.. ground classes) when the model gave them.
   const bool has_surfaces = m.surfaces.size() == nv;
+  bool ground_classes = false;
   if (has_surfaces)
-    for (uint8_t s : m.surfaces)
-      if (s > static_cast<uint8_t>(Surface::roof)) return Result<std::vector<uint8_t>>::failure("surface tag " + std::to_string(s) + " is not 0, 1 or 2");
+    for (uint8_t s : m.surfaces) {
+      if (s >= kSurfaceCount)
+        return Result<std::vector<uint8_t>>::failure("surface tag " + std::to_string(s) + " is not below " + std::to_string(kSurfaceCount));
+      ground_classes = ground_classes || s > static_cast<uint8_t>(Surface::roof);
+    }
+  // building tiles keep the three building surfaces; ground tiles count every class
+  const int surface_count = ground_classes ? kSurfaceCount : 3;
   // The edge records are derived (derive_edge_records), not computed here: one
   // per outline pair, then one per smooth seam.
   const EdgeRecords& er = c.edge_records;
@@ -312,9 +318,10 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   std::vector<uint16_t> fid16(c.features.size());
   for (std::size_t i = 0; i < fid16.size(); ++i) fid16[i] = static_cast<uint16_t>(i);
   const int fid_id = draco_attribute(dm, draco::GeometryAttribute::GENERIC, 1, draco::DT_UINT16, fid16.size(), fid16.data());
-  // Surfaces: a second generic integer attribute (UINT8, lossless, entropy coded), values 0..2.
-  const uint8_t surface_values[3] = {0, 1, 2};
-  const int srf_id = has_surfaces ? draco_attribute(dm, draco::GeometryAttribute::GENERIC, 1, draco::DT_UINT8, 3, surface_values) : -1;
+  // Surfaces: a second generic integer attribute (UINT8, lossless, entropy coded), values 0..surface_count-1.
+  uint8_t surface_values[kSurfaceCount];
+  for (int k = 0; k < kSurfaceCount; ++k) surface_values[k] = static_cast<uint8_t>(k);
+  const int srf_id = has_surfaces ? draco_attribute(dm, draco::GeometryAttribute::GENERIC, 1, draco::DT_UINT8, surface_count, surface_values) : -1;
   for (int id : {pos_id, nrm_id, fid_id, srf_id})
     if (id >= 0) dm.attribute(id)->SetExplicitMapping(points.size());
   for (uint32_t p = 0; p < points.size(); ++p) {
@@ -388,20 +395,26 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   const int draco_view = add_view(views, bin, eb.data(), eb.size());
   const bool short_idx = np <= 65535;
   const int idx_type = short_idx ? gltf_enum::component_u16 : gltf_enum::component_u32;
-  int outline_view;
-  if (short_idx) {
+  // A tile without edges (a ground square wholly inside one feature) has neither
+  // outline nor edge records: a bufferView may not be empty (glTF 2.0).
+  const bool has_edges = !outline.empty();
+  int outline_view = -1, npr_normals_view = -1, npr_info_view = -1;
+  if (!has_edges) {
+  } else if (short_idx) {
     std::vector<uint16_t> o16(outline.begin(), outline.end());
     outline_view = add_view(views, bin, o16.data(), o16.size() * 2);
   } else {
     outline_view = add_view(views, bin, outline.data(), outline.size() * 4);
   }
-  views[outline_view]["target"] = gltf_enum::target_element_array_buffer;
-  const int smooth_view = smooth.empty() ? -1
+  if (has_edges) views[outline_view]["target"] = gltf_enum::target_element_array_buffer;
+  const int smooth_view = smooth.empty() || !has_edges ? -1
                           : short_idx ? [&] { std::vector<uint16_t> s16(smooth.begin(), smooth.end());
                                               return add_view(views, bin, s16.data(), s16.size() * 2); }()
                                       : add_view(views, bin, smooth.data(), smooth.size() * 4);
-  const int npr_normals_view = add_view(views, bin, other_normals.data(), other_normals.size());
-  const int npr_info_view = add_view(views, bin, records.info.data(), records.info.size() * 2);
+  if (has_edges) {
+    npr_normals_view = add_view(views, bin, other_normals.data(), other_normals.size());
+    npr_info_view = add_view(views, bin, records.info.data(), records.info.size() * 2);
+  }
 
   json props = json::object();
   const std::pair<const char*, std::string FeatureRow::*> strings[] = {
@@ -427,10 +440,12 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
       // KHR_draco_mesh_compression requires (CesiumJS sizes vertices by it).
       {{"componentType", gltf_enum::component_u16}, {"count", np}, {"type", "SCALAR"}},
       {{"componentType", idx_type}, {"count", d.tri.size()}, {"type", "SCALAR"}},
-      {{"bufferView", outline_view}, {"componentType", idx_type}, {"count", outline.size()}, {"type", "SCALAR"}},
-      {{"bufferView", npr_normals_view}, {"componentType", gltf_enum::component_i8}, {"normalized", true}, {"count", records.info.size()}, {"type", "VEC2"}},
-      {{"bufferView", npr_info_view}, {"componentType", gltf_enum::component_u16}, {"count", records.info.size()}, {"type", "SCALAR"}},
   });
+  if (has_edges) {
+    accessors.push_back({{"bufferView", outline_view}, {"componentType", idx_type}, {"count", outline.size()}, {"type", "SCALAR"}});
+    accessors.push_back({{"bufferView", npr_normals_view}, {"componentType", gltf_enum::component_i8}, {"normalized", true}, {"count", records.info.size()}, {"type", "VEC2"}});
+    accessors.push_back({{"bufferView", npr_info_view}, {"componentType", gltf_enum::component_u16}, {"count", records.info.size()}, {"type", "SCALAR"}});
+  }
   json npr = {{"indices", 4}, {"normals", 5}, {"info", 6}};
   if (smooth_view >= 0) {
     accessors.push_back({{"bufferView", smooth_view}, {"componentType", idx_type}, {"count", smooth.size()}, {"type", "SCALAR"}});
@@ -446,7 +461,7 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
     accessors.push_back({{"componentType", gltf_enum::component_u8}, {"count", np}, {"type", "SCALAR"}});
     attributes["_FEATURE_ID_1"] = accessors.size() - 1;
     draco_attributes["_FEATURE_ID_1"] = dm.attribute(srf_id)->unique_id();
-    feature_ids.push_back({{"featureCount", 3}, {"attribute", 1}, {"label", "surface"}});
+    feature_ids.push_back({{"featureCount", surface_count}, {"attribute", 1}, {"label", "surface"}});
   }
   json primitive = {
       {"attributes", attributes},
@@ -460,11 +475,16 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
         {"MERIAN_npr_edges", npr},
         {"EXT_mesh_features",
          {{"featureIds", feature_ids}}}}}};
+  if (!has_edges) {
+    primitive["extensions"].erase("CESIUM_primitive_outline");
+    primitive["extensions"].erase("MERIAN_npr_edges");
+  }
   // Shadow volumes: a second mesh that no node draws, so that other viewers
   // ignore it (docs/tile-format.md "Shadow-volume primitive").
   json meshes = json::array({{{"primitives", json::array({primitive})}}});
-  json used = json::array({"CESIUM_primitive_outline", "EXT_mesh_features", "EXT_structural_metadata",
-                           "KHR_draco_mesh_compression", "MERIAN_npr_edges"});
+  json used = has_edges ? json::array({"CESIUM_primitive_outline", "EXT_mesh_features", "EXT_structural_metadata",
+                                      "KHR_draco_mesh_compression", "MERIAN_npr_edges"})
+                        : json::array({"EXT_mesh_features", "EXT_structural_metadata", "KHR_draco_mesh_compression"});
   if (!c.shadow.indices.empty()) {
     std::string err;
     json sp = write_shadow_primitive(c.shadow, bits, opt.normal_bits, opt.speed, views, accessors, bin, err);

@@ -11,6 +11,7 @@
 #include <tiny_gltf.h>
 
 #include "edge_extension.h"
+#include "merian/model.h"
 
 namespace merian {
 namespace {
@@ -173,14 +174,16 @@ std::string read_npr_edges(const tinygltf::Model& m, const tinygltf::Value& ext,
 
 // The attribute of the EXT_mesh_features feature id set labelled "surface"
 // ("_FEATURE_ID_<n>"), empty if there is none; error set if it is malformed.
-std::string surface_attribute(const json& prim, std::string& err) {
+std::string surface_attribute(const json& prim, int& count, std::string& err) {
   const json* ext = prim.contains("extensions") ? &prim["extensions"] : nullptr;
   if (!ext || !ext->contains("EXT_mesh_features")) return {};
   const json& sets = (*ext)["EXT_mesh_features"].value("featureIds", json::array());
   for (const auto& set : sets) {
     if (set.value("label", "") != "surface") continue;
-    if (!set.contains("attribute") || !set["attribute"].is_number_integer() || set.value("featureCount", 0) != 3) {
-      err = "the \"surface\" feature id set needs an attribute and featureCount 3";
+    // building tiles count 3 surfaces, ground tiles every class (docs/tile-format.md "Surface tags")
+    count = set.value("featureCount", 0);
+    if (!set.contains("attribute") || !set["attribute"].is_number_integer() || (count != 3 && count != kSurfaceCount)) {
+      err = "the \"surface\" feature id set needs an attribute and featureCount 3 or " + std::to_string(kSurfaceCount);
       return {};
     }
     return "_FEATURE_ID_" + std::to_string(set["attribute"].get<int>());
@@ -229,14 +232,16 @@ Result<DecodedTile> read_glb_bytes(const std::vector<uint8_t>& bytes) {
         out.feature_ids.reserve(f.size());
         for (float v : f) out.feature_ids.push_back(static_cast<uint32_t>(v + 0.5f));
       }
-      if (const std::string sa = surface_attribute(tile.gltf["meshes"][mi]["primitives"][pi], e); !e.empty()) {
+      int surface_count = 0;
+      if (const std::string sa = surface_attribute(tile.gltf["meshes"][mi]["primitives"][pi], surface_count, e); !e.empty()) {
         return R::failure("EXT_mesh_features: " + e);
       } else if (!sa.empty()) {
         std::vector<float> f;
         if (!read_accessor(model, attr(sa.c_str()), original_views, f, e)) return R::failure("surfaces: " + e);
         out.surfaces.reserve(f.size());
         for (float v : f) {
-          if (!(v >= 0 && v <= 2 && v == static_cast<int>(v))) return R::failure(sa + " (surface) value " + std::to_string(v) + " is not 0, 1 or 2");
+          if (!(v >= 0 && v < surface_count && v == static_cast<int>(v)))
+            return R::failure(sa + " (surface) value " + std::to_string(v) + " is not below its featureCount " + std::to_string(surface_count));
           out.surfaces.push_back(static_cast<uint8_t>(v));
         }
       }

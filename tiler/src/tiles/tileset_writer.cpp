@@ -4,6 +4,7 @@
 // geometricError 0 for leaves, the measured error for generalized inner
 // tiles (else the subtree's tallest building); refine REPLACE with
 // generalized levels, else ADD.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -106,6 +107,28 @@ json make_tileset(const TileNode& root, const Frame& frame, const std::string& g
   return {{"asset", {{"version", "1.1"}, {"generator", generator}}},
           {"geometricError", none},
           {"root", r}};
+}
+
+void add_ground(json& tileset, const std::vector<GroundTileOut>& tiles, const Box& bounds, const TileNode& root) {
+  json& r = tileset["root"];
+  // the frame the root's transform leads to (make_tileset folds a leaf's centre into it)
+  const Vec3 origin = root.leaf() || root.content ? root.centre : Vec3{};
+  // the rule of an inner tile without content (the tallest building, at least 10 m),
+  // whatever the root's own error: the ground is drawn where the buildings' leaves are,
+  // not at a generalized overview
+  const double error = std::max(root.max_height, 10.0);
+  json kids = json::array();
+  for (const auto& t : tiles)
+    kids.push_back({{"transform", translation({t.centre.x - origin.x, t.centre.y - origin.y, t.centre.z - origin.z})},
+                    {"boundingVolume", {{"box", box(t.bounds, t.centre)}}},
+                    {"geometricError", 0.0},
+                    {"content", {{"uri", t.uri}}},
+                    {"refine", "ADD"}});
+  json node = {{"boundingVolume", {{"box", box(bounds, origin)}}}, {"geometricError", error}, {"refine", "ADD"}, {"children", kids}};
+  if (!r.contains("children")) r["children"] = json::array();
+  r["children"].push_back(std::move(node));
+  r["geometricError"] = std::max(r["geometricError"].get<double>(), error);
+  tileset["geometricError"] = std::max(tileset["geometricError"].get<double>(), error);
 }
 
 std::string canonical_json(const json& j) { return j.dump(2) + "\n"; }

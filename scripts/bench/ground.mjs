@@ -1,0 +1,95 @@
+#!/usr/bin/env node
+// Cost of the ground features (docs/tile-format.md "Ground features"): ms per frame with the
+// ground on against off, the same view (the reference camera) in both runners —
+// OSMesa (merian-render-bench, in-process) and the viewer in Chromium SwiftShader
+// (measureFrames) — plus the ground tiles' bytes and triangles. "On" is the Helsinki
+// tileset (MERIAN_HELSINKI_TILESET); "off" is the same input tiled with --no-ground
+// into <build>/bench/helsinki-no-ground (made when missing or older than the tiler).
+// Writes <build>/bench/ground.json.
+//   node scripts/bench/ground.mjs [--frames N] [--no-browser]
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdirSync, readFileSync, readdirSync, renameSync, statSync, writeFileSync } from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { buildDir, helsinkiTileset, repoRoot, tilerBin } from '../../tests/support/paths.mjs';
+import { REFERENCE_CAMERA } from '../../tests/e2e/reference_view.mjs';
+
+const arg = (name) => process.argv.indexOf(name);
+const frames = Number(process.argv[arg('--frames') + 1]) || 10;
+const withBrowser = arg('--no-browser') < 0;
+const bench = path.join(buildDir, 'server', 'src', 'render', 'merian-render-bench');
+const on = helsinkiTileset();
+const off = path.join(buildDir, 'bench', 'helsinki-no-ground');
+if (!existsSync(bench)) throw new Error(`not built: ${bench}`);
+if (!existsSync(path.join(on, 'tileset.json'))) throw new Error(`no tileset at ${on}`);
+const fresh = (dir) => existsSync(path.join(dir, 'tileset.json')) && statSync(path.join(dir, 'tileset.json')).mtimeMs > statSync(tilerBin).mtimeMs;
+if (!fresh(off)) {
+  mkdirSync(path.dirname(off), { recursive: true });
+  execFileSync(tilerBin, [path.join(repoRoot, 'data', 'osm', 'Helsinki.osm.pbf'), '--no-ground', '-q', '-o', off], { stdio: 'inherit' });
+}
+
+const median = (v) => { const s = [...v].sort((a, b) => a - b); return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2; };
+const cam = REFERENCE_CAMERA;
+const camArgs = ['--lon', cam.lon, '--lat', cam.lat, '--height', cam.height, '--heading', cam.heading, '--pitch', cam.pitch, '--fov', cam.fov].map(String);
+const [W, H] = [512, 512];
+
+// ---- the ground tiles themselves
+const groundDir = path.join(on, 'tiles', 'ground');
+let groundBytes = 0, groundTiles = 0;
+if (existsSync(groundDir)) {
+  for (const x of readdirSync(groundDir)) for (const y of readdirSync(path.join(groundDir, x))) {
+    groundBytes += statSync(path.join(groundDir, x, y)).size;
+    groundTiles++;
+  }
+}
+const report = JSON.parse(readFileSync(path.join(on, 'report.json'), 'utf8')).ground || {};
+
+// ---- OSMesa
+const osmesa = {};
+for (const [name, dir] of [['on', on], ['off', off]]) {
+  const r = JSON.parse(execFileSync(bench, ['--tileset', dir, ...camArgs, '--size', `${W}x${H}`, '--frames', String(frames)], { encoding: 'utf8' }));
+  osmesa[name] = r.results[0].median_ms_rgba;
+  console.log(`osmesa ground ${name}: ${osmesa[name].toFixed(1)} ms/frame (${W}x${H})`);
+}
+
+// ---- browser
+const browser = {};
+if (withBrowser) {
+  const { startServer } = await import('../../tests/support/server.mjs');
+  const { launchBrowser } = await import('../../tests/support/browser.mjs');
+  const server = await startServer({ tilesets: { on, off } });
+  const context = await launchBrowser({ viewport: { width: W + 40, height: H + 40 }, deviceScaleFactor: 1 });
+  try {
+    for (const name of ['on', 'off']) {
+      const page = await context.newPage();
+      const q = new URLSearchParams({ tileset: name, style: 'default', w: String(W), h: String(H),
+        ...Object.fromEntries(Object.entries(cam).map(([k, v]) => [k, String(v)])) });
+      await page.goto(`${server.url}/?${q}`);
+      await page.waitForFunction(() => window.merianViewer && typeof window.merianViewer.whenIdle === 'function', null, { timeout: 60000 });
+      const runs = await page.evaluate(async (n) => {
+        await window.merianViewer.whenIdle();
+        window.merianViewer.measureFrames(1);  // warm-up
+        return Array.from({ length: 3 }, () => window.merianViewer.measureFrames(n));
+      }, Math.max(2, Math.round(frames / 3)));
+      browser[name] = median(runs);
+      console.log(`browser ground ${name}: ${browser[name].toFixed(1)} ms/frame (${W}x${H})`);
+      await page.close();
+    }
+  } finally {
+    await context.close();
+    await server.stop();
+  }
+}
+
+const doc = {
+  load: os.loadavg()[0], frames, camera: cam, size: [W, H],
+  ground: { tiles: groundTiles, bytes: groundBytes, features: report.features, triangles: report.triangles,
+    bytes_per_feature: report.features ? groundBytes / report.features : null },
+  osmesa_ms_per_frame: osmesa, browser_ms_per_frame: browser,
+};
+const outDir = path.join(buildDir, 'bench');
+mkdirSync(outDir, { recursive: true });
+const out = path.join(outDir, 'ground.json');
+writeFileSync(`${out}.tmp`, `${JSON.stringify(doc, null, 2)}\n`);
+renameSync(`${out}.tmp`, out);
+console.log(`ground: ${groundTiles} tiles, ${groundBytes} B, ${report.features} features; wrote ${out}`);

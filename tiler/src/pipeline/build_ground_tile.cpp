@@ -1,0 +1,165 @@
+// Ground tiles (docs/tile-format.md "Ground features"): a grid of squares over the
+// extent; per square the ground features are clipped to it, overlaps are
+// resolved by the class priority of config/ground.json (then by source id,
+// so the result does not depend on input order), and what each feature keeps
+// is triangulated flat at `lift` above the ground plane. Every feature is one
+// row with its OSM id; the surface tag of its vertices is its class. Border
+// edges are the features' outlines, drawn as edges; the ones along the
+// square's border are the clip's, not the feature's, and are left out.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "../generalize/bg.h"
+#include "merian/pipeline.h"
+
+namespace merian {
+namespace {
+
+namespace bg = boost::geometry;
+using bgx::Multi;
+using bgx::Poly;
+
+using Clock = std::chrono::steady_clock;
+
+int rank_of(const GroundRules& rules, Surface s) {
+  const auto it = std::find(rules.priority.begin(), rules.priority.end(), s);
+  return static_cast<int>(it - rules.priority.begin());
+}
+
+bool overlaps(const Box& b, double x0, double y0, double size) {
+  return !b.empty() && b.hi.x >= x0 && b.lo.x <= x0 + size && b.hi.y >= y0 && b.lo.y <= y0 + size;
+}
+
+// Flat triangles of `poly` at height z, appended in the glTF frame (x east,
+// y up, z south) relative to `o`; false if CGAL could not triangulate it.
+bool emit_flat(const Polygon& poly, const Vec3& o, double z, uint32_t fid, Surface cls, Mesh& m, std::vector<uint32_t>& tris) {
+  tris.clear();
+  triangulate_polygon(poly, tris);
+  if (tris.empty()) return false;
+  const auto base = static_cast<uint32_t>(m.vertex_count());
+  auto put = [&](const Ring& r) {
+    for (const auto& v : r) {
+      m.positions.insert(m.positions.end(), {static_cast<float>(v.x - o.x), static_cast<float>(z - o.z), static_cast<float>(-(v.y - o.y))});
+      m.normals.insert(m.normals.end(), {0.0f, 1.0f, 0.0f});
+      m.feature_ids.push_back(fid);
+      m.surfaces.push_back(static_cast<uint8_t>(cls));
+    }
+  };
+  put(poly.outer);
+  for (const auto& h : poly.holes) put(h);
+  for (uint32_t t : tris) m.indices.push_back(base + t);
+  return true;
+}
+
+// Drops the edge pairs of [first, end) whose both ends lie on one side of
+// the square (half size `h` around the tile origin): the clip made them.
+void drop_clip_edges(const Mesh& m, std::size_t first, double h, EdgeSet& e) {
+  const float eps = 1e-3f;
+  auto side = [&](uint32_t v, int axis, float at) { return std::abs(m.positions[3 * v + axis] - at) < eps; };
+  std::size_t keep = first;
+  for (std::size_t i = first; i + 1 < e.lines.size(); i += 2) {
+    const uint32_t a = e.lines[i], b = e.lines[i + 1];
+    bool clip = false;
+    for (int axis : {0, 2})
+      for (float at : {static_cast<float>(-h), static_cast<float>(h)})
+        clip = clip || (side(a, axis, at) && side(b, axis, at));
+    if (clip) continue;
+    e.lines[keep] = a, e.lines[keep + 1] = b;
+    e.classes[keep / 2] = e.classes[i / 2];
+    keep += 2;
+  }
+  e.lines.resize(keep);
+  e.classes.resize(keep / 2);
+}
+
+}  // namespace
+
+std::vector<GroundTile> ground_grid(const std::vector<GroundFeature>& features, const Box& extent, double tile_size) {
+  std::vector<GroundTile> out;
+  if (extent.empty() || features.empty() || !(tile_size > 0)) return out;
+  const int nx = std::max(1, static_cast<int>(std::ceil((extent.hi.x - extent.lo.x) / tile_size)));
+  const int ny = std::max(1, static_cast<int>(std::ceil((extent.hi.y - extent.lo.y) / tile_size)));
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) {
+      GroundTile t{x, y, extent.lo.x + x * tile_size, extent.lo.y + y * tile_size, tile_size, {}};
+      for (uint32_t i = 0; i < features.size(); ++i)
+        if (overlaps(features[i].bounds, t.x0, t.y0, t.size)) t.features.push_back(i);
+      if (!t.features.empty()) out.push_back(std::move(t));
+    }
+  return out;
+}
+
+std::string ground_tile_uri(const GroundTile& t) {
+  return "tiles/ground/" + std::to_string(t.x) + "/" + std::to_string(t.y) + ".glb";
+}
+
+BuiltTile build_ground_tile(const GroundTile& tile, const std::vector<GroundFeature>& features, const GroundRules& rules,
+                            const TilerOptions& opt) {
+  BuiltTile out;
+  TileContent& c = out.content;
+  const auto t0 = Clock::now();
+  out.centre = {tile.x0 + tile.size / 2, tile.y0 + tile.size / 2, 0};
+  Poly square;
+  bgx::to_ring(Ring{{tile.x0, tile.y0}, {tile.x0 + tile.size, tile.y0}, {tile.x0 + tile.size, tile.y0 + tile.size},
+                    {tile.x0, tile.y0 + tile.size}},
+               square.outer());
+  bg::correct(square);
+
+  // higher priority first; within a class by source id (the input order never shows)
+  std::vector<uint32_t> order = tile.features;
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    const int ra = rank_of(rules, features[a].cls), rb = rank_of(rules, features[b].cls);
+    return ra != rb ? ra < rb : features[a].source_id != features[b].source_id ? features[a].source_id < features[b].source_id : a < b;
+  });
+  Multi covered;
+  std::vector<uint32_t> scratch;
+  for (uint32_t i : order) {
+    const GroundFeature& f = features[i];
+    Multi clipped, piece;
+    try {
+      bg::intersection(bgx::to_bg(f.area), square, clipped);
+      if (clipped.empty()) continue;
+      if (covered.empty()) piece = clipped;
+      else bg::difference(clipped, covered, piece);
+      Multi u;
+      bg::union_(covered, clipped, u);
+      covered = std::move(u);
+    } catch (const std::exception&) {
+      // Boost.Geometry refuses an input it finds invalid: the feature is left out of
+      // this square and counted (report.json ground.left_out), the others still drawn
+      out.extra_fallbacks.emplace_back(i, "ground_overlay_failed");
+      continue;
+    }
+    if (bg::area(piece) < 1e-4) continue;  // wholly under higher-priority features
+    const auto fid = static_cast<uint32_t>(c.features.size());
+    const std::size_t first_index = c.mesh.indices.size(), first_edge = c.edges.lines.size();
+    bool any = false;
+    for (const Polygon& p : bgx::from_bg(piece)) {
+      if (emit_flat(p, out.centre, opt.ground.lift, fid, f.cls, c.mesh, scratch)) any = true;
+      else out.extra_fallbacks.emplace_back(i, "ground_triangulation_failed");
+    }
+    if (!any) continue;
+    derive_edges(c.mesh, first_index, opt.edges, c.edges);
+    drop_clip_edges(c.mesh, first_edge, tile.size / 2, c.edges);
+    FeatureRow row;
+    row.source_id = f.source_id;
+    row.building = std::string("ground:") + ground_class_name(f.cls);
+    c.features.push_back(std::move(row));
+  }
+  out.stats.model_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  if (c.features.empty()) return out;
+  for (std::size_t v = 0; v < c.mesh.vertex_count(); ++v)
+    out.bounds.add(Vec3{c.mesh.positions[3 * v] + out.centre.x, -c.mesh.positions[3 * v + 2] + out.centre.y, c.mesh.positions[3 * v + 1]});
+  out.bounds.lo.z = 0;
+  // no shadow volumes: flat ground casts no shadow
+  const auto t1 = Clock::now();
+  c.edge_records = derive_edge_records(c);
+  out.stats.derive_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
+  out.stats.vertices = c.mesh.vertex_count();
+  out.stats.triangles = c.mesh.indices.size() / 3;
+  out.stats.edges = c.edges.lines.size() / 2;
+  return out;
+}
+
+}  // namespace merian
