@@ -6,7 +6,7 @@
 // tileset (MERIAN_HELSINKI_TILESET); "off" is the same input tiled with --no-ground
 // into <build>/bench/helsinki-no-ground (made when missing or older than the tiler).
 // Writes <build>/bench/ground.json.
-//   node scripts/bench/ground.mjs [--frames N] [--no-browser]
+//   node scripts/bench/ground.mjs [--frames N] [--no-browser] [--no-osmesa]
 import { execFileSync } from 'node:child_process';
 import { existsSync, mkdirSync, readFileSync, readdirSync, renameSync, statSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
@@ -17,10 +17,11 @@ import { REFERENCE_CAMERA } from '../../tests/e2e/reference_view.mjs';
 const arg = (name) => process.argv.indexOf(name);
 const frames = Number(process.argv[arg('--frames') + 1]) || 10;
 const withBrowser = arg('--no-browser') < 0;
+const withOsmesa = arg('--no-osmesa') < 0;
 const bench = path.join(buildDir, 'server', 'src', 'render', 'merian-render-bench');
 const on = helsinkiTileset();
 const off = path.join(buildDir, 'bench', 'helsinki-no-ground');
-if (!existsSync(bench)) throw new Error(`not built: ${bench}`);
+if (withOsmesa && !existsSync(bench)) throw new Error(`not built: ${bench}`);
 if (!existsSync(path.join(on, 'tileset.json'))) throw new Error(`no tileset at ${on}`);
 const fresh = (dir) => existsSync(path.join(dir, 'tileset.json')) && statSync(path.join(dir, 'tileset.json')).mtimeMs > statSync(tilerBin).mtimeMs;
 if (!fresh(off)) {
@@ -46,7 +47,7 @@ const report = JSON.parse(readFileSync(path.join(on, 'report.json'), 'utf8')).gr
 
 // ---- OSMesa
 const osmesa = {};
-for (const [name, dir] of [['on', on], ['off', off]]) {
+for (const [name, dir] of withOsmesa ? [['on', on], ['off', off]] : []) {
   const r = JSON.parse(execFileSync(bench, ['--tileset', dir, ...camArgs, '--size', `${W}x${H}`, '--frames', String(frames)], { encoding: 'utf8' }));
   osmesa[name] = r.results[0].median_ms_rgba;
   console.log(`osmesa ground ${name}: ${osmesa[name].toFixed(1)} ms/frame (${W}x${H})`);
