@@ -1,12 +1,13 @@
 // Entry point of the browser viewer (client/index.html). Reads the URL parameters,
 // checks WebGL2, loads style, Draco decoder and tileset, and exposes
 // window.merianViewer = {whenIdle(), pick(x, y), camera, setCamera(c), style,
-// setStyle(s), status(), ready} for tests and embedding.
+// setStyle(s), status(), loadTimings(), ready} for tests and embedding.
 import { parseViewerParams } from './core/params.js';
 import { Viewer } from './ui/viewer.js';
 import { createPanel, instantOf, sunLightAt } from './ui/panel.js';
 import { createInfoBox } from './ui/info.js';
 import { loadDracoDecoder } from './ui/draco.js';
+import { createTileParser } from './ui/tile_parser.js';
 
 const canvas = document.getElementById('merian-canvas');
 const messageBox = document.getElementById('merian-message');
@@ -52,6 +53,7 @@ window.merianViewer = {
   project: (p) => (viewer ? viewer.projectToScreen(p) : null),
   measureFrames: (n) => (viewer ? viewer.measureFrames(n) : NaN),
   tileStats: () => (viewer ? { ...viewer.tileset.stats, cacheBytes: viewer.tileset.cacheBytes } : null),
+  loadTimings: () => (viewer ? viewer.loadTimings.map((t) => ({ ...t })) : []),
   get frames() { return viewer ? viewer.frames : 0; },
   status: () => (viewer ? viewer.summary() : { error: fatal }),
   get error() { return fatal; },
@@ -155,8 +157,13 @@ async function main() {
     return die(err.message);
   }
 
+  // Tiles are parsed in a worker pool (ui/tile_parser.js); a page may set
+  // globalThis.merianParseWorkers before this script runs: 0 parses on this thread
+  // (for comparisons), N > 0 uses N workers.
+  const workers = globalThis.merianParseWorkers;
+  const parser = workers === 0 ? null : createTileParser(Number.isInteger(workers) ? { size: workers } : {});
   viewer = new Viewer({
-    canvas, gl, renderer, draco, style, params,
+    canvas, gl, renderer, draco, parser, style, params,
     onStatus: (s) => {
       statusLine.textContent = `${s.drawn}/${s.selected} tiles${s.pending ? `, loading ${s.pending}` : ''}${s.failed ? `, ${s.failed} failed` : ''}`;
     },

@@ -12,8 +12,10 @@ import { attachInput } from './input.js';
 import { Fader } from '../core/fade.js';
 
 export class Viewer {
-  constructor({ canvas, gl = null, renderer, draco, style, params, fadeMs, onStatus = () => {}, onPick = () => {}, onCameraChange = () => {} }) {
+  constructor({ canvas, gl = null, renderer, draco, parser = null, style, params, fadeMs, onStatus = () => {}, onPick = () => {}, onCameraChange = () => {} }) {
     this.canvas = canvas;
+    this.parser = parser;
+    this.loadTimings = [];
     this.gl = gl;
     this.renderer = renderer;
     this.draco = draco;
@@ -62,15 +64,31 @@ export class Viewer {
     return { ok: true, value: this };
   }
 
+  // Parses in the worker pool when the viewer has one (`parser`, ui/tile_parser.js),
+  // else on this thread; then uploads. loadTimings records, per tile, the
+  // milliseconds this thread spent on it (parse here + upload) and the parse itself.
   async parseTile(buffer, tile) {
-    const g = parseGlb(buffer, { draco: this.draco, name: tile.contentUri, requireDraco: false });
+    const name = tile.contentUri;
+    let mainMs = 0;
+    let g;
+    if (this.parser) {
+      g = await this.parser.parse(buffer, name);
+    } else {
+      const t0 = performance.now();
+      g = parseGlb(buffer, { draco: this.draco, name, requireDraco: false });
+      if (g.ok) g.parseMs = performance.now() - t0;
+      mainMs += performance.now() - t0;
+    }
     if (!g.ok) return g;
+    const t1 = performance.now();
     try {
       const drawable = this.renderer.createDrawable({ id: tile.id, content: g.value, matrix: tile.contentMatrix });
       this.drawables.set(tile.id, drawable);
     } catch (err) {
       return { ok: false, error: `GL upload failed: ${err && err.message ? err.message : err}`, warnings: [] };
     }
+    mainMs += performance.now() - t1;
+    this.loadTimings.push({ uri: name, inWorker: !!this.parser, parseMs: g.parseMs ?? null, mainMs });
     return g;
   }
 

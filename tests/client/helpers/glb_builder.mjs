@@ -75,7 +75,7 @@ export async function dracoEncode(mesh, withSurfaces = false) {
   const ids = {
     POSITION: builder.AddFloatAttributeToMesh(dmesh, enc.POSITION, n, 3, mesh.positions),
     NORMAL: builder.AddFloatAttributeToMesh(dmesh, enc.NORMAL, n, 3, mesh.normals),
-    _FEATURE_ID_0: builder.AddFloatAttributeToMesh(dmesh, enc.GENERIC, n, 1, mesh.featureIds),
+    _FEATURE_ID_0: builder.AddUInt16Attribute(dmesh, enc.GENERIC, n, 1, Uint16Array.from(mesh.featureIds)),
   };
   if (withSurfaces) ids._FEATURE_ID_1 = builder.AddUInt8Attribute(dmesh, enc.GENERIC, n, 1, mesh.surfaces);
   const encoder = new enc.Encoder();
@@ -109,6 +109,12 @@ async function decodedTriangles(bytes) {
 }
 
 const pad4 = (n) => (n + 3) & ~3;
+
+// glTF component types (glTF 2.0 §3.6.2.2)
+const FLOAT = 5126, U16 = 5123, U8 = 5121, U32 = 5125;
+const indexType = (vertexCount) => (vertexCount <= 65535 ? U16 : U32);
+const indexBytes = (indices, vertexCount) =>
+  new Uint8Array((vertexCount <= 65535 ? Uint16Array.from(indices) : Uint32Array.from(indices)).buffer);
 
 // glTF 2.0 §5.1.1: POSITION accessors must carry min and max.
 function positionBounds(p) {
@@ -169,27 +175,31 @@ export async function buildTileGlb(boxes, options = {}) {
     prim.extensions.KHR_draco_mesh_compression = { bufferView: bv, attributes: ids };
     json.extensionsUsed.push('KHR_draco_mesh_compression');
     json.extensionsRequired = ['KHR_draco_mesh_compression'];
-    for (const [sem, type] of [['POSITION', 'VEC3'], ['NORMAL', 'VEC3'], ['_FEATURE_ID_0', 'SCALAR'], ...(options.surfaces ? [['_FEATURE_ID_1', 'SCALAR']] : [])]) {
-      json.accessors.push({ componentType: 5126, count: nv, type, ...(sem === 'POSITION' ? positionBounds(mesh.positions) : {}) });
+    // accessor types as the tiler writes them: the type Draco stores for the generic
+    // attributes (KHR_draco_mesh_compression), 16-bit indices below 65536 vertices
+    for (const [sem, type, componentType] of [['POSITION', 'VEC3', FLOAT], ['NORMAL', 'VEC3', FLOAT], ['_FEATURE_ID_0', 'SCALAR', U16],
+      ...(options.surfaces ? [['_FEATURE_ID_1', 'SCALAR', U8]] : [])]) {
+      json.accessors.push({ componentType, count: nv, type, ...(sem === 'POSITION' ? positionBounds(mesh.positions) : {}) });
       prim.attributes[sem] = json.accessors.length - 1;
     }
-    json.accessors.push({ componentType: 5125, count: tri.length, type: 'SCALAR' });
+    json.accessors.push({ componentType: indexType(nv), count: tri.length, type: 'SCALAR' });
     prim.indices = json.accessors.length - 1;
   } else {
-    const plain = [['POSITION', mesh.positions, 'VEC3'], ['NORMAL', mesh.normals, 'VEC3'], ['_FEATURE_ID_0', mesh.featureIds, 'SCALAR']];
-    if (options.surfaces) plain.push(['_FEATURE_ID_1', Float32Array.from(mesh.surfaces), 'SCALAR']);
-    for (const [sem, arr, type] of plain) {
+    const plain = [['POSITION', mesh.positions, 'VEC3', FLOAT], ['NORMAL', mesh.normals, 'VEC3', FLOAT],
+      ['_FEATURE_ID_0', Uint16Array.from(mesh.featureIds), 'SCALAR', U16]];
+    if (options.surfaces) plain.push(['_FEATURE_ID_1', Uint8Array.from(mesh.surfaces), 'SCALAR', U8]);
+    for (const [sem, arr, type, componentType] of plain) {
       const bv = addView(new Uint8Array(arr.buffer));
-      json.accessors.push({ bufferView: bv, componentType: 5126, count: n, type, ...(sem === 'POSITION' ? positionBounds(mesh.positions) : {}) });
+      json.accessors.push({ bufferView: bv, componentType, count: n, type, ...(sem === 'POSITION' ? positionBounds(mesh.positions) : {}) });
       prim.attributes[sem] = json.accessors.length - 1;
     }
-    const bv = addView(new Uint8Array(mesh.indices.buffer));
-    json.accessors.push({ bufferView: bv, componentType: 5125, count: mesh.indices.length, type: 'SCALAR' });
+    const bv = addView(indexBytes(mesh.indices, n));
+    json.accessors.push({ bufferView: bv, componentType: indexType(n), count: mesh.indices.length, type: 'SCALAR' });
     prim.indices = json.accessors.length - 1;
     outline = outlineFromTriangles(mesh.indices);
   }
-  const obv = addView(new Uint8Array(outline.buffer));
-  json.accessors.push({ bufferView: obv, componentType: 5125, count: outline.length, type: 'SCALAR' });
+  const obv = addView(indexBytes(outline, vertexCount));
+  json.accessors.push({ bufferView: obv, componentType: indexType(vertexCount), count: outline.length, type: 'SCALAR' });
   prim.extensions.CESIUM_primitive_outline = { indices: json.accessors.length - 1 };
   prim.extensions.EXT_mesh_features = { featureIds: [{ featureCount: boxes.length, attribute: 0, propertyTable: 0 }] };
   if (options.surfaces) prim.extensions.EXT_mesh_features.featureIds.push({ featureCount: 3, attribute: 1, label: 'surface' });
