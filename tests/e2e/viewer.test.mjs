@@ -152,6 +152,22 @@ async function checkViewer(name, query, { minDrawn }) {
     assert.match(refused.error, /tones/);
     assert.equal(await page.evaluate(() => window.merianViewer.style.tones.colors.length), 2);
 
+    // A feature style (docs/styling.md): meta reaches the picked feature's properties;
+    // show false hides every feature from the picture and from picking.
+    const withMeta = await page.evaluate(([x, y]) => {
+      const s = window.merianViewer.style;
+      s.features = { meta: { what: "'id ' + ${source_id}" } };
+      const r = window.merianViewer.setStyle(s);
+      return r.ok ? window.merianViewer.pick(x, y) : r;
+    }, [picked.x, picked.y]);
+    assert.ok(withMeta && withMeta.properties, JSON.stringify(withMeta));
+    assert.equal(withMeta.properties['meta.what'], `id ${withMeta.properties.source_id}`);
+    await page.evaluate(() => { const s = window.merianViewer.style; s.features = { show: false }; window.merianViewer.setStyle(s); });
+    await whenIdle(page);
+    assert.equal(await page.evaluate(([x, y]) => window.merianViewer.pick(x, y), [picked.x, picked.y]), null, 'a hidden feature is not picked');
+    await page.evaluate(() => { const s = window.merianViewer.style; delete s.features; window.merianViewer.setStyle(s); });
+    await whenIdle(page);
+
     assert.deepEqual(errors, [], 'no console errors');
     const frameMs = await page.evaluate(() => window.merianViewer.measureFrames(5));
     const tiles = await page.evaluate(() => window.merianViewer.tileStats());

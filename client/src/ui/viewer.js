@@ -3,6 +3,8 @@
 // only when the camera, the style or the set of loaded tiles changes.
 import { loadTileset, TileState } from '../core/tileset.js';
 import { parseGlb, featureProperties } from '../core/glb.js';
+import { evaluateFeature } from '../style/feature_style.js';
+import { toStr } from '../style/evaluate.js';
 import { frameBox } from '../core/controls.js';
 import { geodeticToEcefDeg, ecefToGeodeticDeg } from '../core/geodesy.js';
 import { transformPoint } from '../core/mat4.js';
@@ -273,6 +275,14 @@ export class Viewer {
     const ray = pixelRay(cameraAt(this.rootCamera, this.canvas.width, this.canvas.height), x, y, css.width, css.height);
     const surface = surfaceAlongRay(tile.content, tile.contentMatrix, hit.featureId, ray);
     if (surface) properties.surface = surface;
+    // the feature style's meta (docs/styling.md), evaluated for this feature, as meta.<name>
+    const fs = this.renderer.featureStyle;
+    if (fs && fs.props.meta) {
+      const table = (tile.content.propertyTable && tile.content.propertyTable.properties) || {};
+      const r = evaluateFeature(fs, (n) => (table[n] ? table[n][hit.featureId] : undefined));
+      for (const [k, v] of Object.entries(r.meta ?? {})) properties[`meta.${k}`] = toStr(v);
+      if (r.error) properties['meta.error'] = r.error;
+    }
     return { tile: tile.contentUri, featureId: hit.featureId, properties };
   }
 }
