@@ -24,8 +24,8 @@ DEBS=(
   libosmium2-dev libprotozero-dev zlib1g-dev libbz2-dev libexpat1-dev liblz4-dev
   # server and thumbnails; glslangValidator checks every shader at build time
   libosmesa6-dev glslang-tools libvalijson-dev
-  # tests and benchmarks
-  libgtest-dev libbenchmark-dev
+  # tests and benchmarks; PostgreSQL + PostGIS for the PostGIS input test
+  libgtest-dev libbenchmark-dev postgresql postgresql-15-postgis-3
   # browser tests: Debian's Chromium (never a downloaded browser) and a font
   chromium fonts-dejavu-core
 )

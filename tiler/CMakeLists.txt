@@ -124,6 +124,11 @@ add_executable(merian-tiler-bench src/cli/bench_main.cpp)
 target_link_libraries(merian-tiler-bench PRIVATE merian_tiler_core)
 merian_target(merian-tiler-bench)
 
+# What the skeleton's work bounds cost (merian-skeleton-bench; not a test).
+add_executable(merian-skeleton-bench src/cli/skeleton_bench_main.cpp)
+target_link_libraries(merian-skeleton-bench PRIVATE merian_tiler_core)
+merian_target(merian-skeleton-bench)
+
 # Roof accuracy against CityJSON LoD2 ground truth: merian-roof-bench
 # (scripts/bench/roofs.sh) and the accuracy test link it.
 add_library(merian_roof_accuracy STATIC src/bench/roof_accuracy.cpp)

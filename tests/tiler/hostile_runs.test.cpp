@@ -1,8 +1,8 @@
 // The tiler against hostile inputs and runs (the broken inputs are fixtures
 // in tests/data/tiler): each case asserts the exit code, the message, that a
 // previous output survives a refused run, and that no staging dir is left.
-// (kill -9 cannot be caught: StaleStagingDirsOfDeadRunsAreRemoved stands in
-// for it, with the dir such a run leaves.)
+// Inputs too large to keep as files (a 100,000-vertex ring) are written by
+// the test from a formula.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <thread>
 
 #include <cstdio>
@@ -261,4 +262,135 @@ TEST(HostileInput, HugeOutlineWithoutPartsIsCheap) {
   const auto back = merian::test::read_back(out);
   EXPECT_TRUE(back.features.count("small") && back.features.at("small").geometry);
   EXPECT_EQ(back.report["counts"]["buildings_out"], 2);
+}
+
+namespace {
+
+// A GeoJSON FeatureCollection of `features` (already JSON) into dir/name.
+std::string write_geojson(const std::string& dir, const std::string& name, const std::vector<nlohmann::json>& features) {
+  fs::create_directories(dir);
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << nlohmann::json{{"type", "FeatureCollection"}, {"features", features}}.dump();
+  return path;
+}
+
+// A building with one ring (lon/lat) and properties.
+nlohmann::json building(const std::string& id, const std::vector<std::pair<double, double>>& ring, nlohmann::json props) {
+  nlohmann::json coords = nlohmann::json::array();
+  for (const auto& [x, y] : ring) coords.push_back({x, y});
+  coords.push_back(coords.front());
+  props["id"] = id;
+  return {{"type", "Feature"}, {"properties", props}, {"geometry", {{"type", "Polygon"}, {"coordinates", {coords}}}}};
+}
+
+// n vertices around (lon, lat), radii alternating 50 m and 35 m (n/2 reflex).
+std::vector<std::pair<double, double>> star(std::size_t n, double lon, double lat) {
+  std::vector<std::pair<double, double>> r;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * static_cast<double>(i) / static_cast<double>(n), m = i % 2 ? 35 : 50;
+    r.push_back({lon + m * std::cos(a) / (111320 * std::cos(lat * M_PI / 180)), lat + m * std::sin(a) / 111320});
+  }
+  return r;
+}
+
+}  // namespace
+
+// Issue: the wall-clock skeleton timeout turned a hipped roof flat on a busy
+// machine. A roof over the count bounds (skeleton.h) takes the flat roof,
+// named in its row and counted in report.json, in every run alike; nothing
+// in the report says the output depends on the load.
+TEST(HostileInput, RoofOverTheWorkBoundFallsBackTheSameWayEveryRun) {
+  const std::string dir = merian::test::fresh_dir("bounded-roof");
+  const std::string input = write_geojson(
+      dir, "in.geojson",
+      {building("star", star(1200, 24.94, 60.17), {{"height", 12}, {"roof:shape", "hipped"}}),
+       building("house", {{24.95, 60.17}, {24.9502, 60.17}, {24.9502, 60.1701}, {24.95, 60.1701}},
+                {{"height", 8}, {"roof:shape", "hipped"}})});
+  std::map<std::string, std::string> first;
+  for (int run = 0; run < 2; ++run) {
+    const std::string out = dir + "/out" + std::to_string(run);
+    const Ran r = tiler(input + " -q -o " + out);
+    ASSERT_EQ(r.code, merian::kExitOk) << r.err;
+    const auto back = merian::test::read_back(out);
+    ASSERT_TRUE(back.features.count("star"));
+    EXPECT_TRUE(back.features.at("star").geometry);
+    const std::string fb = back.features.at("star").row["fallbacks"];
+    EXPECT_NE(fb.find("roof_skeleton_bounded"), std::string::npos) << fb;
+    EXPECT_NE(fb.find("roof_flat"), std::string::npos) << fb;
+    EXPECT_EQ(back.features.at("house").row["fallbacks"], "");
+    EXPECT_EQ(back.report["fallbacks"]["roof_skeleton_bounded"], 1);
+    EXPECT_FALSE(back.report.contains("load_dependent"));
+    auto files = merian::test::files_of(out);
+    files.erase("report.json");  // its timings differ
+    if (run == 0) first = files;
+    else EXPECT_EQ(files, first);
+  }
+}
+
+// Issue: a signal after the swap exited 123 ("stopped") though the new
+// output was complete. After the swap it exits 0 and says the output is in place.
+TEST(HostileRun, SignalAfterTheSwapSaysTheOutputIsComplete) {
+  const std::string out = previous_output("late-signal");
+  const std::string err = merian::test::fresh_dir("late-signal.err");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::freopen(err.c_str(), "w", stderr);
+    merian::install_interrupt_handler();
+    auto dir = merian::OutputDir::begin(out);
+    if (!dir.ok() || !dir.value->write("new.txt", std::string("new")).ok() || !dir.value->commit().ok()) _exit(98);
+    kill(getpid(), SIGTERM);
+    for (int i = 0; i < 100; ++i) sleep(1);
+    _exit(99);
+  }
+  ASSERT_GT(pid, 0);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), merian::kExitOk);
+  std::ifstream in(err);
+  const std::string msg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(msg.find("merian-tiler: SIGTERM after the new output was in place: " + out + " is complete"), std::string::npos)
+      << msg;
+  EXPECT_TRUE(fs::exists(out + "/new.txt"));
+  EXPECT_TRUE(leftovers(out).empty());
+}
+
+// A real kill -9 of merian-tiler while it works on a large input (a
+// 100,000-vertex ring): the previous output is untouched byte for byte, and
+// the next run removes the staging dir the killed one left.
+TEST(HostileRun, KillNineMidRunLeavesThePreviousOutput) {
+  const std::string out = previous_output("kill9");
+  const auto before = merian::test::files_of(out);
+  std::vector<std::pair<double, double>> ring;
+  for (int i = 0; i < 100000; ++i) {
+    const double a = 2 * M_PI * i / 100000.0, m = 200 + (i % 2) * 0.5;
+    ring.push_back({24.94 + m * std::cos(a) / 55600, 60.17 + m * std::sin(a) / 111320});
+  }
+  const std::string input = write_geojson(merian::test::fresh_dir("kill9-in"), "ring.geojson",
+                                          {building("ring", ring, {{"height", 10}})});
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stderr);
+    execl(MERIAN_TILER_BIN, MERIAN_TILER_BIN, input.c_str(), "-q", "--allow-shrink", "-o", out.c_str(), nullptr);
+    _exit(97);
+  }
+  ASSERT_GT(pid, 0);
+  // kill it once its staging dir exists (the run is past reading and repair)
+  bool staged = false;
+  for (int i = 0; i < 600 && !staged; ++i) {
+    staged = !leftovers(out).empty();
+    if (!staged) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  kill(pid, SIGKILL);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  ASSERT_TRUE(staged) << "the run never began its output";
+  ASSERT_TRUE(WIFSIGNALED(st) && WTERMSIG(st) == SIGKILL) << "it finished before the kill";
+  EXPECT_EQ(merian::test::files_of(out), before);
+  const auto left = leftovers(out);
+  ASSERT_EQ(left.size(), 1u);  // what kill -9 leaves
+  const Ran next = tiler(data("holes_touching_shell.geojson") + " -o " + out);
+  EXPECT_EQ(next.code, 0) << next.err;
+  EXPECT_NE(next.err.find("removed the stale staging dir " + left.front()), std::string::npos) << next.err;
+  EXPECT_TRUE(leftovers(out).empty());
 }

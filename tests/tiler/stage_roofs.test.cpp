@@ -209,12 +209,12 @@ TEST(Skeleton, FacesFollowTheirEdges) {
   Polygon p = ell();
   Skeleton sk;
   std::string why;
-  ASSERT_TRUE(compute_skeleton(p, sk, why)) << why;
+  ASSERT_EQ(compute_skeleton(p, sk, why), SkeletonStatus::ok) << why;
   EXPECT_EQ(sk.faces.size(), 6u);
   EXPECT_TRUE(roofs::skeleton_verify(p, sk, why)) << why;
   // a clockwise outer ring is refused by CGAL or by the verification
   Polygon cw = p;
   std::reverse(cw.outer.begin(), cw.outer.end());
   Skeleton bad;
-  EXPECT_FALSE(compute_skeleton(cw, bad, why) && roofs::skeleton_verify(cw, bad, why));
+  EXPECT_FALSE(compute_skeleton(cw, bad, why) == SkeletonStatus::ok && roofs::skeleton_verify(cw, bad, why));
 }

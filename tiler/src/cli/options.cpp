@@ -72,7 +72,7 @@ const std::vector<Opt>& table() {
        num(0.05, 0.95, &O::roofs, &RoofOptions::half_hip_fraction), dflt(&O::roofs, &RoofOptions::half_hip_fraction)},
       {"Roofs", "simplify-tolerance", 0, "M", "footprint simplification before the second skeleton try",
        num(0, 100, &O::roofs, &RoofOptions::simplify_tolerance), dflt(&O::roofs, &RoofOptions::simplify_tolerance)},
-      {"Roofs", "skeleton-timeout", 0, "MS", "time bound per straight-skeleton call",
+      {"Roofs", "skeleton-timeout", 0, "MS", "wall-clock guard per straight-skeleton call against a hang (load-dependent: report.json load_dependent)",
        num(10, 600000, &O::roofs, &RoofOptions::skeleton_timeout_ms), dflt(&O::roofs, &RoofOptions::skeleton_timeout_ms)},
       {"Roofs", "skeleton-workers", 0, "N", "skeleton worker processes; 0 runs CGAL in the tiler's process",
        num(0, 64, &O::roofs, &RoofOptions::skeleton_workers), dflt(&O::roofs, &RoofOptions::skeleton_workers)},

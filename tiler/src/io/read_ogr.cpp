@@ -3,6 +3,8 @@
 // rings (transformed to WGS84 lon/lat if the layer has another CRS); features
 // without a polygonal geometry are reported incomplete. Attributes become
 // tags, so `height`, `building:levels`... mean the same as in OSM.
+// A PostGIS table is such a source too: "PG:host=… dbname=… tables=T" (GDAL's
+// PostgreSQL driver); its password never reaches messages or report.json.
 #include <memory>
 
 #include <cpl_error.h>
@@ -31,17 +33,38 @@ void add_polygon(const OGRPolygon* p, SourceBuilding& b) {
   for (int i = 0; i < p->getNumInteriorRings(); ++i) b.inners.push_back(ring_of(p->getInteriorRing(i)));
 }
 
+// The source as messages and report.json show it: a connection string's
+// password=VALUE becomes password=***.
+std::string shown(const std::string& path) {
+  std::string out = path;
+  for (std::size_t at = out.find("password="); at != std::string::npos; at = out.find("password=", at + 1)) {
+    const std::size_t v = at + 9;
+    std::size_t end = v;
+    if (end < out.size() && out[end] == '\'') {
+      end = out.find('\'', end + 1);
+      end = end == std::string::npos ? out.size() : end + 1;
+    } else {
+      while (end < out.size() && out[end] != ' ') ++end;
+    }
+    out.replace(v, end - v, "***");
+  }
+  return out;
+}
+
 }  // namespace
 
-Result<SourceData> read_ogr(const std::string& path) {
+Result<SourceData> read_ogr(const std::string& source) {
+  const std::string path = shown(source);
   GDALAllRegister();
   // GDAL's own warnings (e.g. "Non closed ring detected") are not errors of
   // the run: repair names what it fixed, per building, in the report.
   CPLPushErrorHandler(CPLQuietErrorHandler);
   struct Pop { ~Pop() { CPLPopErrorHandler(); } } pop;
   std::unique_ptr<GDALDataset> ds(
-      GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
+      GDALDataset::Open(source.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
   if (!ds) return Result<SourceData>::failure(path + ": cannot open as a vector data source");
+  if (ds->GetLayerCount() == 0)
+    return Result<SourceData>::failure(path + ": no layers (for PG:, does the table in tables= exist?)");
   SourceData out;
   out.inputs.push_back(path);
   OGRSpatialReference wgs84;

@@ -61,25 +61,32 @@ std::vector<Polygon> repair_footprint(const std::vector<Ring>& outers_in, const 
   for (Ring r : outers_in) {
     if (!clean_ring(r, opt, fallbacks)) continue;
     if (signed_area(r) < 0) std::reverse(r.begin(), r.end());
-    if (self_intersects(r)) {
-      note(fallbacks, "self_intersection_convex_hull");
+    if (const Meet m = ring_crossing(r); m != Meet::no) {
+      note(fallbacks, m == Meet::yes ? "self_intersection_convex_hull" : "footprint_too_complex");
       r = convex_hull(r);
       if (r.size() < 3 || signed_area(r) < opt.min_area) continue;
     }
     polys.push_back({std::move(r), {}});
   }
+  // holes are found by their boxes (geometry2d.h HoleSet), so 10,000 holes
+  // cost about 10,000 tests, not 5 × 10^7
+  const double cell = mean_ring_extent(inners_in);
+  std::vector<HoleSet> kept;
+  for (const auto& p : polys) kept.emplace_back(p.holes, cell, 2 * opt.snap);
   for (Ring h : inners_in) {
     if (!clean_ring(h, opt, fallbacks)) continue;
     if (signed_area(h) > 0) std::reverse(h.begin(), h.end());
-    Polygon* owner = nullptr;
-    for (auto& p : polys)
-      if (inside(p.outer, h[0])) { owner = &p; break; }
-    if (!owner) { note(fallbacks, "hole_outside_shell_dropped"); continue; }
-    if (self_intersects(h) || rings_touch(owner->outer, h, 2 * opt.snap)) { note(fallbacks, "hole_touching_shell_dropped"); continue; }
-    bool clash = false;
-    for (const auto& o : owner->holes) clash = clash || rings_touch(o, h, 2 * opt.snap) || inside(o, h[0]) || inside(h, o[0]);
-    if (clash) { note(fallbacks, "hole_overlapping_hole_dropped"); continue; }
-    owner->holes.push_back(std::move(h));
+    std::size_t owner = polys.size();
+    for (std::size_t k = 0; k < polys.size() && owner == polys.size(); ++k)
+      if (inside(polys[k].outer, h[0])) owner = k;
+    if (owner == polys.size()) { note(fallbacks, "hole_outside_shell_dropped"); continue; }
+    Meet m = ring_crossing(h);
+    if (m == Meet::no) m = rings_near(polys[owner].outer, h, 2 * opt.snap);
+    if (m != Meet::no) { note(fallbacks, m == Meet::yes ? "hole_touching_shell_dropped" : "footprint_too_complex"); continue; }
+    m = kept[owner].clashes(h);
+    if (m != Meet::no) { note(fallbacks, m == Meet::yes ? "hole_overlapping_hole_dropped" : "footprint_too_complex"); continue; }
+    polys[owner].holes.push_back(std::move(h));
+    kept[owner].added(polys[owner].holes.size() - 1);
   }
   return polys;
 }

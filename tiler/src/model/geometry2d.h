@@ -4,7 +4,10 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
+#include <vector>
 
+#include "box_grid.h"
 #include "merian/model.h"
 
 namespace merian::geo2 {
@@ -84,34 +87,117 @@ inline bool segments_near(const Vec2& a, const Vec2& b, const Vec2& c, const Vec
          point_segment_distance2(c, a, b) <= t2 || point_segment_distance2(d, a, b) <= t2;
 }
 
+// The answer of a bounded check: `too_complex` when the work budget of
+// box_grid.h ran out first (the caller takes its named fallback).
+enum class Meet { no, yes, too_complex };
+
+inline Box segment_box(const Vec2& a, const Vec2& b) {
+  return {std::min(a.x, b.x), std::min(a.y, b.y), std::max(a.x, b.x), std::max(a.y, b.y)};
+}
+
+// Mean box extent of the rings' segments: the grid cell for them.
+inline double mean_segment_extent(std::initializer_list<const Ring*> rings) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (const Ring* r : rings)
+    for (std::size_t i = 0; i < r->size(); ++i, ++n) {
+      const Box b = segment_box((*r)[i], (*r)[(i + 1) % r->size()]);
+      sum += std::max(b.x1 - b.x0, b.y1 - b.y0);
+    }
+  return n ? sum / n : 1.0;
+}
+
+// Below this many segment pairs every pair is tested (no grid to build).
+constexpr std::size_t kDirectPairs = 256;
+
 // Two non-adjacent edges of the ring share a point (it is not simple). Adjacent edges
 // share their vertex; their overlap (a ~360° turn, a spike) is left to drop_straight.
-inline bool self_intersects(const Ring& r) {
+inline Meet ring_crossing(const Ring& r) {
   const std::size_t n = r.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2& a = r[i];
-    const Vec2& b = r[(i + 1) % n];
-    const double x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x), y0 = std::min(a.y, b.y), y1 = std::max(a.y, b.y);
-    for (std::size_t j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue;  // neighbours share a vertex
-      const Vec2& c = r[j];
-      const Vec2& d = r[(j + 1) % n];
-      if (std::max(c.x, d.x) < x0 || std::min(c.x, d.x) > x1 || std::max(c.y, d.y) < y0 || std::min(c.y, d.y) > y1)
-        continue;
-      if (segments_intersect(a, b, c, d)) return true;
-    }
+  auto adjacent = [n](std::size_t i, std::size_t j) { return j + 1 == i || (i + 1 == n && j == 0); };  // j < i
+  auto test = [&](std::size_t i, std::size_t j) {
+    return !adjacent(i, j) && segments_intersect(r[i], r[(i + 1) % n], r[j], r[(j + 1) % n]);
+  };
+  if (n * n <= 2 * kDirectPairs) {
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (segment_box(r[i], r[(i + 1) % n]).meets(segment_box(r[j], r[(j + 1) % n])) && test(i, j)) return Meet::yes;
+    return Meet::no;
   }
-  return false;
+  BoxGrid grid(mean_segment_extent({&r}));
+  for (std::size_t i = 0; i < n; ++i) {
+    const Box b = segment_box(r[i], r[(i + 1) % n]);
+    if (grid.query(b, [&](uint32_t j) { return test(i, j); })) return Meet::yes;
+    grid.insert(b, static_cast<uint32_t>(i));
+  }
+  return grid.over_budget() ? Meet::too_complex : Meet::no;
 }
+
+inline bool self_intersects(const Ring& r) { return ring_crossing(r) != Meet::no; }
 
 // Rings closer than `tol` anywhere (or crossing): a hole "touching" its shell through
 // lon/lat → ENU rounding is as bad as one sharing an edge exactly (the walls between
 // them would be non-manifold or millimetres thick).
-inline bool rings_touch(const Ring& p, const Ring& q, double tol) {
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (std::size_t j = 0; j < q.size(); ++j)
-      if (segments_near(p[i], p[(i + 1) % p.size()], q[j], q[(j + 1) % q.size()], tol)) return true;
-  return false;
+inline Meet rings_near(const Ring& p, const Ring& q, double tol) {
+  auto test = [&](std::size_t i, std::size_t j) {
+    return segments_near(p[i], p[(i + 1) % p.size()], q[j], q[(j + 1) % q.size()], tol);
+  };
+  if (p.size() * q.size() <= kDirectPairs) {
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::size_t j = 0; j < q.size(); ++j)
+        if (test(i, j)) return Meet::yes;
+    return Meet::no;
+  }
+  BoxGrid grid(mean_segment_extent({&p, &q}) + tol);
+  for (std::size_t i = 0; i < p.size(); ++i) grid.insert(segment_box(p[i], p[(i + 1) % p.size()]).padded(tol), static_cast<uint32_t>(i));
+  for (std::size_t j = 0; j < q.size(); ++j)
+    if (grid.query(segment_box(q[j], q[(j + 1) % q.size()]), [&](uint32_t i) { return test(i, j); })) return Meet::yes;
+  return grid.over_budget() ? Meet::too_complex : Meet::no;
+}
+
+inline bool rings_touch(const Ring& p, const Ring& q, double tol) { return rings_near(p, q, tol) != Meet::no; }
+
+inline Box ring_box(const Ring& r) {
+  Box b{1e300, 1e300, -1e300, -1e300};
+  for (const auto& v : r) b.x0 = std::min(b.x0, v.x), b.y0 = std::min(b.y0, v.y), b.x1 = std::max(b.x1, v.x), b.y1 = std::max(b.y1, v.y);
+  return b;
+}
+
+// Holes kept so far (in `holes`, added in order), found by their boxes: a new
+// hole clashes with one it comes within `tol` of, lies in or contains. The
+// pairs tested are those whose padded boxes meet, so the answer is the one
+// testing every pair gives, at the cost of the near pairs only.
+class HoleSet {
+ public:
+  HoleSet(const std::vector<Ring>& holes, double cell, double tol) : holes_(holes), grid_(cell + tol), tol_(tol) {}
+  Meet clashes(const Ring& h) {
+    Meet m = Meet::no;
+    grid_.query(ring_box(h).padded(tol_), [&](uint32_t k) {
+      const Ring& o = holes_[k];
+      const Meet t = rings_near(o, h, tol_);
+      if (t != Meet::no) return m = t, true;
+      if (inside(o, h[0]) || inside(h, o[0])) return m = Meet::yes, true;
+      return false;
+    });
+    return m == Meet::no && grid_.over_budget() ? Meet::too_complex : m;
+  }
+  // holes_[k] was just added
+  void added(std::size_t k) { grid_.insert(ring_box(holes_[k]).padded(tol_), static_cast<uint32_t>(k)); }
+
+ private:
+  const std::vector<Ring>& holes_;
+  BoxGrid grid_;
+  double tol_;
+};
+
+// Mean box extent of rings: the grid cell for a HoleSet.
+inline double mean_ring_extent(const std::vector<Ring>& rings) {
+  double sum = 0;
+  for (const auto& r : rings) {
+    const Box b = ring_box(r);
+    sum += r.empty() ? 0 : std::max(b.x1 - b.x0, b.y1 - b.y0);
+  }
+  return rings.empty() ? 1.0 : sum / rings.size();
 }
 
 // Drops collinear vertices and spikes (the turn at the vertex has |sin| at most

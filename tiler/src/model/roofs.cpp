@@ -29,7 +29,9 @@
 // the building's height. Skeleton roofs fall back skeleton → skeleton of the
 // footprint simplified by `simplify_tolerance` (`roof_simplified`) → flat
 // (`roof_flat`); why the skeleton failed is noted too (`roof_skeleton_failed`,
-// `roof_skeleton_timeout`, `roof_skeleton_crashed`).
+// `roof_skeleton_bounded` (over a work bound of skeleton.h: the same on any
+// machine), `roof_skeleton_timeout` (the wall-clock guard: load-dependent),
+// `roof_skeleton_crashed`).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -99,10 +101,16 @@ bool skeleton_solid(const Polygon& poly, SkeletonRoof kind, const Building& b, c
   Polygon fixed, local;
   Vec2 origin;
   std::string why;
+  // the vertex bound first: normalising a polygon over it is work wasted
+  SkeletonWork size;
+  size.vertices = poly.outer.size();
+  for (const auto& h : poly.holes) size.vertices += h.size();
+  if (why = skeleton_over_bound(size); !why.empty()) return o.detail = why, note(o, "roof_skeleton_bounded"), false;
   if (!skeleton_normalise(poly, fixed, local, origin, why)) return o.detail = why, note(o, "roof_skeleton_failed"), false;
   Skeleton sk;
   const SkeletonStatus st = skeleton_call(local, opt, sk, why);
   o.detail = why;
+  if (st == SkeletonStatus::bounded) return note(o, "roof_skeleton_bounded"), false;
   if (st == SkeletonStatus::timeout) return note(o, "roof_skeleton_timeout"), false;
   if (st == SkeletonStatus::crashed) return note(o, "roof_skeleton_crashed"), false;
   if (st != SkeletonStatus::ok || !skeleton_verify(local, sk, why) || !skeleton_roof(fixed, origin, sk, kind, b, opt, s, why))

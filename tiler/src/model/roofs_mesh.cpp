@@ -11,6 +11,7 @@
 #include <map>
 #include <tuple>
 
+#include "geometry2d.h"
 #include "roofs_internal.h"
 
 namespace merian::roofs {
@@ -115,27 +116,55 @@ bool emit_solid(const Solid& s, const Vec3& origin, uint32_t fid, Mesh& mesh, st
   for (const auto& h : s.footprint.holes) rings.push_back(&h);
   std::vector<std::vector<std::vector<BoundaryEdge>>> chains(rings.size());
   for (std::size_t r = 0; r < rings.size(); ++r) chains[r].resize(rings[r]->size());
-  for (const BoundaryEdge& be : boundary) {
-    bool placed = false;
-    for (std::size_t r = 0; r < rings.size() && !placed; ++r) {
-      const Ring& ring = *rings[r];
-      for (std::size_t i = 0; i < ring.size() && !placed; ++i) {
-        const Vec2& a = ring[i];
-        const Vec2& b = ring[(i + 1) % ring.size()];
-        const double dx = b.x - a.x, dy = b.y - a.y, L2 = dx * dx + dy * dy, L = std::sqrt(L2);
-        auto on = [&](const Vec3& p, double& t) {
-          t = ((p.x - a.x) * dx + (p.y - a.y) * dy) / L2;
-          const double d = std::fabs((p.x - a.x) * dy - (p.y - a.y) * dx) / L;
-          return d <= 1e-6 * (1 + L) && t >= -1e-9 && t <= 1 + 1e-9;
-        };
-        BoundaryEdge e = be;
-        if (on(be.a, e.ta) && on(be.b, e.tb) && e.tb > e.ta) {
-          chains[r][i].push_back(e);
-          placed = true;
-        }
-      }
+  // the first footprint edge (by ring, then index) that holds both ends
+  auto place = [&](std::size_t r, std::size_t i, const BoundaryEdge& be) {
+    const Ring& ring = *rings[r];
+    const Vec2& a = ring[i];
+    const Vec2& b = ring[(i + 1) % ring.size()];
+    const double dx = b.x - a.x, dy = b.y - a.y, L2 = dx * dx + dy * dy, L = std::sqrt(L2);
+    auto on = [&](const Vec3& p, double& t) {
+      t = ((p.x - a.x) * dx + (p.y - a.y) * dy) / L2;
+      const double d = std::fabs((p.x - a.x) * dy - (p.y - a.y) * dx) / L;
+      return d <= 1e-6 * (1 + L) && t >= -1e-9 && t <= 1 + 1e-9;
+    };
+    BoundaryEdge e = be;
+    if (!(on(be.a, e.ta) && on(be.b, e.tb) && e.tb > e.ta)) return false;
+    chains[r][i].push_back(e);
+    return true;
+  };
+  std::vector<std::pair<uint32_t, uint32_t>> edge_of;  // grid id → (ring, index)
+  for (std::size_t r = 0; r < rings.size(); ++r)
+    for (std::size_t i = 0; i < rings[r]->size(); ++i) edge_of.push_back({static_cast<uint32_t>(r), static_cast<uint32_t>(i)});
+  if (boundary.size() * edge_of.size() <= geo2::kDirectPairs * 16) {
+    for (const BoundaryEdge& be : boundary) {
+      bool placed = false;
+      for (std::size_t r = 0; r < rings.size() && !placed; ++r)
+        for (std::size_t i = 0; i < rings[r]->size() && !placed; ++i) placed = place(r, i, be);
+      if (!placed) return fail("roof boundary edge off the footprint");
     }
-    if (!placed) return fail("roof boundary edge off the footprint");
+  } else {
+    // a 100,000-vertex footprint: footprint edges by box (geo2::BoxGrid),
+    // the same first match as the scan above at the cost of the near edges
+    double extent = 0;
+    for (const Ring* ring : rings) extent += geo2::mean_segment_extent({ring}) * ring->size();
+    geo2::BoxGrid grid(extent / std::max<std::size_t>(1, edge_of.size()));
+    for (uint32_t k = 0; k < edge_of.size(); ++k) {
+      const Ring& ring = *rings[edge_of[k].first];
+      const Vec2& a = ring[edge_of[k].second];
+      const Vec2& b = ring[(edge_of[k].second + 1) % ring.size()];
+      const double L = std::hypot(b.x - a.x, b.y - a.y);
+      grid.insert(geo2::segment_box(a, b).padded(2e-6 * (1 + L)), k);
+    }
+    std::vector<uint32_t> cand;
+    for (const BoundaryEdge& be : boundary) {
+      cand.clear();
+      grid.query({be.a.x, be.a.y, be.a.x, be.a.y}, [&](uint32_t k) { return cand.push_back(k), false; });
+      if (grid.over_budget()) return fail("roof boundary too complex to place");
+      std::sort(cand.begin(), cand.end());  // grid ids follow (ring, index) order
+      bool placed = false;
+      for (std::size_t c = 0; c < cand.size() && !placed; ++c) placed = place(edge_of[cand[c]].first, edge_of[cand[c]].second, be);
+      if (!placed) return fail("roof boundary edge off the footprint");
+    }
   }
 
   // ---- walls: the polygon under each chain, in the wall's (s, z) plane

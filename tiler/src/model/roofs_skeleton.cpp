@@ -79,14 +79,15 @@ bool skeleton_normalise(const Polygon& in, Polygon& fixed, Polygon& local, Vec2&
   if (signed_area(fixed.outer) < 0) std::reverse(fixed.outer.begin(), fixed.outer.end());
   if (self_intersects(fixed.outer)) return why = "outer ring not simple", false;
   std::vector<Ring> holes;
+  HoleSet kept(holes, mean_ring_extent(fixed.holes), kClearance);
   for (Ring h : fixed.holes) {
     if (!clean(h)) continue;  // a sliver hole: the roof covers it
     if (signed_area(h) > 0) std::reverse(h.begin(), h.end());
     if (self_intersects(h)) return why = "hole not simple", false;
     if (!inside(fixed.outer, h[0]) || rings_touch(fixed.outer, h, kClearance)) return why = "hole touches the shell", false;
-    for (const auto& o : holes)
-      if (rings_touch(o, h, kClearance) || inside(o, h[0]) || inside(h, o[0])) return why = "holes touch", false;
+    if (const Meet m = kept.clashes(h); m != Meet::no) return why = m == Meet::yes ? "holes touch" : "holes too complex to check", false;
     holes.push_back(std::move(h));
+    kept.added(holes.size() - 1);
   }
   fixed.holes = std::move(holes);
   // local origin: the bounding-box centre, so CGAL works on small numbers

@@ -8,6 +8,7 @@
 #include <CGAL/create_straight_skeleton_2.h>
 
 #include <map>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "skeleton.h"
@@ -17,11 +18,63 @@ namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Poly2 = CGAL::Polygon_2<K>;
+using Ss = CGAL::Straight_skeleton_2<K>;
+
+// Counts the events CGAL creates and processes; past the bound it throws,
+// which CGAL's construct_skeleton catches (it then returns null). The count
+// depends on the polygon only, so the bound gives the same answer on a busy
+// machine as on an idle one (the wall clock of skeleton_pool.h is only the
+// last guard against a hang).
+struct Work {
+  long events = 0;
+  bool over = false;
+};
+struct CountingVisitor : CGAL::Dummy_straight_skeleton_builder_2_visitor<Ss> {
+  Work* work = nullptr;
+  void tick() const {
+    if (++work->events > kSkeletonMaxEvents) {
+      work->over = true;
+      throw std::runtime_error("skeleton event bound");
+    }
+  }
+  void on_edge_event_created(const Vertex_const_handle&, const Vertex_const_handle&) const { tick(); }
+  void on_split_event_created(const Vertex_const_handle&) const { tick(); }
+  void on_pseudo_split_event_created(const Vertex_const_handle&, const Vertex_const_handle&) const { tick(); }
+  void on_vertex_processed(const Vertex_const_handle&) const { tick(); }
+};
 
 }  // namespace
 
-bool compute_skeleton(const Polygon& local, Skeleton& out, std::string& error) {
+SkeletonWork skeleton_work(const Polygon& local) {
+  SkeletonWork w;
+  auto ring = [&](const Ring& r, bool hole) {
+    const std::size_t n = r.size();
+    w.vertices += n;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2 &a = r[(i + n - 1) % n], &b = r[i], &c = r[(i + 1) % n];
+      const double turn = (b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x);
+      // reflex: a right turn on the CCW outer, a left turn on a CW hole
+      if (hole ? turn > 0 : turn < 0) ++w.reflex;
+    }
+  };
+  ring(local.outer, false);
+  for (const auto& h : local.holes) ring(h, true);
+  return w;
+}
+
+std::string skeleton_over_bound(const SkeletonWork& w) {
+  if (w.vertices > kSkeletonMaxVertices)
+    return std::to_string(w.vertices) + " vertices, over the skeleton bound of " + std::to_string(kSkeletonMaxVertices);
+  if (static_cast<double>(w.reflex) * static_cast<double>(w.vertices) > kSkeletonMaxSplitTests)
+    return std::to_string(w.reflex) + " reflex of " + std::to_string(w.vertices) +
+           " vertices, over the skeleton bound of " + std::to_string(static_cast<long>(kSkeletonMaxSplitTests)) +
+           " split tests";
+  return "";
+}
+
+SkeletonStatus compute_skeleton(const Polygon& local, Skeleton& out, std::string& error, long* events) {
   out = {};
+  if (error = skeleton_over_bound(skeleton_work(local)); !error.empty()) return SkeletonStatus::bounded;
   std::vector<const Ring*> rings{&local.outer};
   for (const auto& h : local.holes) rings.push_back(&h);
   Poly2 outer;
@@ -36,13 +89,25 @@ bool compute_skeleton(const Polygon& local, Skeleton& out, std::string& error) {
     for (int i = 0; i < static_cast<int>(rings[r]->size()); ++i)
       if (!contour.emplace(std::make_pair((*rings[r])[i].x, (*rings[r])[i].y), std::make_pair(r, i)).second) {
         error = "repeated vertex";
-        return false;
+        return SkeletonStatus::failed;
       }
-  auto ss = CGAL::create_interior_straight_skeleton_2(outer.vertices_begin(), outer.vertices_end(), holes.begin(),
-                                                      holes.end(), K());
+  // create_interior_straight_skeleton_2 (create_straight_skeleton_2.h) with our visitor
+  Work work;
+  CountingVisitor visitor;
+  visitor.work = &work;
+  CGAL::Straight_skeleton_builder_2<CGAL::Straight_skeleton_builder_traits_2<K>, Ss, CountingVisitor> builder(
+      boost::none, {}, visitor);
+  builder.enter_contour(outer.vertices_begin(), outer.vertices_end());
+  for (const auto& h : holes) builder.enter_contour(h.vertices_begin(), h.vertices_end());
+  auto ss = builder.construct_skeleton();
+  if (events) *events = work.events;
+  if (work.over) {
+    error = "over the skeleton bound of " + std::to_string(kSkeletonMaxEvents) + " events";
+    return SkeletonStatus::bounded;
+  }
   if (!ss) {
     error = "CGAL returned no skeleton";
-    return false;
+    return SkeletonStatus::failed;
   }
   std::unordered_map<const void*, uint32_t> index;
   for (auto v = ss->vertices_begin(); v != ss->vertices_end(); ++v) {
@@ -54,7 +119,7 @@ bool compute_skeleton(const Polygon& local, Skeleton& out, std::string& error) {
       auto it = contour.find({n.x, n.y});
       if (it == contour.end()) {
         error = "contour node not on the input";
-        return false;
+        return SkeletonStatus::failed;
       }
       n.ring = it->second.first;
       n.index = it->second.second;
@@ -68,7 +133,7 @@ bool compute_skeleton(const Polygon& local, Skeleton& out, std::string& error) {
     auto src = h0->opposite()->vertex(), dst = h0->vertex();
     if (!src->is_contour() || !dst->is_contour()) {
       error = "face without a contour edge";
-      return false;
+      return SkeletonStatus::failed;
     }
     SkeletonFace face;
     const SkeletonNode& a = out.nodes[index[&*src]];
@@ -76,7 +141,7 @@ bool compute_skeleton(const Polygon& local, Skeleton& out, std::string& error) {
     const int n = static_cast<int>(rings[a.ring]->size());
     if (a.ring != b.ring || (a.index + 1) % n != b.index) {
       error = "face edge is not an input edge (orientation?)";
-      return false;
+      return SkeletonStatus::failed;
     }
     face.ring = a.ring;
     face.edge = a.index;
@@ -88,13 +153,13 @@ bool compute_skeleton(const Polygon& local, Skeleton& out, std::string& error) {
       h = h->next();
       if (++guard > out.nodes.size() + 2) {
         error = "face boundary does not close";
-        return false;
+        return SkeletonStatus::failed;
       }
     } while (h != h0);
     face.nodes.pop_back();  // the loop came back to the start vertex
     out.faces.push_back(std::move(face));
   }
-  return true;
+  return SkeletonStatus::ok;
 }
 
 }  // namespace merian

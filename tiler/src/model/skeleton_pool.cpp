@@ -2,10 +2,11 @@
 // from the tiler and talks over a Unix socketpair (send with MSG_NOSIGNAL, so
 // a dead worker cannot raise SIGPIPE in the tiler). A request is one polygon;
 // the answer comes within `skeleton_timeout_ms` or the worker is killed
-// (SIGKILL) and replaced. The bound is far above CGAL's real cost (0.24 ms
-// median on valid footprints, CONTRIBUTING.md "Library pitfalls"), so only
-// genuine hangs reach it and the fallback taken
-// does not depend on the machine's speed.
+// (SIGKILL) and replaced. The work itself is bounded by counts
+// (skeleton.h: vertices, reflex × vertices, CGAL events), which give the same
+// answer on any machine; the clock is only the last guard against a hang,
+// set far above the slowest call under those bounds (merian-skeleton-bench),
+// and a run it stops says so (report.json `load_dependent`).
 //
 // fork() in a multi-threaded process: the child only runs compute_skeleton
 // and socket I/O on its own copy of memory, and glibc keeps malloc usable in
@@ -112,13 +113,13 @@ int recv_message(int fd, std::vector<uint8_t>& m, std::chrono::steady_clock::tim
     if (!decode_polygon(req.data() + 1, req.size() - 1, p)) {
       rep.push_back(0);
       why = "bad request";
-    } else if (compute_skeleton(p, s, why)) {
+    } else if (const SkeletonStatus st = compute_skeleton(p, s, why); st == SkeletonStatus::ok) {
       rep.push_back(1);
       encode_skeleton(s, rep);
     } else {
-      rep.push_back(0);
+      rep.push_back(st == SkeletonStatus::bounded ? 2 : 0);
     }
-    if (rep[0] == 0) rep.insert(rep.end(), why.begin(), why.end());
+    if (rep[0] != 1) rep.insert(rep.end(), why.begin(), why.end());
     if (!send_message(fd, rep)) _exit(0);
   }
 }
@@ -167,9 +168,9 @@ class Pool {
     SkeletonStatus st;
     if (r == 1 && !rep.empty() && rep[0] == 1 && decode_skeleton(rep.data() + 1, rep.size() - 1, out)) {
       st = SkeletonStatus::ok;
-    } else if (r == 1 && !rep.empty() && rep[0] == 0) {
+    } else if (r == 1 && !rep.empty() && (rep[0] == 0 || rep[0] == 2)) {
       why.assign(rep.begin() + 1, rep.end());
-      st = SkeletonStatus::failed;
+      st = rep[0] == 2 ? SkeletonStatus::bounded : SkeletonStatus::failed;
     } else {
       st = r == -1 ? SkeletonStatus::timeout : SkeletonStatus::crashed;
       why = r == -1 ? "skeleton timed out" : "skeleton worker died";
@@ -288,7 +289,7 @@ bool decode_skeleton(const uint8_t* data, std::size_t n, Skeleton& s) {
 }
 
 SkeletonStatus skeleton_call(const Polygon& local, const RoofOptions& opt, Skeleton& out, std::string& why) {
-  if (opt.skeleton_workers <= 0) return compute_skeleton(local, out, why) ? SkeletonStatus::ok : SkeletonStatus::failed;
+  if (opt.skeleton_workers <= 0) return compute_skeleton(local, out, why);
   return pool().call(local, opt, out, why);
 }
 

@@ -11,8 +11,6 @@
 
 namespace merian {
 
-enum class SkeletonStatus { ok, failed, timeout, crashed };
-
 SkeletonStatus skeleton_call(const Polygon& local, const RoofOptions& opt, Skeleton& out, std::string& why);
 
 // Counters of the pool since the process started (for tests and the report).

@@ -5,9 +5,13 @@
 // own TU: CGAL is heavy to compile.
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
+#include <CGAL/property_map.h>
+#include <CGAL/spatial_sort.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
+#include <algorithm>
 #include <deque>
 
 #include "merian/pipeline.h"
@@ -55,26 +59,67 @@ void mark_domains(CDT& cdt) {
 
 }  // namespace
 
+// Above this many vertices the points go in spatially sorted first (CGAL's
+// spatial_sort, as its range insert does): inserted one by one along the
+// ring, a 100,000-vertex near-circle took 260 s of edge flips. Below, the
+// ring order is kept, so the triangles of every ordinary footprint (whose
+// cocircular corners make the Delaunay choice depend on that order) stay
+// as they were.
+constexpr std::size_t kSortedInsertVertices = 1000;
+
 bool triangulate_polygon(const Polygon& poly, std::vector<uint32_t>& out) {
   CDT cdt;
   uint32_t next = 0;
   bool clean = true;
-  auto add_ring = [&](const Ring& r) {
-    if (r.size() < 3) return;
-    CDT::Vertex_handle first, prev;
-    for (std::size_t i = 0; i < r.size(); ++i) {
-      CDT::Vertex_handle v = cdt.insert(K::Point_2(r[i].x, r[i].y));
-      if (v->info().id == UINT32_MAX) v->info().id = next;
-      else clean = false;  // the same point twice (touching rings)
-      ++next;
-      if (i == 0) first = v;
-      else if (prev != v) cdt.insert_constraint(prev, v);
-      prev = v;
+  std::vector<const Ring*> rings{&poly.outer};
+  for (const auto& h : poly.holes) rings.push_back(&h);
+  std::size_t total = 0;
+  for (const Ring* r : rings) total += r->size() >= 3 ? r->size() : 0;
+  if (total > kSortedInsertVertices) {
+    std::vector<K::Point_2> pts;
+    for (const Ring* r : rings)
+      if (r->size() >= 3)
+        for (const auto& p : *r) pts.emplace_back(p.x, p.y);
+    std::vector<std::size_t> order(pts.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    using Pmap = CGAL::Pointer_property_map<K::Point_2>::type;
+    CGAL::spatial_sort(order.begin(), order.end(),
+                       CGAL::Spatial_sort_traits_adapter_2<K, Pmap>(CGAL::make_property_map(pts)));
+    std::vector<CDT::Vertex_handle> handle(pts.size());
+    CDT::Face_handle hint;
+    for (std::size_t i : order) {
+      CDT::Vertex_handle v = cdt.insert(pts[i], hint);
+      hint = v->face();
+      const uint32_t id = static_cast<uint32_t>(i);
+      if (v->info().id == UINT32_MAX) v->info().id = id;
+      else v->info().id = std::min(v->info().id, id), clean = false;  // the same point twice: its first id, as below
+      handle[i] = v;
     }
-    if (prev != first) cdt.insert_constraint(prev, first);
-  };
-  add_ring(poly.outer);
-  for (const auto& h : poly.holes) add_ring(h);
+    std::size_t base = 0;
+    for (const Ring* r : rings) {
+      if (r->size() < 3) continue;
+      for (std::size_t i = 0; i < r->size(); ++i) {
+        CDT::Vertex_handle a = handle[base + i], b = handle[base + (i + 1) % r->size()];
+        if (a != b) cdt.insert_constraint(a, b);
+      }
+      base += r->size();
+    }
+  } else {
+    for (const Ring* r : rings) {
+      if (r->size() < 3) continue;
+      CDT::Vertex_handle first, prev;
+      for (std::size_t i = 0; i < r->size(); ++i) {
+        CDT::Vertex_handle v = cdt.insert(K::Point_2((*r)[i].x, (*r)[i].y));
+        if (v->info().id == UINT32_MAX) v->info().id = next;
+        else clean = false;  // the same point twice (touching rings)
+        ++next;
+        if (i == 0) first = v;
+        else if (prev != v) cdt.insert_constraint(prev, v);
+        prev = v;
+      }
+      if (prev != first) cdt.insert_constraint(prev, first);
+    }
+  }
   for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
     if (v->info().id == UINT32_MAX) return false;  // constraints intersected
   mark_domains(cdt);

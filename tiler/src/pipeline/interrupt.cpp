@@ -22,6 +22,11 @@ std::string& interrupt_staging() {
   return dir;
 }
 
+std::string& interrupt_published() {
+  static std::string dir;
+  return dir;
+}
+
 void install_interrupt_handler() {
   sigset_t set;
   sigemptyset(&set);
@@ -35,11 +40,17 @@ void install_interrupt_handler() {
     // the lock is never released: the process ends holding it, so no
     // commit can start after the clean-up
     interrupt_mutex().lock();
-    const std::string dir = interrupt_staging();
+    const std::string dir = interrupt_staging(), published = interrupt_published();
     std::error_code ec;
     if (!dir.empty()) std::filesystem::remove_all(dir, ec);
-    std::fprintf(stderr, "merian-tiler: %s: stopped%s%s\n", sig == SIGTERM ? "SIGTERM" : "SIGINT",
-                 dir.empty() ? "" : ", removed ", dir.c_str());
+    const char* name = sig == SIGTERM ? "SIGTERM" : "SIGINT";
+    if (!published.empty()) {
+      std::fprintf(stderr, "merian-tiler: %s after the new output was in place: %s is complete%s%s\n", name,
+                   published.c_str(), dir.empty() ? "" : ", removed the previous output ", dir.c_str());
+      std::fflush(stderr);
+      _exit(kExitOk);
+    }
+    std::fprintf(stderr, "merian-tiler: %s: stopped%s%s\n", name, dir.empty() ? "" : ", removed ", dir.c_str());
     std::fflush(stderr);
     _exit(kExitInterrupted);
   }).detach();

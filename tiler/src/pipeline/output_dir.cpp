@@ -172,13 +172,17 @@ Result<bool> OutputDir::commit() {
       return Result<bool>::failure(sys_error(target_, "cannot move the new output into place"));
     }
     // the staging path now holds the previous output (or nothing): a
-    // signal from here on leaves it for the next run's stale clean-up
-    interrupt_staging().clear();
+    // signal from here on removes it and exits kExitOk (interrupt.h)
+    interrupt_published() = target_;
     committed_ = true;
   }
   const std::string parent = fs::path(target_).parent_path().string();
   auto synced = fsync_path(parent, O_RDONLY | O_DIRECTORY);
-  fs::remove_all(staging_, ec);  // the previous output, if any
+  {
+    std::lock_guard lock(interrupt_mutex());
+    fs::remove_all(staging_, ec);  // the previous output, if any
+    interrupt_staging().clear();
+  }
   if (!synced.ok()) return Result<bool>::failure("the new output is in place, but " + synced.errors.front());
   return Result<bool>::success(true);
 }

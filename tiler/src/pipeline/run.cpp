@@ -365,6 +365,14 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   timings["total"] = ms_since(t_start);
   json report = make_report(opt, P.source.inputs, P.frame, counts, fallbacks, incomplete, P.invalid_tags, timings);
   if (opt.ground.enabled) report["ground"] = ground_report(ground, ground_tiles.size());
+  // the work bounds (roof_skeleton_bounded) give the same roofs on any
+  // machine; only the wall-clock guard against a hang does not
+  if (const long late = fallbacks.get("roof_skeleton_timeout"); late > 0) {
+    report["load_dependent"] = {{"roof_skeleton_timeout", late}};
+    res.warnings.push_back(std::to_string(late) +
+                           " straight-skeleton calls hit the wall-clock guard (--skeleton-timeout): those roofs depend on "
+                           "the machine's load");
+  }
   if (auto w = dir.value->write("report.json", canonical_json(report)); !w.ok()) return fail(RunError::write, w.errors.front());
   if (auto g = check_replacement(opt.output, counts.buildings_out, opt.allow_shrink); !g.ok())
     return fail(RunError::shrink, g.errors.front());
