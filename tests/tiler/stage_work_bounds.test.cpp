@@ -43,7 +43,7 @@ bool near_all_pairs(const Ring& p, const Ring& q, double tol) {
   return false;
 }
 
-Ring square(double x, double y, double s) { return {{x, y}, {x + s, y}, {x + s, y + s}, {x, y + s}}; }
+Ring square(double x, double y, double s) { return {{x, y}, {x + s, y}, {x + s, y + s}, {x, y + s}, {x, y}}; }
 
 Polygon star(std::size_t n) {
   Polygon p;
@@ -66,7 +66,7 @@ TEST(BoxGrid, AnswersAsAllPairs) {
     crossing += want;
     EXPECT_EQ(ring_crossing(r), want ? Meet::yes : Meet::no) << "seed " << seed;
     Ring q = wobbly(30 + seed, seed + 1000, 0.5);
-    for (auto& v : q) v.x *= 0.9, v.y *= 0.9;  // inside r, a few metres off
+    for (auto& v : q) v.x *= 0.98, v.y *= 0.98;  // inside r, about a metre off
     const double tol = 0.05 * seed;
     const bool near_want = near_all_pairs(r, q, tol);
     near += near_want;
@@ -99,6 +99,7 @@ TEST(WorkBounds, HugeRingAndManyHolesRepairAndTriangulate) {
     const double a = 2 * M_PI * static_cast<double>(i) / static_cast<double>(n), r = 200 + (i % 2) * 0.5;
     ring.push_back({r * std::cos(a), r * std::sin(a)});
   }
+  ring.push_back(ring.front());  // closed, as readers give rings
   std::vector<std::string> fallbacks;
   auto polys = repair_footprint({ring}, {}, RepairOptions{}, fallbacks);
   ASSERT_EQ(polys.size(), 1u);
