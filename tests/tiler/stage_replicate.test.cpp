@@ -24,7 +24,10 @@ TEST(ReadOsm, ReadsTheStreetNetwork) {
   // footways and service roads cut blocks: they are read as ground lines, never as cell borders
   std::size_t footways = 0;
   for (const auto& l : r.value->lines)
-    if (l.kind == "highway=footway") EXPECT_FALSE(l.cell_border) << l.source_id, ++footways;
+    if (l.kind == "highway=footway") {
+      EXPECT_FALSE(l.cell_border) << l.source_id;
+      ++footways;
+    }
   EXPECT_GT(footways, 0u);
 }
 

@@ -174,7 +174,7 @@ TEST(TilesIo, WithoutSurfaceTagsThereIsNoSecondSet) {
 
 TEST(TilesIo, BadSurfaceTagIsAnError) {
   TileContent c = tagged_boxes(1);
-  c.mesh.surfaces[3] = 7;
+  c.mesh.surfaces[3] = kSurfaceCount;  // building surfaces and the ground classes are below it
   EXPECT_FALSE(write_glb(c, {}).ok());
 }
 
