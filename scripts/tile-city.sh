@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A city for scale tests and benchmarks: data/osm/Helsinki.osm.pbf replicated N × N
-# (merian-tiler replicate: new ids, offsets) and tiled with generalized levels
-# (--generalize, docs/tile-format.md "Levels") into OUTDIR with the built merian-tiler,
+# (merian-tiler replicate: new ids, offsets) and tiled (generalized levels by default,
+# docs/tile-format.md "Levels") into OUTDIR with the built merian-tiler,
 # unless OUTDIR/tileset.json is already newer than the input and the tiler.
 #   usage: scripts/tile-city.sh N OUTDIR
 set -euo pipefail
@@ -23,7 +23,7 @@ mkdir -p "$(dirname "$OUT")"
 city=$(dirname "$OUT")/helsinki-${N}x${N}.osm.pbf
 log=$(mktemp)
 start=$(date +%s)
-if ! "$TILER" replicate "$N" "$INPUT" "$city" >"$log" 2>&1 || ! "$TILER" "$city" -o "$OUT" --generalize >>"$log" 2>&1; then
+if ! "$TILER" replicate "$N" "$INPUT" "$city" >"$log" 2>&1 || ! "$TILER" "$city" -o "$OUT" >>"$log" 2>&1; then
   cat "$log" >&2
   rm -f "$log"
   echo "tile-city: merian-tiler failed on $INPUT replicated ${N}x${N}" >&2

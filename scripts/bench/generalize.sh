@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Generalization benchmark (docs/tile-format.md "Levels"): the Helsinki
 # extract replicated N × N (default 10: 62,700 buildings), tiled once with
-# --generalize and once without. Prints and writes to
+# generalized levels (the default) and once with --no-generalize. Prints and writes to
 # $BUILD/bench/generalize.json: buildings/s of the generalization stage
 # (buildings below each inner tile, summed over levels, per second of
 # timings_ms.generalize), its share of the tiler's summed stage time and of the
@@ -21,8 +21,8 @@ TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 "$TILER" replicate "$N" data/osm/Helsinki.osm.pbf "$TMP/city.osm.pbf"
 LOAD=$(cut -d' ' -f1 /proc/loadavg)
-"$TILER" "$TMP/city.osm.pbf" -o "$TMP/levels" -q --generalize
-"$TILER" "$TMP/city.osm.pbf" -o "$TMP/flat" -q
+"$TILER" "$TMP/city.osm.pbf" -o "$TMP/levels" -q
+"$TILER" "$TMP/city.osm.pbf" -o "$TMP/flat" -q --no-generalize
 node - "$TMP/levels" "$TMP/flat" "$OUT/generalize.json" "$N" "$LOAD" <<'JS'
 const fs = require('fs');
 const [levels, flat, out, n, load] = process.argv.slice(2);

@@ -23,7 +23,7 @@ test('every Helsinki tile parses and is consistent', { skip }, async () => {
   const ts = r.value;
   const content = ts.tiles.filter((t) => t.contentUrl);
   assert.ok(content.length > 0, 'tileset has content tiles');
-  let empty = 0;
+  let empty = 0, generalized = 0;
   let features = 0, vertices = 0, triangles = 0, lines = 0, bytes = 0;
   let groundTiles = 0, groundRows = 0;
   const sources = new Set();
@@ -66,9 +66,15 @@ test('every Helsinki tile parses and is consistent', { skip }, async () => {
     for (const key of ['source_id', 'name', 'height', 'min_height', 'levels', 'building', 'roof_shape', 'fallbacks']) {
       assert.ok(key in c.propertyTable.properties, `${tile.contentUri}: property ${key}`);
     }
-    for (const s of c.propertyTable.properties.source_id) {
-      assert.ok(!sources.has(s), `${s} appears in two tiles`);
-      sources.add(s);
+    // A generalized inner tile (docs/tile-format.md "Levels") depicts buildings of its
+    // leaves again: source ids are unique among the leaves, and features are counted there.
+    const leaf = !('members' in c.propertyTable.properties);
+    if (!leaf) generalized += 1;
+    if (leaf) {
+      for (const s of c.propertyTable.properties.source_id) {
+        assert.ok(!sources.has(s), `${s} appears in two leaves`);
+        sources.add(s);
+      }
     }
     // Contents lie inside their tile's bounding box (root frame), with 1 m slack.
     const m = tile.contentMatrix;
@@ -82,7 +88,8 @@ test('every Helsinki tile parses and is consistent', { skip }, async () => {
         assert.ok(Math.abs(t) <= len + 1, `${tile.contentUri}: vertex ${v} outside the bounding box`);
       }
     }
-    features += c.featureCount; vertices += c.vertexCount; triangles += c.indices.length / 3; lines += c.outlineIndices.length / 2;
+    if (leaf) features += c.featureCount;
+    vertices += c.vertexCount; triangles += c.indices.length / 3; lines += c.outlineIndices.length / 2;
   }
   const ms = performance.now() - t0;
   const report = path.join(dir, 'report.json');
@@ -92,7 +99,8 @@ test('every Helsinki tile parses and is consistent', { skip }, async () => {
   }
   assert.equal(sources.size, features);
   assert.ok(groundTiles > 0 && groundRows > 0, 'Helsinki has ground tiles');
+  assert.ok(generalized > 0, 'inner tiles carry generalized levels (the default)');
   console.log(`# helsinki ground: ${groundTiles} tiles, ${groundRows} rows`);
-  console.log(`# helsinki: ${content.length} tiles, ${features} features, ${vertices} vertices, ${triangles} triangles, ${lines} outline lines, ${empty} features without geometry, ${(bytes / 1e6).toFixed(2)} MB, parsed in ${ms.toFixed(0)} ms`);
+  console.log(`# helsinki: ${content.length} tiles (${generalized} generalized), ${features} features, ${vertices} vertices, ${triangles} triangles, ${lines} outline lines, ${empty} features without geometry, ${(bytes / 1e6).toFixed(2)} MB, parsed in ${ms.toFixed(0)} ms`);
   assert.ok(ts.tiles.every((t) => t.state === TileState.UNLOADED));
 });

@@ -52,8 +52,16 @@ test('Helsinki tiles: edges are decoded triangle edges with the faces\' normals'
         byEdge.get(id).push(c.indices[t]);
       }
     }
+    // Known shortfall of generalized tiles (a `members` column): a few outline pairs of
+    // simplified block solids are no triangle edge; bounded as in tests/tiler/stage_levels.
+    const generalized = 'members' in c.propertyTable.properties;
+    let notTriangleEdge = 0;
     for (let i = 0; i < e.count; i++) {
       const a = e.lines[2 * i], b = e.lines[2 * i + 1];
+      if (generalized && !exact.has(`${Math.min(a, b)}-${Math.max(a, b)}`)) {
+        notTriangleEdge += 1;
+        continue;
+      }
       assert.ok(exact.has(`${Math.min(a, b)}-${Math.max(a, b)}`), `${f}: edge ${i} is not a decoded triangle edge`);
       const ka = key(a), kb = key(b);
       const faces = byEdge.get(ka < kb ? `${ka}|${kb}` : `${kb}|${ka}`);
@@ -70,6 +78,7 @@ test('Helsinki tiles: edges are decoded triangle edges with the faces\' normals'
       smooth += edgeSmooth(e.info[i]);
       assert.ok(edgeSeed(e.info[i]) < 4096);
     }
+    assert.ok(notTriangleEdge <= e.count / 100, `${f}: ${notTriangleEdge} of ${e.count} edges are not decoded triangle edges`);
     edges += e.count;
   }
   console.log(`npr edges: ${edges} edges (${smooth} smooth) in ${sample.length} tiles, classes ${[...classes].sort()}`);

@@ -64,14 +64,19 @@ test('Helsinki tiles carry closed shadow volumes', { skip }, async () => {
     const g = parseGlb(readFileSync(path.join(dir, uri)), { draco, name: uri, requireDraco: true });
     assert.ok(g.ok, g.error);
     const c = g.value;
-    buildings += c.featureCount;
+    // generalized inner tiles (a `members` column) carry volumes too, closed like the
+    // leaves'; the report's counts are the leaves' buildings
+    const leaf = !('members' in c.propertyTable.properties);
+    if (leaf) buildings += c.featureCount;
     const sv = c.shadowVolume;
     if (!sv) return;
     const prim = c.json.meshes[1].primitives[0];
     assert.ok(prim.extensions.MERIAN_shadow_volume);
-    svBytes += c.json.bufferViews[prim.extensions.KHR_draco_mesh_compression.bufferView].byteLength;
-    svVertices += sv.vertexCount;
-    casterIds += new Set(sv.featureIds).size;
+    if (leaf) {
+      svBytes += c.json.bufferViews[prim.extensions.KHR_draco_mesh_compression.bufferView].byteLength;
+      svVertices += sv.vertexCount;
+      casterIds += new Set(sv.featureIds).size;
+    }
     // every fourth tile is extruded for every sun (keeps the test at a few seconds)
     if (i % 4 === 0) {
       for (const L0 of suns) {

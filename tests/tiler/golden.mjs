@@ -20,6 +20,9 @@ export const goldenCases = [
   ['building_parts.geojson', ['--lod1']],
   ['osm_relations.osm', []],
   ['osm_relations.osm', ['--default-roof', 'plausible']],
+  // small tiles: inner tiles with generalized levels (the default), and the opt-out
+  ['osm_relations.osm', ['--max-features-per-tile', '2']],
+  ['osm_relations.osm', ['--max-features-per-tile', '2', '--no-generalize']],
   ['cityjson_small.city.json', []],
   ['cityjson_small.city.json', ['--landmarks', 'cityjson_landmarks.city.json']],
   ['holes_touching_shell.geojson', []],

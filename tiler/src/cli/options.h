@@ -10,8 +10,17 @@
 
 namespace merian {
 
+// The command line's defaults: TilerOptions' own, except that generalized levels are
+// on (docs/tile-format.md "Levels"; --no-generalize turns them off), so that a view of
+// the whole city draws something. Library callers choose with GeneralizeOptions::enabled.
+inline TilerOptions cli_tiler_defaults() {
+  TilerOptions t;
+  t.generalize.enabled = true;
+  return t;
+}
+
 struct CliArgs {
-  TilerOptions tiler;
+  TilerOptions tiler = cli_tiler_defaults();
   bool help = false, version = false, quiet = false;
   ProgressMode progress = ProgressMode::automatic;  // --progress; --quiet is none
   std::string inspect;  // `merian-tiler inspect TILE.glb`
