@@ -224,11 +224,15 @@ TEST(LandmarkRule, DefaultRuleParsesAndMatches) {
   auto r = parse_landmark_rule(default_landmark_rule_json());
   ASSERT_TRUE(r.ok()) << r.errors.front();
   Tags church{{{"building", "church"}}}, house{{{"building", "house"}}}, hist{{{"building", "yes"}, {"historic", "castle"}}},
-      wd_no{{{"building", "yes"}, {"wikidata", "no"}}};
+      wd_no{{{"building", "yes"}, {"wikidata", "no"}}}, wd{{{"building", "apartments"}, {"wikidata", "Q1"}}},
+      wd_church{{{"building", "yes"}, {"amenity", "place_of_worship"}, {"wikidata", "Q2"}}};
   EXPECT_EQ(landmark_reason(church, 20, *r.value), "tag:building");
   EXPECT_EQ(landmark_reason(hist, 8, *r.value), "tag:historic");
   EXPECT_EQ(landmark_reason(house, 8, *r.value), "");
   EXPECT_EQ(landmark_reason(wd_no, 8, *r.value), "");
+  // notability alone (a wikidata item) is no landmark; a landmark class is
+  EXPECT_EQ(landmark_reason(wd, 20, *r.value), "");
+  EXPECT_EQ(landmark_reason(wd_church, 20, *r.value), "tag:amenity");
   EXPECT_EQ(landmark_reason(house, 120, *r.value), "height");
 }
 

@@ -17,16 +17,13 @@
 #include <map>
 
 #include "bg.h"
+#include "mean_height.h"
 #include "merian/pipeline.h"
 
 namespace merian {
 namespace {
 
 using namespace bgx;
-
-// Mean height of a building over its footprint: the roof counts half (a
-// gabled roof's volume is half its box).
-double mean_height(const Building& b) { return std::max(0.0, b.height - 0.5 * std::min(b.roof.height, b.height)); }
 
 Multi buffered(const Multi& m, double d) {
   Multi out;

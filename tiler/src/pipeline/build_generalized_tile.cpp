@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "../generalize/mean_height.h"
 #include "../model/geometry2d.h"
 #include "merian/pipeline.h"
 
@@ -77,16 +78,21 @@ BuiltTile build_generalized_tile(const TileNode& node, const std::vector<Buildin
   }
   out.level = generalize_level(bs, common, cells, tol, opt.generalize);
   GenLevel& g = out.level;
-  // the landmark tier: simplified where that keeps the footprint within the tolerance
+  // the landmark tier: always drawn, but no finer than the level's pixel — the
+  // footprint simplified by the tolerance, the roof kept only where it is at
+  // least a pixel high (else the prism at the mean height, as for outliers);
+  // CityJSON landmarks keep their own triangles
   double landmark_error = 0;
   for (uint32_t i : landmarks) {
+    const Building& b = bs[i];
     GenSolid s;
     s.members = {i};
     s.outlier = true;
-    s.keep_roof = true;
-    s.height = bs[i].height;
-    s.footprint = bs[i].landmark.empty() ? simplify_footprint(bs[i].footprint, tol) : bs[i].footprint;
-    landmark_error = std::max(landmark_error, hausdorff_distance(bs[i].footprint, s.footprint, std::max(tol / 4, 0.25)));
+    s.keep_roof = !b.landmark.empty() || b.roof.height >= tol;
+    s.height = s.keep_roof ? b.height : mean_height(b);
+    if (!s.keep_roof) landmark_error = std::max(landmark_error, 0.5 * std::min(b.roof.height, b.height));
+    s.footprint = b.landmark.empty() ? simplify_footprint(b.footprint, tol) : b.footprint;
+    landmark_error = std::max(landmark_error, hausdorff_distance(b.footprint, s.footprint, std::max(tol / 4, 0.25)));
     g.solids.push_back(std::move(s));
   }
   const double gen_ms = ms_between(t0, Clock::now());
