@@ -124,7 +124,8 @@ TEST(Cli, ProgressJsonLines) {
   std::vector<std::string> stages;
   for (const auto& j : lines)
     if (stages.empty() || stages.back() != j["stage"]) stages.push_back(j["stage"]);
-  EXPECT_EQ(stages, (std::vector<std::string>{"read", "tiles", "write"}));
+  // levels are the command line's default: the inner tiles are their own stage
+  EXPECT_EQ(stages, (std::vector<std::string>{"read", "tiles", "levels", "write"}));
   std::size_t tiles = 0;
   for (std::size_t i = 0; i < lines.size(); ++i) {
     const auto& j = lines[i];
