@@ -66,12 +66,14 @@ add_library(merian_tiler_core STATIC
   src/io/read_cityjson.cpp
   src/io/replicate_osm.cpp
   src/io/coordinates.cpp
+  src/io/read_dem.cpp
   src/geo/frames.cpp
   src/generalize/aggregate.cpp
   src/generalize/geometric_error.cpp
   src/generalize/landmark_rule.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/landmark_rule_default.cpp
   src/model/ground.cpp
+  src/model/terrain.cpp
   src/model/footprint_repair.cpp
   src/model/heights.cpp
   src/model/building.cpp
@@ -97,6 +99,7 @@ add_library(merian_tiler_core STATIC
   src/pipeline/build_tile.cpp
   src/pipeline/build_generalized_tile.cpp
   src/pipeline/build_ground_tile.cpp
+  src/pipeline/build_terrain.cpp
   src/pipeline/report.cpp
   src/pipeline/output_dir.cpp
   src/pipeline/output_guard.cpp

@@ -5,7 +5,10 @@ import { pan, orbit, zoom, wheelFactor, dragToOrbit, groundPointUnder } from '..
 
 const CLICK_SLOP = 4; // px of movement still counted as a click
 
-export function attachInput(canvas, { getCamera, setCamera, onClick, viewport }) {
+// groundZ(x, y): the ground's height (docs/tile-format.md "Ground"); the controls
+// grab the horizontal plane at the ground under the eye, and setCamera keeps the eye above it.
+export function attachInput(canvas, { getCamera, setCamera, onClick, viewport, groundZ = () => 0 }) {
+  const under = (cam) => groundZ(cam.eye[0], cam.eye[1]);
   let drag = null;
   const pos = (e) => {
     const r = canvas.getBoundingClientRect();
@@ -18,7 +21,7 @@ export function attachInput(canvas, { getCamera, setCamera, onClick, viewport })
     const mode = e.button === 2 || e.ctrlKey || e.shiftKey ? 'orbit' : e.button === 0 ? 'pan' : null;
     if (!mode) return;
     const cam = getCamera();
-    drag = { mode, start: p, last: p, moved: false, pivot: mode === 'orbit' ? groundPointUnder(cam, p.x, p.y, viewport()) : null };
+    drag = { mode, start: p, last: p, moved: false, pivot: mode === 'orbit' ? groundPointUnder(cam, p.x, p.y, viewport(), under(cam)) : null };
   });
   canvas.addEventListener('pointermove', (e) => {
     if (!drag) return;
@@ -27,10 +30,10 @@ export function attachInput(canvas, { getCamera, setCamera, onClick, viewport })
     if (!drag.moved) return;
     const cam = getCamera();
     if (drag.mode === 'pan') {
-      setCamera(pan(cam, drag.last, p, viewport()));
+      setCamera(pan(cam, drag.last, p, viewport(), under(cam)));
     } else {
       const { dHeading, dPitch } = dragToOrbit(p.x - drag.last.x, p.y - drag.last.y, viewport());
-      setCamera(orbit(cam, drag.pivot, dHeading, -dPitch));
+      setCamera(orbit(cam, drag.pivot, dHeading, -dPitch, under(cam)));
     }
     drag.last = p;
   });
@@ -46,6 +49,7 @@ export function attachInput(canvas, { getCamera, setCamera, onClick, viewport })
     e.preventDefault();
     const p = pos(e);
     const dy = e.deltaMode === 1 ? e.deltaY * 16 : e.deltaY;
-    setCamera(zoom(getCamera(), p.x, p.y, viewport(), wheelFactor(dy)));
+    const cam = getCamera();
+    setCamera(zoom(cam, p.x, p.y, viewport(), wheelFactor(dy), under(cam)));
   }, { passive: false });
 }

@@ -6,6 +6,7 @@ import { parseGlb, featureProperties } from '../core/glb.js';
 import { evaluateFeature } from '../style/feature_style.js';
 import { toStr } from '../style/evaluate.js';
 import { frameBox } from '../core/controls.js';
+import { groundOf, keepAboveGround, PLANE } from '../core/ground.js';
 import { geodeticToEcefDeg, ecefToGeodeticDeg } from '../core/geodesy.js';
 import { transformPoint } from '../core/mat4.js';
 import { cameraAt } from '../core/camera.js';
@@ -27,6 +28,7 @@ export class Viewer {
     this.onPick = onPick;
     this.onCameraChange = onCameraChange;
     this.tileset = null;
+    this.ground = PLANE; // docs/tile-format.md "Ground"
     this.rootCamera = null; // {eye (root frame), heading, pitch, fov}
     this.drawables = new Map(); // tile id → drawable
     this.fader = new Fader({ durationMs: fadeMs });
@@ -53,12 +55,16 @@ export class Viewer {
       this.errors.push(error);
       console.warn(`merian: tile ${tile.contentUri} failed: ${error}`);
     });
+    const ground = groundOf(this.tileset.json);
+    if (!ground.ok) console.warn(`merian: ${ground.error}; the ground is the plane z = 0`);
+    this.ground = ground.ok ? ground.value : PLANE;
     const cam = this.params.camera;
     if (cam) this.setGeodeticCamera(cam);
-    else this.rootCamera = frameBox(this.tileset.rootBounds(), { fov: this.params.fov ?? 45 });
+    else this.rootCamera = keepAboveGround(frameBox(this.tileset.rootBounds(), { fov: this.params.fov ?? 45 }), this.ground);
     attachInput(this.canvas, {
       getCamera: () => this.rootCamera,
-      setCamera: (c) => { this.rootCamera = c; this.requestRender(); this.onCameraChange(); },
+      setCamera: (c) => { this.rootCamera = keepAboveGround(c, this.ground); this.requestRender(); this.onCameraChange(); },
+      groundZ: (x, y) => this.ground.heightAt(x, y),
       onClick: (x, y) => this.onPick(this.pick(x, y)),
       viewport: () => this.viewportCss(),
     });
@@ -121,7 +127,8 @@ export class Viewer {
   setGeodeticCamera(cam) {
     const c = { heading: 0, pitch: -45, fov: 45, ...cam };
     const eye = transformPoint(this.tileset.rootInverse, geodeticToEcefDeg(c.lon, c.lat, c.height));
-    this.rootCamera = { eye, heading: c.heading, pitch: c.pitch, fov: c.fov };
+    // a camera below the terrain is lifted above it (docs/rendering.md "Ground")
+    this.rootCamera = keepAboveGround({ eye, heading: c.heading, pitch: c.pitch, fov: c.fov }, this.ground);
     this.requestRender();
   }
 

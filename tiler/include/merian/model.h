@@ -142,6 +142,10 @@ struct Building {
   std::vector<Polygon> footprint;  // ENU metres, repaired; empty → no geometry
   double height = 0;       // top above ground (m)
   double min_height = 0;   // bottom above ground (m)
+  // z of the ground it stands on (root frame, m): the lowest ground under its
+  // footprint (merian/ground.h ground_range); 0 on the plane. Its solid is
+  // built from base + min_height to base + height.
+  double base = 0;
   int levels = -1;         // building:levels, -1 unknown
   Roof roof;
   Vec2 centroid;           // footprint centroid, for partitioning

@@ -2,7 +2,7 @@
 // the order a run (tiler.h run_tiler) chains them:
 //
 //   read → frame → repair → heights      per source object (build_building)
-//   → ground                              the ground (merian/ground.h): the plane z = 0
+//   → ground                              the ground (merian/ground.h): the plane, or --dem
 //   → parts → landmarks → party walls     over all buildings
 //   → partition                           quadtree of leaves
 //   → build_tile                          per leaf: model (roofs / prisms / landmarks),
@@ -98,10 +98,21 @@ struct GroundOptions {
   double lift = 0.05;             // m above the ground plane (drawn over it, under every wall)
   double max_segment_error = 0.1; // m: round joins of street areas approximate the circle this closely
 };
+struct TerrainOptions {
+  double error = 0.5;  // m: the leaves' vertical error bound; it doubles per level up
+  int cells = 64;      // grid cells per tile side (a power of two)
+};
+struct DemOptions {
+  std::vector<std::string> files;  // --dem, in order of precedence
+  double spacing = 0;              // m between ground nodes; 0: the finest DEM's pixel size
+  double margin = 100;             // m of ground around the buildings' extent
+};
 // The whole run's options (the CLI's option table fills them, tiler.h runs them).
 struct TilerOptions {
   std::vector<std::string> inputs;
   std::vector<std::string> landmarks;  // --landmarks CityJSON files (src/model/landmarks.cpp)
+  DemOptions dem;      // --dem: the ground (merian/ground.h); none: the plane z = 0
+  TerrainOptions terrain;  // terrain tiles of a --dem ground
   std::string output;  // directory; replaced atomically at the end
   bool allow_shrink = false;  // replace it even with an empty or shrunken result (output_guard.h)
   RepairOptions repair;
@@ -182,10 +193,33 @@ Building build_building(const SourceBuilding& src, const Frame& frame,
                         const RepairOptions& ropt, const HeightOptions& hopt,
                         Counters& invalid_tags);
 
-// ---- 4b ground (merian/ground.h, src/model/ground.cpp), over all footprints
+// ---- 4b ground (src/io/read_dem.cpp, merian/ground.h), over all footprints
 // The one ground every later stage stands things on (docs/tile-format.md
-// "Ground"): the plane z = 0 (Ground{}) until a DEM gives a heightfield; the
-// queries ground_height, ground_has_data and ground_range are in ground.h.
+// "Ground"): without --dem the plane z = 0 (Ground{}); the queries
+// ground_height, ground_has_data and ground_range are declared in ground.h.
+
+// The heightfield of the DEMs (GDAL rasters in any CRS) over `extent` (root
+// frame, grown by `margin`), at `spacing` metres (0: the finest DEM's pixel
+// size on the ground). The first DEM with data at a node gives its height;
+// nodes without data are filled from their neighbours (ground.h `measured`).
+// A DEM that cannot be opened or georeferenced is an error naming it; one
+// that covers nothing of the extent, a warning; none covering anything gives
+// the plane, with a warning.
+Result<Ground> read_dem(const DemOptions& opt, const Frame& frame, const Box& extent);
+
+// Terrain mesh of the ground over the square [x0, x0 + size]² (src/model/terrain.cpp,
+// docs/tile-format.md "Terrain tiles"): RTIN over (cells + 1)² samples (cells a
+// power of two), split where a midpoint's error exceeds `max_error`; skirts
+// `skirt` metres deep under the border edges.
+struct TerrainMesh {
+  std::vector<Vec3> vertices;  // root frame
+  std::vector<Vec3> normals;   // unit, smooth over the surface; skirts face out
+  std::vector<uint32_t> indices;  // counter-clockwise seen from outside; surface first, then skirts
+  std::size_t surface_triangles = 0;
+  double max_error = 0;  // measured: largest |mesh − ground| at the ground's nodes in the square
+  double skirt = 0;
+};
+TerrainMesh mesh_terrain(const Ground& g, double x0, double y0, double size, int cells, double max_error, double skirt);
 
 // ---- 5 parts, 6 landmarks, 7 party walls (src/model), over all buildings ---
 
@@ -338,6 +372,28 @@ struct CellMap;
 BuiltTile build_generalized_tile(const TileNode& node, const std::vector<Building>& buildings, const CellMap& cells,
                                  const TilerOptions& opt);
 
+// Terrain tiles (src/pipeline/build_terrain.cpp, docs/tile-format.md "Terrain
+// tiles"): a quadtree of squares over the ground's grid, the leaves sampling
+// the ground's own nodes (cells × spacing each), the root covering the grid;
+// a node's error bound is TerrainOptions::error × 2^(levels below it).
+struct TerrainNode {
+  int level = 0, x = 0, y = 0;
+  double x0 = 0, y0 = 0, size = 0;  // the square in the root frame (size 0: no terrain)
+  double max_error = 0;             // the RTIN bound of its mesh
+  double geometric_error = 0;       // measured, never below a child's (set by the run)
+  Box bounds;                       // root frame, its subtree's meshes (set by the run)
+  Vec3 centre;                      // tile frame origin in the root frame
+  std::vector<TerrainNode> children;
+};
+TerrainNode terrain_tree(const Ground& g, const TerrainOptions& opt);
+std::vector<TerrainNode*> terrain_nodes(TerrainNode& root);  // pre-order; empty without terrain
+std::string terrain_uri(const TerrainNode& n);                // terrain/<level>/<x>/<y>.glb
+// The node's content: its RTIN mesh with skirts `skirt` metres deep, one
+// feature (source_id terrain/<level>/<x>/<y>, building "terrain"), every face
+// tagged ground; geometric_error = the mesh's measured error, stats.triangles
+// its surface triangles.
+BuiltTile build_terrain_tile(const TerrainNode& n, const Ground& g, const TerrainOptions& opt, double skirt);
+
 // ---- 10 encode (src/tiles/gltf_writer.cpp) ---------------------------------
 
 // Position quantisation rule of docs/tile-format.md.
@@ -361,6 +417,11 @@ void finish_bounds(TileNode& node);
 nlohmann::json make_tileset(const TileNode& root, const Frame& frame,
                             const std::string& generator);
 std::string tile_uri(const TileNode& node);
+// The tileset with terrain beside the buildings: a root (ENU→ECEF, refine ADD)
+// whose children are the buildings' root and the terrain's (refine REPLACE),
+// and the ground for cameras as tileset `extras.merian_ground` (at most
+// 128 × 128 nodes of it, heights to the centimetre; docs/tile-format.md).
+nlohmann::json add_terrain(const nlohmann::json& tileset, const TerrainNode& terrain, const Ground& ground, const Frame& frame);
 
 
 // ---- ground (src/model/ground*.cpp, src/pipeline/build_ground_tile.cpp) ---

@@ -250,7 +250,7 @@ void emit_landmark(const Building& b, const Vec3& origin, uint32_t fid, Mesh& me
     Vec3 g[3];
     for (int k = 0; k < 3; ++k) {
       const Vec3& p = b.landmark[t + k];
-      g[k] = {p.x - origin.x, p.z, -(p.y - origin.y)};
+      g[k] = {p.x - origin.x, p.z - origin.z, -(p.y - origin.y)};
     }
     const Vec3 u{g[1].x - g[0].x, g[1].y - g[0].y, g[1].z - g[0].z}, v{g[2].x - g[0].x, g[2].y - g[0].y, g[2].z - g[0].z};
     Vec3 n{u.y * v.z - u.z * v.y, u.z * v.x - u.x * v.z, u.x * v.y - u.y * v.x};

@@ -55,6 +55,13 @@ bool extrude_or_hull(const Building& b, const Vec3& origin, uint32_t fid, Mesh& 
   return extrude_lod1(hull, origin, fid, mesh, scratch);
 }
 
+// A solid stands on the lowest base of its members (docs/tile-format.md "Ground").
+double solid_base(const GenSolid& s, const std::vector<Building>& bs) {
+  double z = bs[s.members.front()].base;
+  for (uint32_t m : s.members) z = std::min(z, bs[m].base);
+  return z;
+}
+
 std::string member_ids(const std::vector<uint32_t>& members, const std::vector<Building>& bs) {
   std::string s;
   for (uint32_t i : members) s += (s.empty() ? "" : ",") + bs[i].source_id;
@@ -98,10 +105,13 @@ BuiltTile build_generalized_tile(const TileNode& node, const std::vector<Buildin
   const double gen_ms = ms_between(t0, Clock::now());
 
   Box& bounds = out.bounds;
-  for (const auto& s : g.solids)
+  for (const auto& s : g.solids) {
+    const double z0 = solid_base(s, bs);
     for (const auto& p : s.footprint)
-      for (const auto& v : p.outer) bounds.add(Vec3{v.x, v.y, 0}), bounds.add(Vec3{v.x, v.y, s.height * opt.roofs.body_height_scale});
-  for (uint32_t i : landmarks) bounds.add(Vec3{bs[i].centroid.x, bs[i].centroid.y, scaled_top(bs[i], opt.roofs)});
+      for (const auto& v : p.outer)
+        bounds.add(Vec3{v.x, v.y, z0}), bounds.add(Vec3{v.x, v.y, z0 + s.height * opt.roofs.body_height_scale});
+  }
+  for (uint32_t i : landmarks) bounds.add(Vec3{bs[i].centroid.x, bs[i].centroid.y, bs[i].base + scaled_top(bs[i], opt.roofs)});
   if (bounds.empty()) return out;
   out.centre = {(bounds.lo.x + bounds.hi.x) / 2, (bounds.lo.y + bounds.hi.y) / 2, 0};
 
@@ -111,16 +121,17 @@ BuiltTile build_generalized_tile(const TileNode& node, const std::vector<Buildin
     const auto t1 = Clock::now();
     const std::size_t first = c.mesh.indices.size();
     Building b = solid_building(s, bs);
+    const Vec3 origin{out.centre.x, out.centre.y, out.centre.z - solid_base(s, bs)};
     if (!s.outlier) b.height *= opt.roofs.body_height_scale;
     out.max_height = std::max(out.max_height, s.keep_roof ? scaled_top(src, opt.roofs) : b.height);
     RoofOutcome roof;
     bool made = false;
     if (!src.landmark.empty() && !src.landmark_tier.empty()) {
-      emit_landmark(src, out.centre, fid, c.mesh);
+      emit_landmark(src, origin, fid, c.mesh);
       made = true;
     }
-    if (!made && s.keep_roof && opt.roofs.lod2) made = build_lod2(b, out.centre, fid, opt.roofs, c.mesh, roof);
-    if (!made) extrude_or_hull(b, out.centre, fid, c.mesh);
+    if (!made && s.keep_roof && opt.roofs.lod2) made = build_lod2(b, origin, fid, opt.roofs, c.mesh, roof);
+    if (!made) extrude_or_hull(b, origin, fid, c.mesh);
     const auto t2 = Clock::now();
     out.stats.model_ms += ms_between(t1, t2);
     derive_edges(c.mesh, first, opt.edges, c.edges);

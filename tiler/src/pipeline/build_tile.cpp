@@ -50,8 +50,8 @@ BuiltTile build_tile(const TileNode& leaf, const std::vector<Building>& bs, cons
   for (uint32_t i : leaf.buildings)
     for (const auto& p : bs[i].footprint)
       for (const auto& v : p.outer)
-        bounds.add(Vec3{v.x, v.y, bs[i].min_height * opt.roofs.body_height_scale}),
-            bounds.add(Vec3{v.x, v.y, scaled_top(bs[i], opt.roofs)});
+        bounds.add(Vec3{v.x, v.y, bs[i].base + bs[i].min_height * opt.roofs.body_height_scale}),
+            bounds.add(Vec3{v.x, v.y, bs[i].base + scaled_top(bs[i], opt.roofs)});
   if (bounds.empty()) bounds.add(Vec3{bs[leaf.buildings[0]].centroid.x, bs[leaf.buildings[0]].centroid.y, 0});
   out.centre = {(bounds.lo.x + bounds.hi.x) / 2, (bounds.lo.y + bounds.hi.y) / 2, 0};
 
@@ -60,27 +60,29 @@ BuiltTile build_tile(const TileNode& leaf, const std::vector<Building>& bs, cons
   for (uint32_t fid = 0; fid < leaf.buildings.size(); ++fid) {
     const Building& b = bs[leaf.buildings[fid]];
     out.max_height = std::max(out.max_height, scaled_top(b, opt.roofs));
+    // the solid is made above z = 0 and stands on its base (docs/tile-format.md "Ground")
+    const Vec3 origin{out.centre.x, out.centre.y, out.centre.z - b.base};
     const auto t0 = Clock::now();
     const std::size_t first = c.mesh.indices.size();
     std::string extra;
     RoofOutcome roof;
     bool made = b.footprint.empty();
     if (!made && !b.landmark.empty()) {
-      emit_landmark(b, out.centre, fid, c.mesh);
+      emit_landmark(b, origin, fid, c.mesh);
       made = true;
     }
     if (!made && opt.roofs.lod2) {
-      made = build_lod2(b, out.centre, fid, opt.roofs, c.mesh, roof);
+      made = build_lod2(b, origin, fid, opt.roofs, c.mesh, roof);
       for (const auto& f : roof.fallbacks) out.extra_fallbacks.emplace_back(leaf.buildings[fid], f);
     }
-    if (!made && !extrude_lod1(b, out.centre, fid, c.mesh, scratch)) {
+    if (!made && !extrude_lod1(b, origin, fid, c.mesh, scratch)) {
       // CGAL had to add vertices or lost triangles: the hull always works
       Building hull = b;
       Ring pts;
       for (const auto& p : b.footprint) pts.insert(pts.end(), p.outer.begin(), p.outer.end());
       hull.footprint = {{geo2::convex_hull(pts), {}}};
       extra = "triangulation_convex_hull";
-      if (!extrude_lod1(hull, out.centre, fid, c.mesh, scratch)) extra = "no_geometry";
+      if (!extrude_lod1(hull, origin, fid, c.mesh, scratch)) extra = "no_geometry";
       out.extra_fallbacks.emplace_back(leaf.buildings[fid], extra);
     }
     const auto t1 = Clock::now();

@@ -67,6 +67,24 @@ Result<Prepared> prepare(const TilerOptions& opt) {
   }
   p.source_buildings = src.buildings.size();
   std::vector<SourceBuilding>().swap(src.buildings);
+  p.repair_ms = ms_since(t);
+
+  // 4b: the ground under the buildings' extent (the plane without --dem)
+  t = Clock::now();
+  if (!opt.dem.files.empty()) {
+    Box extent;
+    for (const auto& b : p.buildings)
+      for (const auto& poly : b.footprint)
+        for (const auto& v : poly.outer) extent.add(Vec3{v.x, v.y, 0});
+    if (extent.empty()) extent.add(Vec3{0, 0, 0});
+    auto g = read_dem(opt.dem, p.frame, extent);
+    if (!g.ok()) return Result<Prepared>::failure(g.errors.front());
+    p.ground = std::move(*g.value);
+    p.warnings.insert(p.warnings.end(), g.warnings.begin(), g.warnings.end());
+    src.inputs.insert(src.inputs.end(), opt.dem.files.begin(), opt.dem.files.end());
+  }
+  p.ground_ms = ms_since(t);
+  t = Clock::now();
   if (opt.generalize.enabled || opt.ground.enabled) {
     std::vector<Line> all = project_lines(p.frame, src.lines);
     // cells are bounded by the street network alone; the ground draws every line
@@ -93,9 +111,17 @@ Result<Prepared> prepare(const TilerOptions& opt) {
     p.landmark_tier = std::count_if(p.buildings.begin(), p.buildings.end(),
                                     [](const Building& b) { return !b.landmark_tier.empty() && !b.footprint.empty(); });
   }
-  // after parts and landmarks: the footprints that will be built
+  // after parts and landmarks: the footprints that will be built stand on
+  // the lowest ground under them (docs/tile-format.md "Ground")
+  if (!p.ground.flat())
+    for (auto& b : p.buildings) {
+      if (b.footprint.empty()) continue;
+      const GroundRange r = ground_range(p.ground, b.footprint);
+      b.base = r.lo;
+      if (!r.measured) b.fallbacks.push_back("ground_without_dem_data");
+    }
   if (opt.roofs.lod2) p.party_wall_buildings = find_party_walls(p.buildings);
-  p.repair_ms = ms_since(t);
+  p.repair_ms += ms_since(t);
 
   t = Clock::now();
   p.root = partition(p.buildings, opt.partition);

@@ -177,6 +177,47 @@ json ground_report(const GroundRun& g, std::size_t tiles) {
           {"tiles", tiles}, {"glb_bytes", g.glb_bytes}, {"triangles", g.triangles}, {"trees_in", g.trees}};
 }
 
+// Terrain errors and bounds bottom-up: a node's error never below a child's
+// (refining must not increase it), its box holds its children's.
+void finish_terrain(TerrainNode& n) {
+  for (auto& k : n.children) {
+    finish_terrain(k);
+    n.geometric_error = std::max(n.geometric_error, k.geometric_error);
+    n.bounds.add(k.bounds);
+  }
+}
+
+struct TerrainCounts {
+  std::size_t tiles = 0, triangles = 0, glb_bytes = 0;
+  double max_error_leaves = 0, skirt = 0;
+  int levels = 0;
+};
+
+// Terrain tiles of a --dem ground, written to `dir` (docs/tile-format.md "Terrain tiles").
+Result<TerrainCounts> write_terrain(TerrainNode& root, const Ground& ground, const TilerOptions& opt, OutputDir& dir) {
+  using R = Result<TerrainCounts>;
+  TerrainCounts n;
+  std::vector<TerrainNode*> nodes = terrain_nodes(root);
+  // the skirts span the widest gap two neighbours (of any levels) can leave:
+  // each lies within its measured error of the ground
+  double worst = 0;
+  for (TerrainNode* t : nodes)
+    worst = std::max(worst, mesh_terrain(ground, t->x0, t->y0, t->size, opt.terrain.cells, t->max_error, 0).max_error);
+  n.skirt = 2 * worst + 1.0;
+  for (TerrainNode* t : nodes) {
+    BuiltTile b = build_terrain_tile(*t, ground, opt.terrain, n.skirt);
+    auto glb = write_glb(b.content, opt.encode);
+    if (!glb.ok()) return R::failure(terrain_uri(*t) + ": " + glb.errors.front());
+    t->geometric_error = b.geometric_error, t->bounds = b.bounds, t->centre = b.centre;
+    if (t->children.empty()) n.max_error_leaves = std::max(n.max_error_leaves, b.geometric_error);
+    n.levels = std::max(n.levels, t->level + 1);
+    n.tiles += 1, n.triangles += b.stats.triangles, n.glb_bytes += glb.value->size();
+    if (auto w = dir.write(terrain_uri(*t), glb.value->data(), glb.value->size()); !w.ok()) return R::failure(w.errors.front());
+  }
+  finish_terrain(root);
+  return R::success(n);
+}
+
 }  // namespace
 
 Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) {
@@ -197,6 +238,8 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   const std::vector<Building>& buildings = P.buildings;
   timings["read"] = P.read_ms;
   timings["repair"] = P.repair_ms;
+  if (!opt.dem.files.empty()) timings["dem"] = P.ground_ms;
+  res.warnings.insert(res.warnings.end(), P.warnings.begin(), P.warnings.end());
   double tile_ms = P.partition_ms;
 
   // ---- 9-10: build_tile and encode, per leaf
@@ -339,6 +382,17 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   P.root.bounds.add(ground_bounds);
   json tileset = make_tileset(P.root, P.frame, "merian-tiler " MERIAN_VERSION);
   if (!ground_tiles.empty()) add_ground(tileset, ground_tiles, ground_bounds, P.root);
+  TerrainNode terrain = terrain_tree(P.ground, opt.terrain);
+  TerrainCounts terrain_counts;
+  double terrain_ms = 0;
+  if (terrain.size > 0) {
+    const auto tt = Clock::now();
+    auto tc = write_terrain(terrain, P.ground, opt, *dir.value);
+    if (!tc.ok()) return fail(RunError::write, tc.errors.front());
+    terrain_counts = *tc.value;
+    tileset = add_terrain(tileset, terrain, P.ground, P.frame);
+    terrain_ms = ms_since(tt);
+  }
   if (auto w = dir.value->write("tileset.json", canonical_json(tileset)); !w.ok()) return fail(RunError::write, w.errors.front());
   tile_ms += ms_since(t);
 
@@ -363,6 +417,7 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   timings["tile"] = tile_ms;
   timings["ground"] = ground_ms;
   timings["total"] = ms_since(t_start);
+  if (terrain.size > 0) timings["terrain"] = terrain_ms;
   json report = make_report(opt, P.source.inputs, P.frame, counts, fallbacks, incomplete, P.invalid_tags, timings);
   if (opt.ground.enabled) report["ground"] = ground_report(ground, ground_tiles.size());
   // the work bounds (roof_skeleton_bounded) give the same roofs on any
@@ -372,6 +427,20 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
     res.warnings.push_back(std::to_string(late) +
                            " straight-skeleton calls hit the wall-clock guard (--skeleton-timeout): those roofs depend on "
                            "the machine's load");
+  }
+  if (!P.ground.flat()) {
+    const auto measured = std::count(P.ground.measured.begin(), P.ground.measured.end(), 1);
+    report["terrain"] = {{"dem", opt.dem.files},
+                        {"spacing", P.ground.spacing},
+                        {"nodes", P.ground.heights.size()},
+                        {"nodes_measured", measured},
+                        {"terrain_error", opt.terrain.error},
+                        {"terrain_tiles", terrain_counts.tiles},
+                        {"terrain_levels", terrain_counts.levels},
+                        {"terrain_triangles", terrain_counts.triangles},
+                        {"terrain_glb_bytes", terrain_counts.glb_bytes},
+                        {"terrain_max_error", terrain_counts.max_error_leaves},
+                        {"terrain_skirt", terrain_counts.skirt}};
   }
   if (auto w = dir.value->write("report.json", canonical_json(report)); !w.ok()) return fail(RunError::write, w.errors.front());
   if (auto g = check_replacement(opt.output, counts.buildings_out, opt.allow_shrink); !g.ok())

@@ -403,7 +403,7 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   } else if (short_idx) {
     std::vector<uint16_t> o16(outline.begin(), outline.end());
     outline_view = add_view(views, bin, o16.data(), o16.size() * 2);
-  } else {
+  } else if (has_edges) {
     outline_view = add_view(views, bin, outline.data(), outline.size() * 4);
   }
   if (has_edges) views[outline_view]["target"] = gltf_enum::target_element_array_buffer;
@@ -463,22 +463,15 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
     draco_attributes["_FEATURE_ID_1"] = dm.attribute(srf_id)->unique_id();
     feature_ids.push_back({{"featureCount", surface_count}, {"attribute", 1}, {"label", "surface"}});
   }
+  json extensions = {{"KHR_draco_mesh_compression", {{"bufferView", draco_view}, {"attributes", draco_attributes}}},
+                     {"EXT_mesh_features", {{"featureIds", feature_ids}}}};
+  if (has_edges) extensions["CESIUM_primitive_outline"] = {{"indices", 4}}, extensions["MERIAN_npr_edges"] = npr;
   json primitive = {
       {"attributes", attributes},
       {"indices", 3},
       {"material", 0},
       {"mode", gltf_enum::mode_triangles},
-      {"extensions",
-       {{"KHR_draco_mesh_compression",
-         {{"bufferView", draco_view}, {"attributes", draco_attributes}}},
-        {"CESIUM_primitive_outline", {{"indices", 4}}},
-        {"MERIAN_npr_edges", npr},
-        {"EXT_mesh_features",
-         {{"featureIds", feature_ids}}}}}};
-  if (!has_edges) {
-    primitive["extensions"].erase("CESIUM_primitive_outline");
-    primitive["extensions"].erase("MERIAN_npr_edges");
-  }
+      {"extensions", extensions}};
   // Shadow volumes: a second mesh that no node draws, so that other viewers
   // ignore it (docs/tile-format.md "Shadow-volume primitive").
   json meshes = json::array({{{"primitives", json::array({primitive})}}});

@@ -59,7 +59,66 @@ json tile(const TileNode& n, const Vec3& origin, bool replace) {
   return t;
 }
 
+json terrain_tile(const TerrainNode& n, const Vec3& origin) {
+  json t;
+  t["transform"] = translation({n.centre.x - origin.x, n.centre.y - origin.y, n.centre.z - origin.z});
+  t["boundingVolume"] = {{"box", box(n.bounds, n.centre)}};
+  t["geometricError"] = n.children.empty() ? 0.0 : n.geometric_error;
+  t["content"] = {{"uri", terrain_uri(n)}};
+  if (!n.children.empty()) {
+    json kids = json::array();
+    for (const auto& k : n.children) kids.push_back(terrain_tile(k, n.centre));
+    t["children"] = std::move(kids);
+  }
+  t["refine"] = "REPLACE";
+  return t;
+}
+
+// An axis-aligned box json (centre + half axes) moved by `d`, as a Box.
+Box box_of(const json& b, const Vec3& d) {
+  Box out;
+  const double cx = b[0].get<double>() + d.x, cy = b[1].get<double>() + d.y, cz = b[2].get<double>() + d.z;
+  const double hx = b[3].get<double>(), hy = b[7].get<double>(), hz = b[11].get<double>();
+  out.add(Vec3{cx - hx, cy - hy, cz - hz});
+  out.add(Vec3{cx + hx, cy + hy, cz + hz});
+  return out;
+}
+
 }  // namespace
+
+json ground_extras(const Ground& g) {
+  // at most 128 × 128 nodes: enough for a camera to stay above the ground
+  const int step = std::max(1, (std::max(g.nx, g.ny) + 127) / 128);
+  const int nx = (g.nx - 1) / step + 1, ny = (g.ny - 1) / step + 1;
+  json heights = json::array();
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i)
+      heights.push_back(std::round(ground_height(g, g.x0 + i * step * g.spacing, g.y0 + j * step * g.spacing) * 100) / 100);
+  return {{"x0", g.x0}, {"y0", g.y0}, {"spacing", g.spacing * step}, {"nx", nx}, {"ny", ny}, {"heights", heights}};
+}
+
+json add_terrain(const json& tileset, const TerrainNode& terrain, const Ground& ground, const Frame& frame) {
+  json buildings = tileset["root"];
+  // the buildings' root transform is ENU→ECEF, possibly with its centre folded
+  // in: recover that centre (R orthonormal: c = Rᵀ Δ) as its own translation
+  const auto& m = buildings["transform"];
+  double delta[3], c[3];
+  for (int r = 0; r < 3; ++r) delta[r] = m[12 + r].get<double>() - frame.enu_to_ecef[12 + r];
+  for (int k = 0; k < 3; ++k) c[k] = frame.enu_to_ecef[4 * k] * delta[0] + frame.enu_to_ecef[4 * k + 1] * delta[1] + frame.enu_to_ecef[4 * k + 2] * delta[2];
+  buildings["transform"] = translation({c[0], c[1], c[2]});
+  Box all = box_of(buildings["boundingVolume"]["box"], {c[0], c[1], c[2]});
+  all.add(terrain.bounds);
+  json root = {{"transform", frame.enu_to_ecef},
+               {"boundingVolume", {{"box", box(all, {})}}},
+               {"geometricError", std::max(tileset["geometricError"].get<double>(), terrain.geometric_error)},
+               {"refine", "ADD"},
+               {"children", json::array({buildings, terrain_tile(terrain, {})})}};
+  json out = tileset;
+  out["root"] = root;
+  out["geometricError"] = std::max(tileset["geometricError"].get<double>(), terrain.geometric_error);
+  out["extras"] = {{"merian_ground", ground_extras(ground)}};
+  return out;
+}
 
 void finish_bounds(TileNode& n) {
   if (n.leaf()) return;
