@@ -149,6 +149,7 @@ TEST(BuildingsOnTerrain, MonacoBasesFollowTheDem) {
   TilerOptions opt;
   opt.inputs = {MERIAN_TEST_DATA "/../../data/osm/monaco.osm.gz"};
   opt.dem.files = {dem};
+  opt.ground.enabled = false;  // the buildings' tiles alone: their bases are what is measured
   opt.output = test::fresh_dir("monaco_dem");
   auto run = run_tiler(opt);
   ASSERT_TRUE(run.ok()) << (run.errors.empty() ? "" : run.errors.front());
