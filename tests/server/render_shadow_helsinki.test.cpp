@@ -42,7 +42,9 @@ class HelsinkiShadows : public ::testing::Test {
     tiles_ = new Tiles{*ts.value, {}, {}, {}, {}};
     for (size_t i = 0; i < tiles_->tileset.nodes.size(); ++i) {
       const TileNode& n = tiles_->tileset.nodes[i];
-      if (n.content.empty()) continue;
+      // building shadows on the plane: ground-feature tiles are neither casters nor
+      // the plane the truth intersects (their own shadows: reference view ground-rails-shadows)
+      if (n.content.empty() || n.content.find("/ground/") != std::string::npos) continue;
       auto t = load_tile_meshes(n.content);
       ASSERT_TRUE(t.ok()) << n.content;
       const MeshData& m = t.value->mesh;
