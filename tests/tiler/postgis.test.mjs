@@ -38,6 +38,32 @@ function pg(cmd, args) {
   if (r.status !== 0) throw new Error(`${cmd} ${args.join(' ')}: ${r.stderr || r.stdout}`);
   return r.stdout;
 }
+// The port is one the OS just handed out, and the start is retried on a fresh
+// one: another process may take it between the probe and the server's bind.
+// A server that will not start fails the test with its own log, the only place
+// that says why (port, shared memory, locale).
+function freePort() {
+  const r = spawnSync(process.execPath, ['-e',
+    "const s=require('net').createServer();s.listen(0,'127.0.0.1',()=>{process.stdout.write(String(s.address().port));s.close();})"],
+  { encoding: 'utf8' });
+  return Number(r.stdout);
+}
+function startServer(data) {
+  const log = path.join(dir, 'log');
+  let last;
+  for (let attempt = 0; attempt < 3; ++attempt) {
+    port = freePort();
+    try {
+      pg('pg_ctl', ['-D', data, '-l', log, '-w', '-t', '60', '-o',
+        `-k ${dir} -p ${port} -c listen_addresses=127.0.0.1 -c fsync=off -c shared_buffers=16MB -c max_connections=20`, 'start']);
+      return;
+    } catch (e) {
+      last = `${e.message}\n--- server log ---\n${existsSync(log) ? readFileSync(log, 'utf8').slice(-4000) : '(no log)'}`;
+    }
+  }
+  throw new Error(`PostgreSQL did not start on three ports: ${last}`);
+}
+
 function sql(db, text) {
   return pg('psql', ['-X', '-q', '-v', 'ON_ERROR_STOP=1', '-h', '127.0.0.1', '-p', String(port), '-U', 'merian', '-d', db, '-c', text]);
 }
@@ -81,10 +107,7 @@ test('PostGIS tables tile like the GeoJSON files they were loaded from', { skip:
   dir = mkdtempSync(path.join(os.tmpdir(), 'merian-pg-'));
   if (asPostgres) chownSync(dir, Number(execFileSync('id', ['-u', 'postgres'], { encoding: 'utf8' })), 0);
   pg('initdb', ['-D', path.join(dir, 'data'), '-A', 'trust', '-U', 'merian', '--no-sync']);
-  // a free loopback port: the OS picks one for a moment, the server takes it
-  port = 40000 + (process.pid % 20000);
-  pg('pg_ctl', ['-D', path.join(dir, 'data'), '-l', path.join(dir, 'log'), '-w', '-o',
-    `-k ${dir} -p ${port} -c listen_addresses=127.0.0.1 -c fsync=off`, 'start']);
+  startServer(path.join(dir, 'data'));
   sql('postgres', 'CREATE DATABASE merian');
   sql('merian', 'CREATE EXTENSION postgis');
   for (const name of fixtures) {
