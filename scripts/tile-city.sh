@@ -8,26 +8,16 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 N=${1:?usage: scripts/tile-city.sh N OUTDIR}
 OUT=${2:?usage: scripts/tile-city.sh N OUTDIR}
-BUILD_DIR=${MERIAN_BUILD_DIR:-$PWD/build}
-TILER=${MERIAN_TILER_BIN:-$BUILD_DIR/tiler/merian-tiler}
 INPUT=data/osm/Helsinki.osm.pbf
-if [ ! -x "$TILER" ]; then
-  echo "tile-city: $TILER is not built" >&2
-  exit 1
-fi
-if [ -f "$OUT/tileset.json" ] && [ "$OUT/tileset.json" -nt "$INPUT" ] && [ "$OUT/tileset.json" -nt "$TILER" ]; then
+. scripts/lib/tiler_run.sh
+require_tiler tile-city
+if up_to_date "$OUT" "$INPUT"; then
   echo "tile-city: $OUT is up to date"
   exit 0
 fi
 mkdir -p "$(dirname "$OUT")"
 city=$(dirname "$OUT")/helsinki-${N}x${N}.osm.pbf
-log=$(mktemp)
 start=$(date +%s)
-if ! "$TILER" replicate "$N" "$INPUT" "$city" >"$log" 2>&1 || ! "$TILER" "$city" -o "$OUT" >>"$log" 2>&1; then
-  cat "$log" >&2
-  rm -f "$log"
-  echo "tile-city: merian-tiler failed on $INPUT replicated ${N}x${N}" >&2
-  exit 1
-fi
-rm -f "$log"
+run_logged tile-city "$INPUT replicated ${N}x${N}" "$TILER" replicate "$N" "$INPUT" "$city"
+run_logged tile-city "$INPUT replicated ${N}x${N}" "$TILER" "$city" -o "$OUT"
 echo "tile-city: $INPUT ${N}x${N} -> $OUT in $(( $(date +%s) - start )) s"
