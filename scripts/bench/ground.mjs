@@ -8,30 +8,28 @@
 // Writes <build>/bench/ground.json.
 //   node scripts/bench/ground.mjs [--frames N] [--no-browser] [--no-osmesa]
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdirSync, readFileSync, readdirSync, renameSync, statSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync, readdirSync, statSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { buildDir, helsinkiTileset, repoRoot, tilerBin } from '../../tests/support/paths.mjs';
 import { REFERENCE_CAMERA } from '../../tests/e2e/reference_view.mjs';
+import { cameraArgs, median, renderBench, requireTileset, writeBenchJson } from './support.mjs';
 
 const arg = (name) => process.argv.indexOf(name);
 const frames = Number(process.argv[arg('--frames') + 1]) || 10;
 const withBrowser = arg('--no-browser') < 0;
 const withOsmesa = arg('--no-osmesa') < 0;
-const bench = path.join(buildDir, 'server', 'src', 'render', 'merian-render-bench');
-const on = helsinkiTileset();
+const bench = withOsmesa ? renderBench() : null;
+const on = requireTileset(helsinkiTileset());
 const off = path.join(buildDir, 'bench', 'helsinki-no-ground');
-if (withOsmesa && !existsSync(bench)) throw new Error(`not built: ${bench}`);
-if (!existsSync(path.join(on, 'tileset.json'))) throw new Error(`no tileset at ${on}`);
 const fresh = (dir) => existsSync(path.join(dir, 'tileset.json')) && statSync(path.join(dir, 'tileset.json')).mtimeMs > statSync(tilerBin).mtimeMs;
 if (!fresh(off)) {
   mkdirSync(path.dirname(off), { recursive: true });
   execFileSync(tilerBin, [path.join(repoRoot, 'data', 'osm', 'Helsinki.osm.pbf'), '--no-ground', '-q', '-o', off], { stdio: 'inherit' });
 }
 
-const median = (v) => { const s = [...v].sort((a, b) => a - b); return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2; };
 const cam = REFERENCE_CAMERA;
-const camArgs = ['--lon', cam.lon, '--lat', cam.lat, '--height', cam.height, '--heading', cam.heading, '--pitch', cam.pitch, '--fov', cam.fov].map(String);
+const camArgs = cameraArgs(cam);
 const [W, H] = [512, 512];
 
 // ---- the ground tiles themselves
@@ -88,9 +86,5 @@ const doc = {
     bytes_per_feature: report.features ? groundBytes / report.features : null },
   osmesa_ms_per_frame: osmesa, browser_ms_per_frame: browser,
 };
-const outDir = path.join(buildDir, 'bench');
-mkdirSync(outDir, { recursive: true });
-const out = path.join(outDir, 'ground.json');
-writeFileSync(`${out}.tmp`, `${JSON.stringify(doc, null, 2)}\n`);
-renameSync(`${out}.tmp`, out);
+const out = writeBenchJson('ground', doc);
 console.log(`ground: ${groundTiles} tiles, ${groundBytes} B, ${report.features} features; wrote ${out}`);

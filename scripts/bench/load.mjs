@@ -10,18 +10,17 @@
 // viewer may lack loadTimings, then only long tasks, input delay and idle are compared).
 //   node scripts/bench/load.mjs [--runs N] [--baseline ROOT [--baseline-tileset DIR]]
 // Env: MERIAN_BUILD_DIR, MERIAN_HELSINKI_TILESET (tests/support/paths.mjs).
-import { mkdirSync, renameSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { buildDir, helsinkiTileset } from '../../tests/support/paths.mjs';
+import { helsinkiTileset } from '../../tests/support/paths.mjs';
 import { startServer } from '../../tests/support/server.mjs';
 import { launchBrowser } from '../../tests/support/browser.mjs';
 import { REFERENCE_CAMERA } from '../../tests/e2e/reference_view.mjs';
+import { median, writeBenchJson } from './support.mjs';
 
 const arg = (k) => (process.argv.includes(k) ? process.argv[process.argv.indexOf(k) + 1] : null);
 const runs = Number(arg('--runs')) || 3;
 const baseline = arg('--baseline');
-const median = (v) => { const s = [...v].sort((a, b) => a - b); return s.length ? (s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2) : null; };
 const [W, H] = [1280, 720];
 
 async function once(context, url, workers) {
@@ -97,9 +96,5 @@ try {
   await context.close();
   for (const s of Object.values(servers)) await s.stop();
 }
-const dir = path.join(buildDir, 'bench');
-mkdirSync(dir, { recursive: true });
-const file = path.join(dir, 'load.json');
-writeFileSync(`${file}.tmp`, JSON.stringify(out, null, 2) + '\n');
-renameSync(`${file}.tmp`, file);
+const file = writeBenchJson('load', out);
 console.log(`wrote ${file}`);

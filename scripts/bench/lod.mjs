@@ -25,6 +25,7 @@ import { ecefToGeodeticDeg } from '../../client/src/core/geodesy.js';
 import { transformPoint } from '../../client/src/core/mat4.js';
 import { PNG } from 'pngjs';
 import { scatter } from './svg_chart.mjs';
+import { cameraArgs, renderBench } from './support.mjs';
 import { startServer } from '../../tests/support/server.mjs';
 import {
   maskStyle, edgeStyle, readPng, buildingMask, edgeMask, share, flicker, differing, footprintTriangles, footprintShare,
@@ -79,7 +80,7 @@ export const zoomPath = (near, far, n) => Array.from({ length: n }, (_, i) => ne
 // (/thumbnail.png, whose caches keep the decoded tiles) with the bench's styles in a
 // styles directory of its own. Styles are named by kind and max SSE.
 export async function renderer(tilesetDir, tmp, [w, h], styles, sseValues) {
-  const bench = path.join(build, 'server', 'src', 'render', 'merian-render-bench');
+  const bench = renderBench(build);
   const stylesDir = path.join(tmp, 'styles');
   mkdirSync(stylesDir, { recursive: true });
   const names = new Map();
@@ -95,7 +96,7 @@ export async function renderer(tilesetDir, tmp, [w, h], styles, sseValues) {
   for (const kind of Object.keys(styles)) for (const v of [...sseValues, FULL_DETAIL]) styleName(kind, v);
   const server = await startServer({ tilesets: { city: tilesetDir }, args: ['--styles-dir', stylesDir, '--thumbnail-max-size', String(Math.max(w, h, 2048))] });
   const cam = (v) => ({ lon: v.lon, lat: v.lat, height: v.height, heading: 0, pitch: -90, fov: v.fov });
-  const camArgs = (v) => Object.entries(cam(v)).flatMap(([k, x]) => [`--${k}`, String(x)]);
+  const camArgs = (v) => cameraArgs(cam(v));
   let n = 0;
   return {
     select(view, maxSse) {

@@ -5,23 +5,19 @@
 //   node scripts/bench/render.mjs [--frames N]
 // Env: MERIAN_BUILD_DIR, MERIAN_HELSINKI_TILESET (tests/support/paths.mjs).
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdirSync, renameSync, writeFileSync } from 'node:fs';
-import path from 'node:path';
-import { buildDir, helsinkiTileset } from '../../tests/support/paths.mjs';
+import { helsinkiTileset } from '../../tests/support/paths.mjs';
 import { startServer } from '../../tests/support/server.mjs';
 import { REFERENCE_CAMERA } from '../../tests/e2e/reference_view.mjs';
+import { cameraArgs, median, renderBench, requireTileset, writeBenchJson } from './support.mjs';
 
 const frames = Number(process.argv[process.argv.indexOf('--frames') + 1]) || 15;
-const bench = path.join(buildDir, 'server', 'src', 'render', 'merian-render-bench');
-const tileset = helsinkiTileset();
-if (!existsSync(bench)) throw new Error(`not built: ${bench}`);
-if (!existsSync(path.join(tileset, 'tileset.json'))) throw new Error(`no tileset at ${tileset}`);
+const bench = renderBench();
+const tileset = requireTileset(helsinkiTileset());
 
 const cam = REFERENCE_CAMERA;
-const camArgs = ['--lon', cam.lon, '--lat', cam.lat, '--height', cam.height, '--heading', cam.heading, '--pitch', cam.pitch, '--fov', cam.fov].map(String);
+const camArgs = cameraArgs(cam);
 const osmesa = JSON.parse(execFileSync(bench, ['--tileset', tileset, ...camArgs, '--size', '512x512', '--size', '1280x720', '--frames', String(frames)], { encoding: 'utf8' }));
 
-const median = (v) => { const s = [...v].sort((a, b) => a - b); return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2; };
 const server = await startServer({ tilesets: { helsinki: tileset } });
 const http = [];
 try {
@@ -45,11 +41,7 @@ try {
 }
 
 const result = { camera: cam, frames, osmesa: osmesa.results, http_thumbnail: http };
-const outDir = path.join(buildDir, 'bench');
-mkdirSync(outDir, { recursive: true });
-const out = path.join(outDir, 'render.json');
-writeFileSync(`${out}.tmp`, `${JSON.stringify(result, null, 2)}\n`);
-renameSync(`${out}.tmp`, out);
+const out = writeBenchJson('render', result);
 for (const r of osmesa.results) console.log(`osmesa ${r.width}x${r.height}: ${r.median_ms_rgba.toFixed(1)} ms/frame (rgba), ${r.median_ms_png.toFixed(1)} ms with PNG`);
 for (const r of http) console.log(`GET /thumbnail.png ${r.width}x${r.height}: ${r.median_ms.toFixed(1)} ms median (warm)`);
 console.log(`wrote ${out}`);

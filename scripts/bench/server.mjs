@@ -6,13 +6,14 @@
 // Writes build/bench/server.json and prints the figures.
 //   node scripts/bench/server.mjs [--requests 2000] [--thumbnails 9] [--tileset DIR]
 import http from 'node:http';
-import { mkdirSync, readFileSync, statSync, writeFileSync, renameSync, existsSync } from 'node:fs';
+import { statSync, existsSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { startServer } from '../../tests/support/server.mjs';
-import { buildDir, helsinkiTileset } from '../../tests/support/paths.mjs';
+import { helsinkiTileset } from '../../tests/support/paths.mjs';
 import { tilesetOrigin } from '../../tests/support/tileset_origin.mjs';
 import { glbFiles } from './wrk.mjs';
+import { median, writeBenchJson } from './support.mjs';
 
 function arg(name, fallback) {
   const i = process.argv.indexOf(`--${name}`);
@@ -37,10 +38,6 @@ function request(agent, url) {
   });
 }
 
-const median = (xs) => {
-  const s = [...xs].sort((a, b) => a - b);
-  return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
-};
 
 
 const srv = await startServer({ tilesets: { bench: tilesetDir } });
@@ -92,11 +89,7 @@ try {
         min_ms: Math.min(...thumbs), max_ms: Math.max(...thumbs) }
       : { error: `HTTP ${cold.status}` },
   };
-  const outDir = path.join(buildDir, 'bench');
-  mkdirSync(outDir, { recursive: true });
-  const out = path.join(outDir, 'server.json');
-  writeFileSync(out + '.tmp', JSON.stringify(result, null, 2) + '\n');
-  renameSync(out + '.tmp', out);
+  const out = writeBenchJson('server', result);
 
   const st = result.static_tiles;
   console.log(`static tiles: ${st.requests} requests on ${st.connections_opened} keep-alive connection(s): ` +

@@ -16,6 +16,7 @@ import path from 'node:path';
 import { helsinkiTileset, repoRoot } from '../../tests/support/paths.mjs';
 import { REFERENCE_CAMERA } from '../../tests/e2e/reference_view.mjs';
 import { scatter } from './svg_chart.mjs';
+import { median } from './support.mjs';
 
 const [boxFile, helsinkiFile, outDir] = process.argv.slice(2);
 if (!boxFile || !helsinkiFile || !outDir) {
@@ -28,7 +29,6 @@ const withBrowser = !process.argv.includes('--no-browser');
 const box = JSON.parse(readFileSync(boxFile, 'utf8'));
 const helsinki = JSON.parse(readFileSync(helsinkiFile, 'utf8'));
 const tileset = helsinkiTileset();
-const median = (a) => { const s = [...a].sort((x, y) => x - y); return s[Math.floor(s.length / 2)]; };
 
 // ---- shadow-volume bytes per building: the MERIAN_shadow_volume primitive's Draco
 // buffer view over the features of every tile

@@ -9,24 +9,24 @@
 //   node scripts/bench/strokes.mjs [--frames N] [--no-browser]
 // Env: MERIAN_BUILD_DIR, MERIAN_HELSINKI_TILESET (tests/support/paths.mjs).
 import { execFileSync } from 'node:child_process';
-import { cpSync, existsSync, mkdirSync, mkdtempSync, readFileSync, renameSync, rmSync, writeFileSync } from 'node:fs';
+import { cpSync, existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import draco3d from 'draco3d';
 import { PNG } from 'pngjs';
-import { buildDir, helsinkiTileset, repoRoot } from '../../tests/support/paths.mjs';
+import { helsinkiTileset, repoRoot } from '../../tests/support/paths.mjs';
 import { REFERENCE_CAMERA } from '../../tests/e2e/reference_view.mjs';
 import { bench, scenePrisms, prismParts, camera, groundTruthMask, matchedFraction } from '../../tests/e2e/strokes_scenes.mjs';
 import { parseGlb } from '../../client/src/core/glb.js';
 import { cameraFromGeodetic, multiply } from '../../client/src/core/camera.js';
 import { edgeClass, edgeSmooth } from '../../client/src/core/npr_edges.js';
+import { cameraArgs, requireTileset, writeBenchJson } from './support.mjs';
 
 const arg = (k, d) => (process.argv.includes(k) ? process.argv[process.argv.indexOf(k) + 1] : d);
 const frames = Number(arg('--frames', 8));
 const withBrowser = !process.argv.includes('--no-browser');
-const tileset = helsinkiTileset();
+const tileset = requireTileset(helsinkiTileset());
 if (!existsSync(bench)) throw new Error(`not built: ${bench}`);
-if (!existsSync(path.join(tileset, 'tileset.json'))) throw new Error(`no tileset at ${tileset}`);
 
 const base = JSON.parse(readFileSync(path.join(repoRoot, 'config', 'styles', 'strokes.json'), 'utf8'));
 const VARIANTS = {
@@ -49,7 +49,7 @@ for (const n of Object.keys(VARIANTS)) writeFileSync(path.join(stylesDir, `bench
 
 const cam = REFERENCE_CAMERA;
 const W = 1280, H = 720;
-const camArgs = ['--lon', cam.lon, '--lat', cam.lat, '--height', cam.height, '--heading', cam.heading, '--pitch', cam.pitch, '--fov', cam.fov].map(String);
+const camArgs = cameraArgs(cam);
 
 // ---- OSMesa ms/frame
 const osmesa = {};
@@ -164,11 +164,8 @@ const result = {
   accuracy_box_scene: accuracy,
   stroke_quads: { total, drawn: kept, middle_only: middleOnly, tiles: selected.length, note: 'drawn: facing/silhouette, near plane, screen length, distance, on screen (±50 px)' },
 };
-const outDir = path.join(buildDir, 'bench');
-mkdirSync(outDir, { recursive: true });
-const out = path.join(outDir, 'strokes.json');
-writeFileSync(`${out}.tmp`, `${JSON.stringify(result, null, 2)}\n`);
-renameSync(`${out}.tmp`, out);
+const out = writeBenchJson('strokes', result);
+const outDir = path.dirname(out);
 
 // ---- SVG: ms/frame (x) vs F1 (y), one point per variant and runner
 const SW = 640, SH = 400, L = 70, R = 40, T = 40, B = 60;

@@ -7,7 +7,7 @@
 // Writes <build>/bench/style.json.   node scripts/bench/style.mjs [--rounds N]
 // Env: MERIAN_BUILD_DIR, MERIAN_HELSINKI_TILESET (tests/support/paths.mjs).
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdirSync, readFileSync, renameSync, writeFileSync } from 'node:fs';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { buildDir, helsinkiTileset, repoRoot } from '../../tests/support/paths.mjs';
@@ -18,13 +18,11 @@ import { dracoDecoder } from '../../tests/client/helpers/glb_builder.mjs';
 import { makeFileFetch } from '../../tests/client/helpers/file_fetch.mjs';
 import { compileFeatureStyle } from '../../client/src/style/feature_style.js';
 import { featureAttributes } from '../../client/src/style/feature_attributes.js';
+import { cameraArgs, median, renderBench, requireTileset, writeBenchJson } from './support.mjs';
 
 const rounds = Number(process.argv[process.argv.indexOf('--rounds') + 1]) || 5;
-const bench = path.join(buildDir, 'server', 'src', 'render', 'merian-render-bench');
-const tileset = helsinkiTileset();
-if (!existsSync(bench)) throw new Error(`not built: ${bench}`);
-if (!existsSync(path.join(tileset, 'tileset.json'))) throw new Error(`no tileset at ${tileset}`);
-const median = (v) => { const s = [...v].sort((a, b) => a - b); return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2; };
+const bench = renderBench();
+const tileset = requireTileset(helsinkiTileset());
 const styleFile = (n) => path.join(repoRoot, 'config/styles', `${n}.json`);
 
 const ts = await loadTileset(pathToFileURL(path.join(path.resolve(tileset), 'tileset.json')).href, { fetch: makeFileFetch() });
@@ -39,7 +37,7 @@ const features = contents.reduce((s, c) => s + c.featureCount, 0);
 const vertices = contents.reduce((s, c) => s + c.positions.length / 3, 0);
 
 const cam = REFERENCE_CAMERA;
-const camArgs = ['--lon', cam.lon, '--lat', cam.lat, '--height', cam.height, '--heading', cam.heading, '--pitch', cam.pitch, '--fov', cam.fov].map(String);
+const camArgs = cameraArgs(cam);
 const results = [];
 for (const name of ['by-use', 'landmarks', 'planning', 'default']) {
   const style = JSON.parse(readFileSync(styleFile(name), 'utf8'));
@@ -68,7 +66,5 @@ mkdirSync(path.dirname(plainFile), { recursive: true });
 writeFileSync(plainFile, JSON.stringify(plain));
 const none = JSON.parse(execFileSync(bench, ['--tileset', tileset, '--style', plainFile, ...camArgs, '--size', '512x512', '--frames', String(rounds)], { encoding: 'utf8' }));
 const out = { tileset, rounds, camera: cam, no_feature_style_osmesa_ms_per_frame_512: none.results[0].median_ms_rgba, results };
-const file = path.join(buildDir, 'bench', 'style.json');
-writeFileSync(`${file}.tmp`, `${JSON.stringify(out, null, 2)}\n`);
-renameSync(`${file}.tmp`, file);
+writeBenchJson('style', out);
 console.log(JSON.stringify(out, null, 2));

@@ -112,10 +112,7 @@ export function runWrk({ base, paths, connections, seconds, threads = 2, headers
 
 export const totalErrors = (e) => e.connect + e.read + e.write + e.timeout + e.non_2xx_3xx;
 
-export const median = (xs) => {
-  const s = [...xs].sort((a, b) => a - b);
-  return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
-};
+export { median } from './support.mjs';
 
 // nginx serving `dir` at /tilesets/NAME/ on loopback: the same files, sendfile on,
 // no access log (merian-server logs nothing by default either).
