@@ -67,6 +67,7 @@ add_library(merian_tiler_core STATIC
   src/io/replicate_osm.cpp
   src/io/coordinates.cpp
   src/io/read_dem.cpp
+  src/io/config_json.cpp
   src/geo/frames.cpp
   src/generalize/aggregate.cpp
   src/generalize/geometric_error.cpp

@@ -6,19 +6,16 @@
 #include <cmath>
 
 #include "merian/pipeline.h"
+#include "../io/config_json.h"
 #include "../model/geometry2d.h"
 
 namespace merian {
 
 Result<LandmarkRule> parse_landmark_rule(const std::string& text) {
   using R = Result<LandmarkRule>;
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const std::exception& e) {
-    return R::failure(std::string("landmark rule: not JSON: ") + e.what());
-  }
-  if (!j.is_object()) return R::failure("landmark rule: the top level must be an object");
+  auto parsed = parse_config_object(text, "landmark rule");
+  if (!parsed.ok()) return R::failure(parsed.errors.front());
+  nlohmann::json j = std::move(*parsed.value);
   LandmarkRule rule;
   for (const auto& [k, v] : j.items()) {
     if (k == "about") continue;

@@ -7,6 +7,7 @@
 #include <iterator>
 
 #include "merian/pipeline.h"
+#include "../io/config_json.h"
 
 namespace merian {
 namespace {
@@ -41,13 +42,9 @@ const char* ground_class_name(Surface s) {
 
 Result<GroundRules> parse_ground_rules(const std::string& text) {
   using R = Result<GroundRules>;
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const std::exception& e) {
-    return R::failure(std::string("ground rules: not JSON: ") + e.what());
-  }
-  if (!j.is_object()) return R::failure("ground rules: the top level must be an object");
+  auto parsed = parse_config_object(text, "ground rules");
+  if (!parsed.ok()) return R::failure(parsed.errors.front());
+  nlohmann::json j = std::move(*parsed.value);
   GroundRules rules;
   // the classes are the surface ids 3.. of the tile contract, in this order
   if (!j.contains("classes") || !j["classes"].is_array() || j["classes"].size() != std::size(kClassNames))
