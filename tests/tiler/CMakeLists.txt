@@ -23,7 +23,7 @@ gtest_discover_tests(merian_shadow_volumes_test)
 # the Helsinki extract.
 file(GLOB MERIAN_TILER_STAGE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stage_*.test.cpp)
 add_executable(merian_tiler_test ${MERIAN_TILER_STAGE_TESTS} metadata_conformance.test.cpp metadata_conformance.cpp
-  test_meshes.cpp run_helpers.cpp)
+  test_meshes.cpp run_helpers.cpp test_dem.cpp)
 target_link_libraries(merian_tiler_test PRIVATE merian_tiler_core merian_roof_accuracy GTest::gtest_main)
 target_compile_definitions(merian_tiler_test PRIVATE
   MERIAN_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../data"

@@ -2,7 +2,6 @@
 // surface from DEMs in two CRSs, partial cover, nodata, missing and
 // non-raster files, and the real Monaco SRTM3 crop (read in place).
 #include <gtest/gtest.h>
-#include <gdal_priv.h>
 #include <ogr_spatialref.h>
 
 #include <cmath>
@@ -12,6 +11,7 @@
 #include <unistd.h>
 
 #include "merian/pipeline.h"
+#include "test_dem.h"
 
 // The shared test data (read in place; DEMs are never copied into the repository).
 #ifndef MERIAN_SHARED_DATA
@@ -51,29 +51,10 @@ fs::path temp_dir() {
   return d;
 }
 
-// Writes a float32 GeoTIFF of `w` × `h` pixels in `epsg` whose pixel (i, j)
-// holds value(X, Y) at its centre (NaN → nodata -9999).
+// A DEM in the test's temp dir.
 template <class F>
 std::string write_tif(const std::string& name, int epsg, double x0, double y0, double px, int w, int h, F value) {
-  GDALAllRegister();
-  const std::string path = (temp_dir() / name).string();
-  GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GTiff");
-  std::unique_ptr<GDALDataset> ds(drv->Create(path.c_str(), w, h, 1, GDT_Float32, nullptr));
-  double gt[6] = {x0, px, 0, y0, 0, -px};
-  ds->SetGeoTransform(gt);
-  OGRSpatialReference srs;
-  srs.importFromEPSG(epsg);
-  ds->SetSpatialRef(&srs);
-  std::vector<float> v(std::size_t(w) * h);
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) {
-      const double z = value(x0 + (i + 0.5) * px, y0 - (j + 0.5) * px);
-      v[std::size_t(j) * w + i] = std::isnan(z) ? -9999.0f : float(z);
-    }
-  GDALRasterBand* band = ds->GetRasterBand(1);
-  band->SetNoDataValue(-9999);
-  EXPECT_EQ(band->RasterIO(GF_Write, 0, 0, w, h, v.data(), w, h, GDT_Float32, 0, 0), CE_None);
-  return path;
+  return test::write_test_dem((temp_dir() / name).string(), epsg, x0, y0, px, w, h, value);
 }
 
 std::string geographic_dem(const std::string& name, double west, double east) {

@@ -1,0 +1,35 @@
+#include "test_dem.h"
+
+#include <gdal_priv.h>
+#include <gtest/gtest.h>
+#include <ogr_spatialref.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+namespace merian::test {
+
+std::string write_test_dem(const std::string& path, int epsg, double x0, double y0, double px, int w, int h,
+                           const std::function<double(double, double)>& value, float nodata) {
+  GDALAllRegister();
+  GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GTiff");
+  std::unique_ptr<GDALDataset> ds(drv->Create(path.c_str(), w, h, 1, GDT_Float32, nullptr));
+  double gt[6] = {x0, px, 0, y0, 0, -px};
+  ds->SetGeoTransform(gt);
+  OGRSpatialReference srs;
+  srs.importFromEPSG(epsg);
+  ds->SetSpatialRef(&srs);
+  std::vector<float> v(std::size_t(w) * h);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const double z = value(x0 + (i + 0.5) * px, y0 - (j + 0.5) * px);
+      v[std::size_t(j) * w + i] = std::isnan(z) ? nodata : float(z);
+    }
+  GDALRasterBand* band = ds->GetRasterBand(1);
+  band->SetNoDataValue(nodata);
+  EXPECT_EQ(band->RasterIO(GF_Write, 0, 0, w, h, v.data(), w, h, GDT_Float32, 0, 0), CE_None);
+  return path;
+}
+
+}  // namespace merian::test
