@@ -55,6 +55,11 @@ std::vector<uint32_t> all(const std::vector<Building>& bs) {
   return v;
 }
 
+// One level of `bs` at tolerance `tol` over the cells of grid_streets().
+GenLevel level_on_grid(const std::vector<Building>& bs, double tol) {
+  return generalize_level(bs, all(bs), locate_cells(grid_streets(), bs), tol);
+}
+
 }  // namespace
 
 TEST(Cells, BlocksOfAStreetGridAreCells) {
@@ -112,8 +117,7 @@ TEST(Cells, HugeCellFallsBackToTheGrid) {
 
 TEST(Aggregate, OneBuildingCellIsItsOwnSolid) {
   std::vector<Building> bs = {box("a", 10, 10, 30, 30, 12)};
-  const CellMap cm = locate_cells(grid_streets(), bs);
-  const GenLevel g = generalize_level(bs, all(bs), cm, 1.0);
+  const GenLevel g = level_on_grid(bs, 1.0);
   ASSERT_EQ(g.solids.size(), 1u);
   EXPECT_EQ(g.solids[0].members, (std::vector<uint32_t>{0}));
   EXPECT_NEAR(area(g.solids[0].footprint), 400, 1e-3);  // buffer round-off
@@ -124,8 +128,7 @@ TEST(Aggregate, OneBuildingCellIsItsOwnSolid) {
 TEST(Aggregate, NeighboursMergeAtTheWeightedHeightAndCellsStayApart) {
   // two buildings 1 m apart in one block, one in the next block
   std::vector<Building> bs = {box("a", 10, 10, 30, 30, 10), box("b", 31, 10, 41, 30, 20), box("c", 110, 10, 130, 30, 10)};
-  const CellMap cm = locate_cells(grid_streets(), bs);
-  const GenLevel g = generalize_level(bs, all(bs), cm, 2.0);
+  const GenLevel g = level_on_grid(bs, 2.0);
   ASSERT_EQ(g.solids.size(), 2u);
   EXPECT_EQ(g.solids[0].members, (std::vector<uint32_t>{0, 1}));
   ASSERT_EQ(g.solids[0].footprint.size(), 1u);  // closed into one block
@@ -144,22 +147,20 @@ TEST(Aggregate, CourtyardStaysWhereItIsLargerThanAPixel) {
   court.footprint[0].holes = {{{30, 30}, {30, 70}, {70, 70}, {70, 30}}};
   court.area = 6400 - 1600;
   std::vector<Building> bs = {court};
-  const CellMap cm = locate_cells(grid_streets(), bs);
-  const GenLevel fine = generalize_level(bs, all(bs), cm, 2.0);
+  const GenLevel fine = level_on_grid(bs, 2.0);
   ASSERT_EQ(fine.solids.size(), 1u);
   ASSERT_EQ(fine.solids[0].footprint.size(), 1u);
   EXPECT_EQ(fine.solids[0].footprint[0].holes.size(), 1u);
   EXPECT_NEAR(area(fine.solids[0].footprint), 4800, 30);
   // a 40 m courtyard is below a 50 m pixel: it fills
-  const GenLevel coarse = generalize_level(bs, all(bs), cm, 50.0);
+  const GenLevel coarse = level_on_grid(bs, 50.0);
   ASSERT_EQ(coarse.solids.size(), 1u);
   for (const auto& p : coarse.solids[0].footprint) EXPECT_TRUE(p.holes.empty());
 }
 
 TEST(Aggregate, TowerStaysItsOwnSolid) {
   std::vector<Building> bs = {box("low1", 10, 10, 40, 40, 10), box("low2", 41, 10, 80, 40, 12), box("tower", 50, 60, 60, 70, 80)};
-  const CellMap cm = locate_cells(grid_streets(), bs);
-  const GenLevel g = generalize_level(bs, all(bs), cm, 1.0);
+  const GenLevel g = level_on_grid(bs, 1.0);
   ASSERT_EQ(g.solids.size(), 2u);
   EXPECT_EQ(g.solids[0].members, (std::vector<uint32_t>{0, 1}));
   EXPECT_TRUE(g.solids[1].outlier);
@@ -170,8 +171,7 @@ TEST(Aggregate, TowerStaysItsOwnSolid) {
 
 TEST(Aggregate, BuildingSmallerThanAPixelGoesAndIsCounted) {
   std::vector<Building> bs = {box("shed", 10, 10, 12, 12, 3), box("house", 150, 10, 170, 30, 9)};
-  const CellMap cm = locate_cells(grid_streets(), bs);
-  const GenLevel g = generalize_level(bs, all(bs), cm, 5.0);
+  const GenLevel g = level_on_grid(bs, 5.0);
   ASSERT_EQ(g.solids.size(), 1u);
   EXPECT_EQ(g.solids[0].members, (std::vector<uint32_t>{1}));
   EXPECT_EQ(g.below_pixel, 1);
@@ -196,8 +196,7 @@ TEST(Aggregate, Deterministic) {
     const double x = (i % 10) * 29.0 + 3, y = (i / 10) * 47.0 + 4;
     bs.push_back(box("b" + std::to_string(i), x, y, x + 17 + i % 5, y + 13 + i % 7, 6 + i % 9));
   }
-  const CellMap cm = locate_cells(grid_streets(), bs);
-  const GenLevel a = generalize_level(bs, all(bs), cm, 3.0), b = generalize_level(bs, all(bs), cm, 3.0);
+  const GenLevel a = level_on_grid(bs, 3.0), b = level_on_grid(bs, 3.0);
   ASSERT_EQ(a.solids.size(), b.solids.size());
   for (std::size_t k = 0; k < a.solids.size(); ++k) {
     EXPECT_EQ(a.solids[k].members, b.solids[k].members);
