@@ -42,11 +42,13 @@ class HelsinkiShadows : public ::testing::Test {
     tiles_ = new Tiles{*ts.value, {}, {}, {}, {}};
     for (size_t i = 0; i < tiles_->tileset.nodes.size(); ++i) {
       const TileNode& n = tiles_->tileset.nodes[i];
-      // building shadows on the plane: ground-feature tiles are neither casters nor
-      // the plane the truth intersects (their own shadows: reference view ground-rails-shadows)
-      if (n.content.empty() || n.content.find("/ground/") != std::string::npos) continue;
+      if (n.content.empty()) continue;
       auto t = load_tile_meshes(n.content);
       ASSERT_TRUE(t.ok()) << n.content;
+      // the casters and the truth's triangles: the tiles whose content casts (a shadow
+      // volume). Ground features and terrain cast none; they receive (reference view
+      // ground-rails-shadows).
+      if (t.value->shadow.indices.empty()) continue;
       const MeshData& m = t.value->mesh;
       const glm::dmat4 model = n.transform * y_up_to_z_up();
       for (uint32_t v : m.indices) {

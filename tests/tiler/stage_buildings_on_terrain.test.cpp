@@ -3,8 +3,6 @@
 // tile in the root frame against the ground; a building on a 30 m cliff and
 // one over a DEM's nodata; the terrain tiles in the tileset; no DEM missing.
 #include <gtest/gtest.h>
-#include <gdal_priv.h>
-#include <ogr_spatialref.h>
 
 #include <cmath>
 #include <filesystem>
@@ -15,6 +13,7 @@
 #include "merian/tile_reader.h"
 #include "merian/tiler.h"
 #include "run_helpers.h"
+#include "test_dem.h"
 
 #ifndef MERIAN_SHARED_DATA
 #define MERIAN_SHARED_DATA "/work/shared/data"
@@ -93,10 +92,11 @@ std::map<std::string, BuildingSpan> spans(const std::string& dir) {
     if (!t.ok()) continue;
     const DecodedPrimitive& p = t.value->primitives[0];
     const auto& ids = t.value->properties["properties"]["source_id"];
-    std::vector<BuildingSpan*> by_fid(ids.size());
-    for (std::size_t f = 0; f < ids.size(); ++f) by_fid[f] = &out[ids[f].get<std::string>()];
     for (std::size_t v = 0; v < p.feature_ids.size(); ++v) {
-      BuildingSpan& s = *by_fid[p.feature_ids[v]];
+      // a building's own surfaces (ground cap, wall, roof); ground features (streets,
+      // water, …) carry their class as the surface tag and are no building
+      if (!p.surfaces.empty() && p.surfaces[v] > static_cast<uint8_t>(Surface::roof)) continue;
+      BuildingSpan& s = out[ids[p.feature_ids[v]].get<std::string>()];
       const Vec3 q{o.x + p.positions[3 * v], o.y - p.positions[3 * v + 2], o.z + p.positions[3 * v + 1]};
       s.top = std::max(s.top, q.z);
       if (q.z < s.bottom - 0.01) s.bottom_vertices.clear();
@@ -105,27 +105,6 @@ std::map<std::string, BuildingSpan> spans(const std::string& dir) {
     }
   }
   return out;
-}
-
-// A float32 GeoTIFF in EPSG:4326, value(lon, lat) at pixel centres (NaN → nodata).
-template <class F>
-std::string write_dem(const std::string& path, double west, double north, double px, int w, int h, F value) {
-  GDALAllRegister();
-  std::unique_ptr<GDALDataset> ds(GetGDALDriverManager()->GetDriverByName("GTiff")->Create(path.c_str(), w, h, 1, GDT_Float32, nullptr));
-  double gt[6] = {west, px, 0, north, 0, -px};
-  ds->SetGeoTransform(gt);
-  OGRSpatialReference srs;
-  srs.importFromEPSG(4326);
-  ds->SetSpatialRef(&srs);
-  std::vector<float> v(std::size_t(w) * h);
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) {
-      const double z = value(west + (i + 0.5) * px, north - (j + 0.5) * px);
-      v[std::size_t(j) * w + i] = std::isnan(z) ? -32768.0f : float(z);
-    }
-  ds->GetRasterBand(1)->SetNoDataValue(-32768);
-  EXPECT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, w, h, v.data(), w, h, GDT_Float32, 0, 0), CE_None);
-  return path;
 }
 
 // Two 20 m square buildings side by side (GeoJSON), 12 m tall, at (lon0, lat0).
@@ -149,7 +128,6 @@ TEST(BuildingsOnTerrain, MonacoBasesFollowTheDem) {
   TilerOptions opt;
   opt.inputs = {MERIAN_TEST_DATA "/../../data/osm/monaco.osm.gz"};
   opt.dem.files = {dem};
-  opt.ground.enabled = false;  // the buildings' tiles alone: their bases are what is measured
   opt.output = test::fresh_dir("monaco_dem");
   auto run = run_tiler(opt);
   ASSERT_TRUE(run.ok()) << (run.errors.empty() ? "" : run.errors.front());
@@ -214,10 +192,10 @@ TEST(BuildingsOnTerrain, CliffAndNodata) {
   // building a spans a 30 m cliff (the step half-way across it); building b stands over nodata
   const double cliff = lon0 + 10 / (111320 * std::cos(lat0 * M_PI / 180));
   const double hole = lon0 + 3.5 * dlon;
-  const std::string dem = write_dem(dir + "/cliff.tif", lon0 - 0.01, lat0 + 0.01, 0.00005, 400, 400, [&](double lon, double lat) {
+  const std::string dem = test::write_test_dem(dir + "/cliff.tif", 4326, lon0 - 0.01, lat0 + 0.01, 0.00005, 400, 400, [&](double lon, double lat) {
     if (std::fabs(lon - hole) < 0.0004 && std::fabs(lat - lat0) < 0.0004) return double(NAN);
     return 100.0 + (lon > cliff ? 30.0 : 0.0);
-  });
+  }, -32768.0f);
   TilerOptions opt;
   opt.inputs = {two_buildings(dir + "/two.geojson", lon0, lat0)};
   opt.dem.files = {dem};
