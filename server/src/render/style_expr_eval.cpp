@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <unordered_map>
 
 #include "style_expr.h"
 
@@ -117,21 +118,33 @@ Value vec_n(int n, const std::vector<Value>& args) {
   return Value::vec(c.data(), n);
 }
 
+// A style's regExp('…') is the same pattern for every feature, and building a
+// std::regex dominated the cost of a style that uses one. A compiled pattern is
+// immutable, so one per thread and (flags, source) changes no result. Invalid
+// patterns are not kept: each evaluation still fails with its reason. The cache
+// is bounded by starting over, for styles that build patterns from properties.
 Value make_regexp(const std::string& src, const std::string& flags) {
   if (!(flags.empty() || flags == "i")) fail("regExp() supports the flag 'i' only, got '" + flags + "'");
-  auto r = std::make_shared<Regex>();
-  r->src = src;
-  r->flags = flags;
-  try {
-    auto f = std::regex::ECMAScript;
-    if (flags == "i") f |= std::regex::icase;
-    r->re = std::regex(src, f);
-  } catch (const std::regex_error&) {
-    fail("regExp(): invalid pattern '" + src + "'");
+  thread_local std::unordered_map<std::string, std::shared_ptr<const Regex>> compiled;
+  const std::string key = flags + '/' + src;
+  auto it = compiled.find(key);
+  if (it == compiled.end()) {
+    auto r = std::make_shared<Regex>();
+    r->src = src;
+    r->flags = flags;
+    try {
+      auto f = std::regex::ECMAScript;
+      if (flags == "i") f |= std::regex::icase;
+      r->re = std::regex(src, f);
+    } catch (const std::regex_error&) {
+      fail("regExp(): invalid pattern '" + src + "'");
+    }
+    if (compiled.size() >= 256) compiled.clear();
+    it = compiled.emplace(key, std::move(r)).first;
   }
   Value v;
   v.kind = K::RegExp;
-  v.re = std::move(r);
+  v.re = it->second;
   return v;
 }
 
