@@ -39,8 +39,10 @@ merian_target(merian_cli_test)
 gtest_discover_tests(merian_cli_test)
 
 # The merian-tiler binary against hostile inputs and runs (broken-input
-# fixtures in tests/data/tiler, signals, stale staging dirs, shrink guard).
-add_executable(merian_tiler_hostile_test hostile_runs.test.cpp run_helpers.cpp metadata_conformance.cpp test_meshes.cpp)
+# fixtures in tests/data/tiler and its broken/ corpus, signals, stale staging
+# dirs, shrink guard).
+add_executable(merian_tiler_hostile_test hostile_runs.test.cpp broken_inputs.test.cpp run_helpers.cpp
+  metadata_conformance.cpp test_meshes.cpp)
 target_link_libraries(merian_tiler_hostile_test PRIVATE merian_tiler_core GTest::gtest_main)
 target_compile_definitions(merian_tiler_hostile_test PRIVATE
   MERIAN_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../data"

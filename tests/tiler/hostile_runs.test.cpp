@@ -25,39 +25,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Ran {
-  int code = -1;  // exit status; 128 + signal when killed
-  std::string err;
-};
-
-// Runs merian-tiler with `args`, stderr captured (stdout discarded).
-Ran tiler(const std::string& args) {
-  const std::string cmd = std::string(MERIAN_TILER_BIN) + " " + args + " 2>&1 >/dev/null";
-  Ran r;
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  for (std::size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) r.err.append(buf, n);
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : WIFSIGNALED(st) ? 128 + WTERMSIG(st) : -1;
-  return r;
-}
-
-std::string data(const std::string& name) { return std::string(MERIAN_TEST_DATA) + "/tiler/" + name; }
+using merian::test::data;
+using merian::test::leftovers;
+using merian::test::Ran;
+using merian::test::tiler;
 
 // The reason report.json gives for `id` in `incomplete`, or "".
 std::string incomplete_reason(const nlohmann::json& report, const std::string& id) {
   for (const auto& e : report["incomplete"])
     if (e["id"] == id) return e["reason"];
   return "";
-}
-
-// Hidden staging dirs (.NAME.tmp-*) beside `out`.
-std::vector<std::string> leftovers(const std::string& out) {
-  std::vector<std::string> v;
-  const std::string prefix = "." + fs::path(out).filename().string() + ".tmp";
-  for (const auto& e : fs::directory_iterator(fs::path(out).parent_path()))
-    if (e.path().filename().string().rfind(prefix, 0) == 0) v.push_back(e.path().string());
-  return v;
 }
 
 }  // namespace
@@ -84,7 +61,7 @@ TEST(HostileInput, NonFiniteCoordinatesRefuseTheBuildingOnly) {
     SCOPED_TRACE(c.input);
     const std::string out = merian::test::fresh_dir("hostile-coords");
     const Ran r = tiler(c.input + " -q -o " + out);
-    ASSERT_EQ(r.code, merian::kExitOk) << r.err;
+    ASSERT_EQ(r.code, merian::kExitOk) << r.text;
     const auto back = merian::test::read_back(out);
     EXPECT_TRUE(back.errors.empty()) << back.errors.front();
     for (const auto& id : c.good) {
@@ -109,8 +86,45 @@ namespace {
 std::string previous_output(const std::string& name) {
   const std::string out = merian::test::fresh_dir(name);
   const Ran r = tiler(data("holes_touching_shell.geojson") + " -q -o " + out);
-  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.code, 0) << r.text;
   return out;
+}
+
+struct Signalled {
+  pid_t pid = -1;
+  bool exited = false;  // by exit(), not killed
+  int code = -1;
+  std::string err;
+};
+
+// A child process with the CLI's interrupt handler writes into a staging
+// dir of `out` (a 1 MiB tile, or a file that it then commits, swapping the
+// output in) and sends itself SIGTERM, so the signal lands inside the write
+// stage or just after the swap. Returns how it ended and what it wrote to stderr.
+Signalled sigterm_while_writing(const std::string& out, bool commit) {
+  const std::string err = merian::test::fresh_dir(fs::path(out).filename().string() + ".err");
+  Signalled s;
+  s.pid = fork();
+  if (s.pid == 0) {
+    std::freopen(err.c_str(), "w", stderr);
+    merian::install_interrupt_handler();
+    auto dir = merian::OutputDir::begin(out);
+    if (!dir.ok()) _exit(98);
+    const bool ok = commit ? dir.value->write("new.txt", std::string("new")).ok() && dir.value->commit().ok()
+                           : dir.value->write("tiles/0/0/0.glb", std::string(1 << 20, 'x')).ok();
+    if (!ok) _exit(98);
+    kill(getpid(), SIGTERM);
+    for (int i = 0; i < 100; ++i) sleep(1);  // the handler ends the process
+    _exit(99);
+  }
+  if (s.pid < 0) return s;
+  int st = 0;
+  waitpid(s.pid, &st, 0);
+  s.exited = WIFEXITED(st);
+  s.code = s.exited ? WEXITSTATUS(st) : -1;
+  std::ifstream in(err);
+  s.err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return s;
 }
 
 }  // namespace
@@ -127,9 +141,9 @@ TEST(HostileRun, EmptyResultDoesNotReplaceAPreviousOutput) {
                                    std::pair{"not_polygons.geojson", "below 90 % of it (1 buildings"}}) {
     SCOPED_TRACE(input);
     const Ran r = tiler(data(input) + " -q -o " + out);
-    EXPECT_EQ(r.code, merian::kExitShrink) << r.err;
-    EXPECT_NE(r.err.find(std::string(why) + ", the previous output has " + std::to_string(prev) + ")"), std::string::npos)
-        << r.err;
+    EXPECT_EQ(r.code, merian::kExitShrink) << r.text;
+    EXPECT_NE(r.text.find(std::string(why) + ", the previous output has " + std::to_string(prev) + ")"), std::string::npos)
+        << r.text;
     EXPECT_EQ(merian::test::files_of(out), before);  // byte for byte
     EXPECT_TRUE(leftovers(out).empty());
   }
@@ -155,12 +169,12 @@ TEST(HostileRun, LargeDropIsRefusedUnlessAllowed) {
   std::ofstream(report) << j.dump();
   const auto before = merian::test::files_of(out);
   const Ran r = tiler(data("holes_touching_shell.geojson") + " -q -o " + out);
-  EXPECT_EQ(r.code, merian::kExitShrink) << r.err;
-  EXPECT_NE(r.err.find("below 90 % of it (" + std::to_string(real) + " buildings, the previous output has " +
+  EXPECT_EQ(r.code, merian::kExitShrink) << r.text;
+  EXPECT_NE(r.text.find("below 90 % of it (" + std::to_string(real) + " buildings, the previous output has " +
                        std::to_string(real * 10) + ")"),
             std::string::npos)
-      << r.err;
-  EXPECT_NE(r.err.find("--allow-shrink"), std::string::npos);
+      << r.text;
+  EXPECT_NE(r.text.find("--allow-shrink"), std::string::npos);
   EXPECT_EQ(merian::test::files_of(out), before);
   EXPECT_TRUE(leftovers(out).empty());
   // with the option: replaced
@@ -185,9 +199,9 @@ TEST(HostileRun, StaleStagingDirsOfDeadRunsAreRemoved) {
     std::ofstream(d / "tiles" / "0.glb") << "partial";
   }
   const Ran r = tiler(data("holes_touching_shell.geojson") + " -o " + out);
-  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.code, 0) << r.text;
   EXPECT_FALSE(fs::exists(stale));
-  EXPECT_NE(r.err.find("removed the stale staging dir " + stale.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.text.find("removed the stale staging dir " + stale.string()), std::string::npos) << r.text;
   EXPECT_TRUE(fs::exists(live / "tiles" / "0.glb"));  // its run (this test) is alive
   fs::remove_all(live);
   EXPECT_TRUE(leftovers(out).empty());
@@ -200,28 +214,13 @@ TEST(HostileRun, StaleStagingDirsOfDeadRunsAreRemoved) {
 TEST(HostileRun, SigtermRemovesTheStagingDir) {
   const std::string out = previous_output("sigterm");
   const auto before = merian::test::files_of(out);
-  const std::string err = merian::test::fresh_dir("sigterm.err");
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::freopen(err.c_str(), "w", stderr);
-    merian::install_interrupt_handler();
-    auto dir = merian::OutputDir::begin(out);
-    if (!dir.ok() || !dir.value->write("tiles/0/0/0.glb", std::string(1 << 20, 'x')).ok()) _exit(98);
-    kill(getpid(), SIGTERM);
-    for (int i = 0; i < 100; ++i) sleep(1);  // the handler ends the process
-    _exit(99);
-  }
-  ASSERT_GT(pid, 0);
-  int st = 0;
-  waitpid(pid, &st, 0);
-  ASSERT_TRUE(WIFEXITED(st));
-  EXPECT_EQ(WEXITSTATUS(st), merian::kExitInterrupted);
-  std::ifstream in(err);
-  const std::string msg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(msg.find("merian-tiler: SIGTERM: stopped, removed " + fs::path(out).parent_path().string() + "/.sigterm.tmp-" +
-                     std::to_string(pid) + "-"),
+  const Signalled s = sigterm_while_writing(out, /*commit=*/false);
+  ASSERT_TRUE(s.exited);
+  EXPECT_EQ(s.code, merian::kExitInterrupted);
+  EXPECT_NE(s.err.find("merian-tiler: SIGTERM: stopped, removed " + fs::path(out).parent_path().string() + "/.sigterm.tmp-" +
+                       std::to_string(s.pid) + "-"),
             std::string::npos)
-      << msg;
+      << s.err;
   EXPECT_TRUE(leftovers(out).empty());
   EXPECT_EQ(merian::test::files_of(out), before);
 }
@@ -233,7 +232,7 @@ TEST(HostileRun, SymlinkedOutputStaysASymlink) {
   const std::string link = merian::test::fresh_dir("current");
   fs::create_symlink(target, link);
   const Ran r = tiler(data("unclosed_rings.geojson") + " -q --allow-shrink -o " + link);
-  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(r.code, 0) << r.text;
   EXPECT_TRUE(fs::is_symlink(link));
   EXPECT_EQ(fs::read_symlink(link), fs::path(target));
   EXPECT_TRUE(merian::test::read_back(link).features.count("closed"));
@@ -248,7 +247,7 @@ TEST(HostileRun, OutputErrorsNameTheErrno) {
   std::ofstream(dir + "/file") << "a file, not a directory";
   const Ran r = tiler(data("unclosed_rings.geojson") + " -q -o " + dir + "/file/out");
   EXPECT_EQ(r.code, merian::kExitWrite);
-  EXPECT_NE(r.err.find(dir + "/file: cannot create it: Not a directory"), std::string::npos) << r.err;
+  EXPECT_NE(r.text.find(dir + "/file: cannot create it: Not a directory"), std::string::npos) << r.text;
 }
 
 // Issue: a 5-vertex 10° × 10° outline took 16 s and 5.7 GB in
@@ -258,7 +257,7 @@ TEST(HostileRun, OutputErrorsNameTheErrno) {
 TEST(HostileInput, HugeOutlineWithoutPartsIsCheap) {
   const std::string out = merian::test::fresh_dir("huge-outline");
   const Ran r = tiler(data("huge_outline.geojson") + " -q --lod1 -o " + out);
-  ASSERT_EQ(r.code, merian::kExitOk) << r.err;
+  ASSERT_EQ(r.code, merian::kExitOk) << r.text;
   const auto back = merian::test::read_back(out);
   EXPECT_TRUE(back.features.count("small") && back.features.at("small").geometry);
   EXPECT_EQ(back.report["counts"]["buildings_out"], 2);
@@ -310,7 +309,7 @@ TEST(HostileInput, RoofOverTheWorkBoundFallsBackTheSameWayEveryRun) {
   for (int run = 0; run < 2; ++run) {
     const std::string out = dir + "/out" + std::to_string(run);
     const Ran r = tiler(input + " -q -o " + out);
-    ASSERT_EQ(r.code, merian::kExitOk) << r.err;
+    ASSERT_EQ(r.code, merian::kExitOk) << r.text;
     const auto back = merian::test::read_back(out);
     ASSERT_TRUE(back.features.count("star"));
     EXPECT_TRUE(back.features.at("star").geometry);
@@ -331,26 +330,11 @@ TEST(HostileInput, RoofOverTheWorkBoundFallsBackTheSameWayEveryRun) {
 // output was complete. After the swap it exits 0 and says the output is in place.
 TEST(HostileRun, SignalAfterTheSwapSaysTheOutputIsComplete) {
   const std::string out = previous_output("late-signal");
-  const std::string err = merian::test::fresh_dir("late-signal.err");
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::freopen(err.c_str(), "w", stderr);
-    merian::install_interrupt_handler();
-    auto dir = merian::OutputDir::begin(out);
-    if (!dir.ok() || !dir.value->write("new.txt", std::string("new")).ok() || !dir.value->commit().ok()) _exit(98);
-    kill(getpid(), SIGTERM);
-    for (int i = 0; i < 100; ++i) sleep(1);
-    _exit(99);
-  }
-  ASSERT_GT(pid, 0);
-  int st = 0;
-  waitpid(pid, &st, 0);
-  ASSERT_TRUE(WIFEXITED(st));
-  EXPECT_EQ(WEXITSTATUS(st), merian::kExitOk);
-  std::ifstream in(err);
-  const std::string msg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(msg.find("merian-tiler: SIGTERM after the new output was in place: " + out + " is complete"), std::string::npos)
-      << msg;
+  const Signalled s = sigterm_while_writing(out, /*commit=*/true);
+  ASSERT_TRUE(s.exited);
+  EXPECT_EQ(s.code, merian::kExitOk);
+  EXPECT_NE(s.err.find("merian-tiler: SIGTERM after the new output was in place: " + out + " is complete"), std::string::npos)
+      << s.err;
   EXPECT_TRUE(fs::exists(out + "/new.txt"));
   EXPECT_TRUE(leftovers(out).empty());
 }
@@ -390,7 +374,7 @@ TEST(HostileRun, KillNineMidRunLeavesThePreviousOutput) {
   const auto left = leftovers(out);
   ASSERT_EQ(left.size(), 1u);  // what kill -9 leaves
   const Ran next = tiler(data("holes_touching_shell.geojson") + " -o " + out);
-  EXPECT_EQ(next.code, 0) << next.err;
-  EXPECT_NE(next.err.find("removed the stale staging dir " + left.front()), std::string::npos) << next.err;
+  EXPECT_EQ(next.code, 0) << next.text;
+  EXPECT_NE(next.text.find("removed the stale staging dir " + left.front()), std::string::npos) << next.text;
   EXPECT_TRUE(leftovers(out).empty());
 }

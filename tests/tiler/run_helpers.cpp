@@ -1,5 +1,8 @@
 #include "run_helpers.h"
 
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -44,6 +47,31 @@ std::map<std::string, std::string> files_of(const std::string& dir) {
     out[fs::relative(e.path(), dir).string()] = ss.str();
   }
   return out;
+}
+
+Ran tiler(const std::string& args, Capture capture) {
+  const std::string redirect = capture == Capture::err ? " 2>&1 >/dev/null" : " 2>/dev/null";
+  const std::string cmd = std::string(MERIAN_TILER_BIN) + " " + args + redirect;
+  Ran r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  for (std::size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) r.text.append(buf, n);
+  const int st = pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : WIFSIGNALED(st) ? 128 + WTERMSIG(st) : -1;
+  // (a shell that did not exec the tiler exits 128 + signal itself: the same code)
+  return r;
+}
+
+std::string data(const std::string& name) { return std::string(MERIAN_TEST_DATA) + "/tiler/" + name; }
+
+std::vector<std::string> leftovers(const std::string& out) {
+  std::vector<std::string> v;
+  const std::string prefix = "." + fs::path(out).filename().string() + ".tmp";
+  for (const auto& e : fs::directory_iterator(fs::path(out).parent_path()))
+    if (e.path().filename().string().rfind(prefix, 0) == 0) v.push_back(e.path().string());
+  std::sort(v.begin(), v.end());
+  return v;
 }
 
 ReadBack read_back(const std::string& dir) {

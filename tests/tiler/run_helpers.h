@@ -39,4 +39,20 @@ ReadBack read_back(const std::string& dir);
 // Every file below dir, relative path → bytes.
 std::map<std::string, std::string> files_of(const std::string& dir);
 
+// A run of the merian-tiler binary through the shell.
+struct Ran {
+  int code = -1;     // exit status; 128 + signal when killed
+  std::string text;  // what it wrote to the captured stream
+};
+enum class Capture { err, out };
+// Runs merian-tiler with `args` (shell words), capturing stderr (the other
+// stream is discarded) or stdout (stderr discarded).
+Ran tiler(const std::string& args, Capture capture = Capture::err);
+
+// tests/data/tiler/NAME
+std::string data(const std::string& name);
+
+// Hidden staging dirs (.NAME.tmp-*) beside `out`.
+std::vector<std::string> leftovers(const std::string& out);
+
 }  // namespace merian::test

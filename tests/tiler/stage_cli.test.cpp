@@ -2,8 +2,6 @@
 // inspect, atomic replacement of the output directory.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -24,14 +22,8 @@ struct Ran {
 };
 
 Ran sh(const std::string& args) {
-  const std::string cmd = std::string(MERIAN_TILER_BIN) + " " + args + " 2>/dev/null";
-  Ran r{-1, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  for (std::size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) r.out.append(buf, n);
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  auto r = merian::test::tiler(args, merian::test::Capture::out);
+  return {r.code, std::move(r.text)};
 }
 
 std::string fixture(const char* name) { return std::string(MERIAN_TEST_DATA) + "/tiler/" + name + ".geojson"; }
@@ -106,13 +98,9 @@ TEST(Cli, ReplacesAPreviousOutputAndInspects) {
 // leaves end with every building done.
 TEST(Cli, ProgressJsonLines) {
   const std::string out = merian::test::fresh_dir("cli-progress");
-  const std::string cmd = std::string(MERIAN_TILER_BIN) + " " + fixture("building_parts") + " --max-features-per-tile 1 -o " +
-                          out + " --progress json 2>&1 >/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string err;
-  char buf[4096];
-  for (std::size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) err.append(buf, n);
-  ASSERT_EQ(pclose(p), 0) << err;
+  const auto r = merian::test::tiler(fixture("building_parts") + " --max-features-per-tile 1 -o " + out + " --progress json");
+  const std::string& err = r.text;
+  ASSERT_EQ(r.code, 0) << err;
   std::vector<nlohmann::json> lines;
   std::istringstream in(err);
   for (std::string line; std::getline(in, line);) {

@@ -236,6 +236,9 @@ Result<CityModel> read_cityjson_model(const std::string& path, double max_lod) {
     xs[i] = v[0].get<double>() * scale[0] + translate[0];
     ys[i] = v[1].get<double>() * scale[1] + translate[1];
     verts[i].z = v[2].get<double>() * scale[2] + translate[2];
+    // a huge scale or value overflows to infinity: name the vertex, not the reprojection
+    if (!std::isfinite(xs[i]) || !std::isfinite(ys[i]) || !std::isfinite(verts[i].z))
+      return R::failure(path + ": vertex " + std::to_string(i) + " is not finite after the transform (scale × value + translate)");
   }
   std::vector<int> ok(jv.size(), 0);
   if (!xs.empty() && !ct->Transform(xs.size(), xs.data(), ys.data(), nullptr, ok.data()))

@@ -60,9 +60,14 @@ Result<SourceData> read_ogr(const std::string& source) {
   // the run: repair names what it fixed, per building, in the report.
   CPLPushErrorHandler(CPLQuietErrorHandler);
   struct Pop { ~Pop() { CPLPopErrorHandler(); } } pop;
+  CPLErrorReset();
   std::unique_ptr<GDALDataset> ds(
       GDALDataset::Open(source.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
-  if (!ds) return Result<SourceData>::failure(path + ": cannot open as a vector data source");
+  if (!ds) {
+    // GDAL's reason (e.g. where a truncated GeoJSON ends); a PG: message may quote the connection string
+    const std::string why = shown(CPLGetLastErrorMsg());
+    return Result<SourceData>::failure(path + ": cannot open as a vector data source" + (why.empty() ? "" : " (" + why + ")"));
+  }
   if (ds->GetLayerCount() == 0)
     return Result<SourceData>::failure(path + ": no layers (for PG:, does the table in tables= exist?)");
   SourceData out;

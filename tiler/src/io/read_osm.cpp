@@ -22,6 +22,7 @@
 // ways to SourceData::trees.
 #include <algorithm>
 #include <cstring>
+#include <fstream>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -30,6 +31,7 @@
 #include <osmium/index/map/flex_mem.hpp>
 #include <osmium/io/any_input.hpp>
 #include <osmium/visitor.hpp>
+#include <protozero/pbf_reader.hpp>
 
 #include "merian/pipeline.h"
 
@@ -274,9 +276,54 @@ bool assemble_rings(const std::vector<const MemberWay*>& ways, std::vector<LonLa
   return true;
 }
 
+// Where a PBF file ends inside a blob, or "" when it ends on a blob boundary
+// (OSM PBF: a 4-byte big-endian BlobHeader size, the BlobHeader holding the
+// Blob's datasize, the Blob). libosmium reads a file cut inside a size
+// prefix as a clean end; only the framing can tell. A cut exactly at a
+// boundary reads as a smaller city (PBF has no footer): the output guard
+// (output_guard.h) refuses that. A malformed header is left to libosmium.
+std::string pbf_cut_inside_a_blob(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return "";
+  const auto size = static_cast<uint64_t>(in.tellg());
+  in.seekg(0);
+  uint64_t at = 0;
+  for (std::size_t blob = 0; at < size; ++blob) {
+    const auto cut = [&](const char* part) {
+      return "PBF truncated inside the " + std::string(part) + " of blob " + std::to_string(blob) + " (the file ends at byte " +
+             std::to_string(size) + ")";
+    };
+    if (size - at < 4) return cut("size prefix");
+    unsigned char be[4];
+    in.read(reinterpret_cast<char*>(be), 4);
+    const uint32_t hlen = uint32_t(be[0]) << 24 | uint32_t(be[1]) << 16 | uint32_t(be[2]) << 8 | be[3];
+    if (hlen > 64 * 1024) return "";  // not a size: libosmium names the error
+    if (size - at - 4 < hlen) return cut("header");
+    std::string header(hlen, '\0');
+    in.read(header.data(), hlen);
+    uint64_t datasize = 0;
+    try {
+      protozero::pbf_reader h{header};
+      while (h.next())
+        if (h.tag() == 3) datasize = static_cast<uint32_t>(h.get_int32());  // BlobHeader.datasize
+        else h.skip();
+    } catch (const std::exception&) {
+      return "";
+    }
+    at += 4 + hlen;
+    if (size - at < datasize) return cut("data");
+    at += datasize;
+    in.seekg(static_cast<std::streamoff>(at));
+  }
+  return "";
+}
+
 }  // namespace
 
 Result<SourceData> read_osm(const std::string& path) {
+  const bool pbf = path.size() >= 4 && path.compare(path.size() - 4, 4, ".pbf") == 0;
+  if (const std::string cut = pbf ? pbf_cut_inside_a_blob(path) : ""; !cut.empty())
+    return Result<SourceData>::failure(path + ": " + cut);
   SourceData out;
   out.inputs.push_back(path);
   try {
