@@ -82,7 +82,10 @@ class NprRenderer {
   }
 
   // camera: cameraAt() of client/src/core/camera.js; drawn at camera.width × camera.height.
-  render({ drawables = [], camera, style = this.style }) {
+  // profile: an array that gets {name, type, ms} per pass, each pass timed alone by a
+  // 1-pixel read of the canvas after it (the read drains the GL command stream, so
+  // a profiled frame is slower than a plain one; scripts/bench/frame_vs_cesium.mjs).
+  render({ drawables = [], camera, style = this.style, profile = null }) {
     const gl = this.gl;
     if (style !== this.style) this.setStyle(style);
     this.setSize(camera.width, camera.height);
@@ -90,7 +93,18 @@ class NprRenderer {
     gl.disable(gl.SCISSOR_TEST);
     this.styleDrawables(drawables);
     const frame = { camera, style: this.style, drawables };
-    for (const p of this.passes) p.render(frame);
+    if (!profile) for (const p of this.passes) p.render(frame);
+    else {
+      const px = new Uint8Array(4);
+      const drain = () => { gl.bindFramebuffer(gl.FRAMEBUFFER, null); gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px); };
+      drain();
+      for (const p of this.passes) {
+        const t0 = performance.now();
+        p.render(frame);
+        drain();
+        profile.push({ name: p.desc.name, type: p.desc.type, ms: performance.now() - t0 });
+      }
+    }
     gl.disable(gl.STENCIL_TEST);
     gl.colorMask(true, true, true, true);
     for (let i = 0; i < 8; i++) { gl.activeTexture(gl.TEXTURE0 + i); gl.bindTexture(gl.TEXTURE_2D, null); }

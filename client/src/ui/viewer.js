@@ -32,6 +32,7 @@ export class Viewer {
     this.rootCamera = null; // {eye (root frame), heading, pitch, fov}
     this.drawables = new Map(); // tile id → drawable
     this.fader = new Fader({ durationMs: fadeMs });
+    this.passProfile = null; // measurePasses: an array the next frame fills per pass
     this.frameRequested = false;
     this.dirty = true;
     this.lastStatus = null;
@@ -177,7 +178,7 @@ export class Viewer {
       drawables.push(d);
     }
     try {
-      this.renderer.render({ camera: frame, drawables, width, height });
+      this.renderer.render({ camera: frame, drawables, width, height, profile: this.passProfile });
     } catch (err) {
       this.fail(`rendering failed: ${err && err.message ? err.message : err}`);
       return;
@@ -205,6 +206,20 @@ export class Viewer {
       if (gl) gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
     }
     return (performance.now() - t0) / n;
+  }
+
+  // Per pass of shaders/passes.json, {name, type, ms}: the median over n frames of
+  // each pass timed alone (NprRenderer.render's profile).
+  measurePasses(n = 5) {
+    const runs = [];
+    for (let i = 0; i < n; i++) {
+      this.passProfile = [];
+      this.drawFrame();
+      runs.push(this.passProfile);
+    }
+    this.passProfile = null;
+    const median = (v) => { const s = [...v].sort((a, b) => a - b); return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2; };
+    return (runs[0] ?? []).map((p, k) => ({ name: p.name, type: p.type, ms: median(runs.map((r) => r[k].ms)) }));
   }
 
   summary() {
