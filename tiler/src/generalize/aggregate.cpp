@@ -18,6 +18,7 @@
 
 #include "bg.h"
 #include "mean_height.h"
+#include "nearest.h"
 #include "merian/pipeline.h"
 
 namespace merian {
@@ -161,9 +162,27 @@ GenLevel generalize_level(const std::vector<Building>& bs, const std::vector<uin
     // The Hausdorff distance, one building at a time on the way in: a building
     // drawn as nothing (below a pixel) or merged away deviates by at most its
     // own extent, not by the distance to the next block.
+    // Only what can raise the error is measured (the value is the same): a
+    // building whose capped distance (its extent) is not above the error so
+    // far, or that the depiction covers whole (distance 0: one covered_by
+    // test against the depicted polygons its box meets) is not sampled.
     const double step = std::max(tol / 4, 0.25);
     double e = directed_hausdorff(depicted, original, step);
-    for (uint32_t i : ids) e = std::max(e, std::min(directed_hausdorff(bs[i].footprint, depicted, step), half_diagonal(bs[i].footprint)));
+    const Multi shown = to_bg(depicted);
+    const PolygonSet shown_set(shown);
+    for (uint32_t i : ids) {
+      const double extent = half_diagonal(bs[i].footprint);
+      if (extent <= e) continue;
+      if (shown.empty()) {
+        e = extent;
+        continue;
+      }
+      const Multi own = to_bg(bs[i].footprint);
+      if (own.empty()) continue;
+      const Multi near = shown_set.meeting(bg::return_envelope<Box2>(own));
+      if (!near.empty() && bg::covered_by(own, near)) continue;
+      e = std::min(directed_sampled(own, shown_set, step, e, extent), extent);
+    }
     out.error_xy = std::max(out.error_xy, e);
   }
   // outliers after the blocks, by building index: a stable order
