@@ -8,6 +8,7 @@
 #include <set>
 
 #include "merian/pipeline.h"
+#include "test_meshes.h"
 
 using namespace merian;
 
@@ -156,6 +157,36 @@ TEST(Aggregate, CourtyardStaysWhereItIsLargerThanAPixel) {
   const GenLevel coarse = level_on_grid(bs, 50.0);
   ASSERT_EQ(coarse.solids.size(), 1u);
   for (const auto& p : coarse.solids[0].footprint) EXPECT_TRUE(p.holes.empty());
+}
+
+// Two houses meeting at one corner: closing and opening keep them touching
+// at a point, where four walls would share one vertical edge. The block is
+// parted there (1/64 of a pixel) and its prism is a closed shell.
+TEST(Aggregate, BlocksTouchingAtAPointArePartedIntoClosedSolids) {
+  std::vector<Building> bs = {box("sw", 10, 10, 40, 40, 10), box("ne", 40, 40, 70, 70, 10)};
+  const double tol = 1.0;
+  const GenLevel g = level_on_grid(bs, tol);
+  ASSERT_EQ(g.solids.size(), 1u);
+  const auto& fp = g.solids[0].footprint;
+  ASSERT_EQ(fp.size(), 2u);
+  double nearest = 1e300;
+  for (const auto& a : fp[0].outer)
+    for (const auto& b : fp[1].outer) nearest = std::min(nearest, std::hypot(a.x - b.x, a.y - b.y));
+  EXPECT_GE(nearest, tol / 64);
+  EXPECT_LT(nearest, tol / 4);
+  // eroded by at most 1/16 of a pixel along its 240 m of outline
+  EXPECT_LT(area(fp), 1800);
+  EXPECT_GT(area(fp), 1800 - 240 * tol / 16);
+  EXPECT_LE(g.error_xy, tol);
+  Building b = bs[0];
+  b.footprint = fp;
+  Mesh m;
+  std::vector<uint32_t> scratch;
+  ASSERT_TRUE(extrude_lod1(b, Vec3{0, 0, 0}, 0, m, scratch));
+  const auto c = test::check_closed(m.positions, m.feature_ids, m.indices);
+  EXPECT_EQ(c.edges_not_twice, 0u);
+  EXPECT_EQ(c.edges_same_direction, 0u);
+  EXPECT_GT(c.volume, 0);
 }
 
 TEST(Aggregate, TowerStaysItsOwnSolid) {

@@ -121,13 +121,12 @@ TEST(Levels, EveryTileDecodesAndItsMetadataConforms) {
   const City& c = city();
   const auto rb = test::read_back(c.dir);
   for (const auto& e : rb.errors) ADD_FAILURE() << e;
-  // Known shortfall: a few simplified block solids (10 of 965 on this city, none of
-  // them a landmark) are not closed shells and carry outline pairs that are no
-  // triangle edge; bounded here so that it cannot grow unseen.
+  // every solid a closed shell: blocks whose rings met at a point (10 of 965 on
+  // this city) are parted there (stage_generalize: BlocksTouchingAtAPoint...)
   const auto solids = rb.report["generalization"]["solids"].get<std::size_t>();
   EXPECT_GT(solids, 0u);
+  EXPECT_EQ(rb.features_not_closed, 0u);
   EXPECT_LE(rb.outline_not_triangle_edges, solids / 50);
-  EXPECT_LE(rb.features_not_closed, solids / 50);
   EXPECT_EQ(rb.features_negative_volume, 0u);
 }
 

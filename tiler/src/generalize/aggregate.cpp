@@ -83,6 +83,49 @@ Multi simplified(const Multi& m, double tol, double min_area) {
   return out;
 }
 
+// Whether rings of one shape meet: vertices closer than `eps` (the same point
+// once quantised: two blocks touching at a corner, a courtyard touching the
+// outline, a ring's tiny segment) or two polygons that touch or overlap (a
+// touching vertex that simplification moved onto an edge). Such a prism has
+// edges used by more than two faces: no closed 2-manifold (docs/tile-format.md
+// "Levels", and shadow volumes need closed casters).
+bool rings_meet(const Multi& m, double eps) {
+  std::vector<Pt> pts;
+  for (const auto& q : m) {
+    auto ring = [&](const Poly::ring_type& r) {
+      for (std::size_t i = 0; i + 1 < r.size(); ++i) pts.push_back(r[i]);
+    };
+    ring(q.outer());
+    for (const auto& h : q.inners()) ring(h);
+  }
+  std::sort(pts.begin(), pts.end(), [](const Pt& a, const Pt& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    for (std::size_t j = i + 1; j < pts.size() && pts[j].x() - pts[i].x() < eps; ++j)
+      if (std::hypot(pts[j].x() - pts[i].x(), pts[j].y() - pts[i].y()) < eps) return true;
+  std::vector<bg::model::box<Pt>> boxes;
+  for (const auto& q : m) boxes.push_back(bg::return_envelope<bg::model::box<Pt>>(q));
+  for (std::size_t a = 0; a < m.size(); ++a)
+    for (std::size_t b = a + 1; b < m.size(); ++b)
+      if (bg::intersects(boxes[a], boxes[b]) && bg::intersects(m[a], m[b])) return true;
+  return false;
+}
+
+// A shape whose rings meet, parted: its polygons unioned (overlaps merge),
+// then eroded by `eps` (touching points open into gaps of at least 2 eps,
+// which quantisation keeps apart) and cleared of segments shorter than eps.
+// The erosion is part of the depicted shape, so the measured error holds it.
+Multi parted(const Multi& m, double eps) {
+  if (m.empty() || !rings_meet(m, eps)) return m;
+  std::vector<Multi> parts;
+  for (const auto& q : m) parts.push_back(Multi{q});
+  const Multi merged = union_all(std::move(parts));
+  for (double d = eps; d <= 4 * eps; d *= 2) {
+    const Multi eroded = simplified(buffered(merged, -d), eps, 0);
+    if (!eroded.empty() && !rings_meet(eroded, eps)) return eroded;
+  }
+  return m;  // left as it was: the read-back check counts it
+}
+
 }  // namespace
 
 std::vector<Polygon> simplify_footprint(const std::vector<Polygon>& polys, double tolerance) {
@@ -144,7 +187,8 @@ GenLevel generalize_level(const std::vector<Building>& bs, const std::vector<uin
       // still drawn at a 6 m pixel)
       for (const auto& q : closed)
         if (std::fabs(bg::area(q)) >= pixel_area && !bg::intersects(q, opened)) opened.push_back(q);
-      const Multi final_shape = simplified(opened, tol, pixel_area);
+      // where rings meet, parted by 1/64 of a pixel (far above the position quantum)
+      const Multi final_shape = parted(simplified(opened, tol, pixel_area), tol / 64);
       GenSolid s;
       s.footprint = from_bg(final_shape);
       s.height = ba > 0 ? bh / ba : 0;
