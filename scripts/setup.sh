@@ -26,6 +26,8 @@ DEBS=(
   libosmesa6-dev glslang-tools libvalijson-dev
   # tests and benchmarks; PostgreSQL + PostGIS for the PostGIS input test
   libgtest-dev libbenchmark-dev postgresql postgresql-15-postgis-3
+  # the Slurm test starts a single-node cluster (scripts/slurm, tests/tiler/slurm.test.mjs)
+  slurm-wlm munge
   # browser tests: Debian's Chromium (never a downloaded browser) and a font
   chromium fonts-dejavu-core
 )

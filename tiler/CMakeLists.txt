@@ -95,6 +95,7 @@ add_library(merian_tiler_core STATIC
   src/derive/edge_records.cpp
   src/derive/shadow_volumes.cpp
   src/tiles/partition.cpp
+  src/tiles/shard_grid.cpp
   src/tiles/tileset_writer.cpp
   src/pipeline/prepare.cpp
   src/pipeline/build_tile.cpp
@@ -105,7 +106,8 @@ add_library(merian_tiler_core STATIC
   src/pipeline/output_dir.cpp
   src/pipeline/output_guard.cpp
   src/pipeline/interrupt.cpp
-  src/pipeline/run.cpp)
+  src/pipeline/run.cpp
+  src/pipeline/merge.cpp)
 target_include_directories(merian_tiler_core PUBLIC include)
 target_include_directories(merian_tiler_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_compile_definitions(merian_tiler_core PUBLIC MERIAN_VERSION="${PROJECT_VERSION}")

@@ -14,6 +14,8 @@ enum ExitCode : int {
   kExitListen = 104,   // merian-server: cannot bind host:port
   kExitRead = 105,     // merian-tiler: an input could not be opened or parsed
   kExitEncode = 110,   // merian-tiler: a tile could not be encoded
+  kExitShardMismatch = 111,  // merian-tiler merge: shards of different options or inputs, or not one complete set
+  kExitShardCorrupt = 112,   // merian-tiler merge: a shard's output is missing a file or is truncated
   kExitWrite = 120,    // merian-tiler: the output could not be written
   kExitInspect = 121,  // merian-tiler inspect: the tile does not decode
   kExitShrink = 122,   // merian-tiler: the result is empty or far smaller than the output it would replace

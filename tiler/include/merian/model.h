@@ -246,6 +246,9 @@ struct TileNode {
   bool content = false;
   Box content_bounds;
   double geometric_error = 0;
+  // --shard: a node above the shard grid's cells depicts its share alone, so
+  // its URI names the share ("shard-<i>-of-<N>"); "" for every other node
+  std::string share;
   bool leaf() const { return children.empty(); }
 };
 

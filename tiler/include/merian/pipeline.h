@@ -4,7 +4,7 @@
 //   read → frame → repair → heights      per source object (build_building)
 //   → ground                              the ground (merian/ground.h): the plane, or --dem
 //   → parts → landmarks → party walls     over all buildings
-//   → partition                           quadtree of leaves
+//   → partition                           quadtree of leaves (--shard: the share, on the grid-anchored tree)
 //   → build_tile                          per leaf: model (roofs / prisms / landmarks),
 //                                         edges, edge records, shadow volumes
 //   → encode (write_glb) → tileset → report
@@ -107,6 +107,13 @@ struct DemOptions {
   double spacing = 0;              // m between ground nodes; 0: the finest DEM's pixel size
   double margin = 100;             // m of ground around the buildings' extent
 };
+// --shard i/N (docs/tile-format.md "Shards"): the run tiles the buildings whose
+// centroid lies in the shard grid's cells assigned to share `index` of `count`,
+// on a tile tree anchored on that grid. count 0: no sharding, the whole input.
+struct ShardOptions {
+  int index = 0, count = 0;
+  bool enabled() const { return count > 0; }
+};
 // The whole run's options (the CLI's option table fills them, tiler.h runs them).
 struct TilerOptions {
   std::vector<std::string> inputs;
@@ -124,6 +131,7 @@ struct TilerOptions {
   EncodeOptions encode;
   GeneralizeOptions generalize;
   GroundOptions ground;
+  ShardOptions shard;  // --shard i/N: this process tiles part N's share i (src/tiles/shard_grid.cpp)
   int threads = 0;  // 0: one per CPU
   static TilerOptions defaults() { return {}; }
 };
@@ -168,6 +176,8 @@ Result<ReplicateStats> replicate_osm(const std::string& in, const std::string& o
 Frame make_frame(const SourceData& data);
 // WGS84 → ECEF → ENU of the frame (GeographicLib LocalCartesian), x y only.
 void to_enu(const Frame& frame, const LonLatRing& in, Ring& out);
+// The inverse for one point of the frame's plane (z = 0): {lon, lat} in degrees.
+LonLat to_lonlat(const Frame& frame, const Vec2& enu);
 // The input's linework (SourceData::lines) in the root frame, in input order.
 std::vector<Line> project_lines(const Frame& frame, const std::vector<SourceLine>& lines);
 
@@ -268,6 +278,36 @@ long find_party_walls(std::vector<Building>& buildings, const PartyWallOptions& 
 // so that every building is in exactly one leaf and no leaf is without
 // geometry.
 TileNode partition(const std::vector<Building>& buildings, const PartitionOptions& opt);
+// ---- 8 partition, sharded (src/tiles/shard_grid.cpp) ------------------------
+// The shard grid: Web Mercator (slippy-map) tiles at zoom kShardLevel, about
+// 611 m × cos(latitude) a side, fixed for every input so that shards made on
+// different machines agree. A cell holds a point when floor() of the point's
+// tile coordinates is the cell, so a point on a border lies in exactly one cell.
+constexpr int kShardLevel = 16;
+struct ShardCell {
+  int x = 0, y = 0;  // slippy-map tile at kShardLevel (y grows south)
+  bool operator<(const ShardCell& o) const { return x != o.x ? x < o.x : y < o.y; }
+  bool operator==(const ShardCell& o) const { return x == o.x && y == o.y; }
+};
+// Web Mercator tile coordinates of a point in [0, 1)² of the world (x east, y south).
+Vec2 mercator_unit(double lon, double lat);
+ShardCell shard_cell(double lon, double lat);
+// The share a cell belongs to: a fixed 64-bit mix (splitmix64) of the cell's
+// coordinates modulo `count`, so neighbouring cells spread over the shares.
+int shard_of(const ShardCell& c, int count);
+// The shard cell of a point of the root frame.
+ShardCell shard_cell_of(const Frame& frame, const Vec2& enu);
+// The tree anchored on the grid: one node per cell holding buildings (level
+// kShardLevel, x east, y north, of the world's tiles), split like partition()
+// in Web Mercator quadrants while a node holds more than max_features_per_tile
+// buildings and is fewer than max_depth levels below its cell; above the cells,
+// their ancestors up to the one common to all, nodes with a single child left
+// out. A node's size is its tile's side on the ground at its centre. Buildings
+// without geometry join the nearest leaf of their own cell; returned in
+// `orphans` when their cell has no building with geometry.
+TileNode partition_anchored(const std::vector<Building>& buildings, const Frame& frame, const PartitionOptions& opt,
+                            std::vector<uint32_t>& orphans);
+
 // The leaves that hold buildings, in tree order (children in quadrant order):
 // the tiles build_tile makes. Empty for an empty tree.
 std::vector<TileNode*> tile_leaves(TileNode& root);
@@ -528,6 +568,13 @@ struct RunCounts {
 nlohmann::json make_report(const TilerOptions& opt, const std::vector<std::string>& inputs, const Frame& frame,
                            const RunCounts& counts, const Counters& fallbacks, const std::vector<Incomplete>& incomplete,
                            const Counters& invalid_tags, const nlohmann::json& timings_ms);
+
+// Every option that shapes the tiles (not the output path, threads or the
+// shard's index): shards whose records differ cannot be merged.
+nlohmann::json options_record(const TilerOptions& opt);
+// report.json `shard` of a --shard run: index, count, the grid (web-mercator,
+// level), the cells it holds, whether it is empty, and options_record.
+nlohmann::json shard_report(const TilerOptions& opt, std::size_t cells, bool empty);
 
 // Canonical JSON text: sorted keys, 2-space indent, trailing newline.
 std::string canonical_json(const nlohmann::json& j);

@@ -45,6 +45,11 @@ struct Prepared {
   long landmark_tier = 0;   // buildings in the landmark tier (Building::landmark_tier)
   double read_ms = 0, repair_ms = 0, partition_ms = 0, ground_ms = 0;
   std::vector<std::string> warnings;  // e.g. a DEM that covers nothing of the input
+  // the footprints' extent of the whole input (root frame), before --shard kept its share
+  Box extent;
+  // --shard: buildings without geometry whose cell holds no building with geometry (no leaf to join)
+  std::vector<uint32_t> orphans;
+  std::size_t shard_cells = 0;  // --shard: the grid cells of this share that hold buildings
 };
 Result<Prepared> prepare(const TilerOptions& opt);
 
@@ -62,5 +67,18 @@ struct ProgressEvent {
 using Progress = std::function<void(const ProgressEvent&)>;
 
 Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress = {});
+
+// `merian-tiler merge OUT SHARD_DIR...` (src/pipeline/merge.cpp, docs/tile-format.md
+// "Shards"): the outputs of the N runs of one --shard i/N set as one tileset in
+// OUT (written atomically like a run), report.json merged (counts summed,
+// fallbacks and incomplete objects joined, the shards listed). Refused, with
+// nothing written: shards of different options, inputs or counts, a missing or
+// repeated share (mismatch), or a shard output that is incomplete (corrupt).
+enum class MergeError { none, mismatch, corrupt, write, shrink };
+struct MergeOutcome {
+  MergeError error = MergeError::none;
+  nlohmann::json report;
+};
+Result<MergeOutcome> merge_shards(const std::string& out, const std::vector<std::string>& shard_dirs, bool allow_shrink = false);
 
 }  // namespace merian

@@ -60,6 +60,25 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
 
+  if (!a.merge_out.empty()) {
+    auto m = merge_shards(a.merge_out, a.merge_shards, a.tiler.allow_shrink);
+    for (const auto& w : m.warnings) std::cerr << "merian-tiler: warning: " << w << "\n";
+    if (!m.errors.empty()) {
+      std::cerr << "merian-tiler: merge: " << m.errors.front() << "\n";
+      switch (m.value ? m.value->error : MergeError::write) {
+        case MergeError::mismatch: return kExitShardMismatch;
+        case MergeError::corrupt: return kExitShardCorrupt;
+        case MergeError::shrink: return kExitShrink;
+        default: return kExitWrite;
+      }
+    }
+    const auto& c = m.value->report["counts"];
+    if (!a.quiet)
+      std::cerr << "merian-tiler: merged " << a.merge_shards.size() << " shards: " << c["buildings_out"] << " buildings in "
+                << c["tiles"] << " tiles → " << a.merge_out << "\n";
+    return kExitOk;
+  }
+
   const Progress progress = make_progress(a.quiet ? ProgressMode::none : a.progress, stderr);
   install_interrupt_handler();
   auto r = run_tiler(a.tiler, progress);

@@ -88,6 +88,8 @@ std::string exit_codes_text(const std::vector<ExitCode>& codes) {
       case kExitListen: return "cannot listen";
       case kExitRead: return "input unreadable";
       case kExitEncode: return "a tile could not be encoded";
+      case kExitShardMismatch: return "merge: shards of other options, inputs or counts, or not one complete set";
+      case kExitShardCorrupt: return "merge: a shard's output is incomplete or corrupt";
       case kExitWrite: return "output not writable";
       case kExitInspect: return "the tile does not decode";
       case kExitShrink: return "refused to replace the output with an empty or shrunken one";

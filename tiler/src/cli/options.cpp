@@ -2,6 +2,7 @@
 // both read it; defaults shown in --help come from TilerOptions itself.
 #include "options.h"
 
+#include <cstdio>
 #include <cstdlib>
 
 namespace merian {
@@ -101,6 +102,18 @@ const std::vector<Opt>& table() {
        [](CliArgs& a, const std::string&, const fs::path&) { a.tiler.ground.enabled = false; return std::string(); }},
       {"Ground", "ground-tile-size", 0, "M", "side of a ground tile",
        num(50, 100000, &O::ground, &GroundOptions::tile_size), dflt(&O::ground, &GroundOptions::tile_size)},
+      {"Batch", "shard", 0, "I/N",
+       "tile share I of N (0 <= I < N): the buildings whose centroid lies in the Web Mercator zoom-16 cells "
+       "assigned to I, on a tile tree anchored on that grid; `merian-tiler merge` joins the N outputs "
+       "(--shard 0/1: the whole input on the same tree)",
+       [](CliArgs& a, const std::string& v, const fs::path&) -> std::string {
+         int i = 0, n = 0;
+         char rest = 0;
+         if (std::sscanf(v.c_str(), "%d/%d%c", &i, &n, &rest) != 2 || n < 1 || n > 100000 || i < 0 || i >= n)
+           return "expects I/N with 0 <= I < N <= 100000, got '" + v + "'";
+         a.tiler.shard = {i, n};
+         return {};
+       }},
       {"Run", "threads", 'j', "N", "worker threads (default: one per CPU)", num(1, 256, &O::threads)},
       {"Run", "quiet", 'q', nullptr, "no progress and no summary on stderr", set_true(&CliArgs::quiet)},
       {"Run", "progress", 0, "MODE",
@@ -122,12 +135,14 @@ std::string help_text() {
   return "usage: merian-tiler [options] INPUT... -o OUTDIR\n"
          "       merian-tiler inspect TILE.glb     (print a tile as canonical JSON)\n"
          "       merian-tiler replicate N IN.osm.pbf OUT.osm.pbf\n"
-         "                                         (scale test data: the extract copied N x N, new ids)\n\n"
+         "                                         (scale test data: the extract copied N x N, new ids)\n"
+         "       merian-tiler merge [-q] [--allow-shrink] OUT SHARD_DIR...\n"
+         "                                         (the outputs of --shard 0/N ... N-1/N as one tileset)\n\n"
          "INPUT: OSM .osm.pbf/.osm (buildings, building:part, multipolygons), CityJSON\n"
          "1.1/2.0 (.city.json: Buildings and BuildingParts) or any OGR vector source such as\n"
          "GeoJSON (every polygon feature is a building). Defaults in [brackets].\n" +
          cli::help_text(table(), CliArgs{}) + "\n" +
-         cli::exit_codes_text({kExitOk, kExitArgs, kExitRead, kExitEncode, kExitWrite, kExitInspect, kExitShrink, kExitInterrupted});
+         cli::exit_codes_text({kExitOk, kExitArgs, kExitRead, kExitEncode, kExitShardMismatch, kExitShardCorrupt, kExitWrite, kExitInspect, kExitShrink, kExitInterrupted});
 }
 
 Result<CliArgs> parse_args(int argc, char** argv) {
@@ -148,6 +163,18 @@ Result<CliArgs> parse_args(int argc, char** argv) {
     a.replicate_out = argv[4];
     return R::success(a);
   }
+  if (argc >= 2 && std::string(argv[1]) == "merge") {
+    for (int i = 2; i < argc; ++i) {
+      const std::string v = argv[i];
+      if (v == "-q" || v == "--quiet") a.quiet = true;
+      else if (v == "--allow-shrink") a.tiler.allow_shrink = true;
+      else if (!v.empty() && v[0] == '-') return R::failure("merge: unknown option '" + v + "'");
+      else if (a.merge_out.empty()) a.merge_out = v;
+      else a.merge_shards.push_back(v);
+    }
+    if (a.merge_out.empty() || a.merge_shards.empty()) return R::failure("usage: merian-tiler merge [-q] [--allow-shrink] OUT SHARD_DIR...");
+    return R::success(a);
+  }
   auto cl = cli::split_command_line(table(), std::vector<std::string>(argv + 1, argv + argc));
   if (!cl.ok()) return R::failure(cl.errors.front());
   for (const auto& [opt, value] : cl.value->given)
@@ -156,6 +183,9 @@ Result<CliArgs> parse_args(int argc, char** argv) {
   if (a.help || a.version) return R::success(a);
   if (a.tiler.inputs.empty()) return R::failure("no INPUT given (see --help)");
   if (a.tiler.output.empty()) return R::failure("no output directory: -o OUTDIR (see --help)");
+  // each share would write the whole terrain, and landmark counts belong to no cell
+  if (a.tiler.shard.enabled() && !a.tiler.dem.files.empty()) return R::failure("--shard with --dem is not supported");
+  if (a.tiler.shard.enabled() && !a.tiler.landmarks.empty()) return R::failure("--shard with --landmarks is not supported");
   return R::success(a);
 }
 

@@ -27,6 +27,9 @@ struct CliArgs {
   // `merian-tiler replicate N IN OUT`: scale test data (replicate_osm)
   std::string replicate_in, replicate_out;
   ReplicateOptions replicate;
+  // `merian-tiler merge OUT SHARD_DIR...`: the --shard outputs joined (merge_shards)
+  std::string merge_out;
+  std::vector<std::string> merge_shards;
 };
 
 // Parses argv; on error returns a message (and the caller exits with

@@ -44,6 +44,13 @@ void to_enu(const Frame& frame, const LonLatRing& in, Ring& out) {
   }
 }
 
+LonLat to_lonlat(const Frame& frame, const Vec2& enu) {
+  const GeographicLib::LocalCartesian lc(frame.lat0, frame.lon0, frame.h0, GeographicLib::Geocentric::WGS84());
+  double lat, lon, h;
+  lc.Reverse(enu.x, enu.y, 0.0, lat, lon, h);
+  return {lon, lat};
+}
+
 std::vector<Line> project_lines(const Frame& frame, const std::vector<SourceLine>& lines) {
   std::vector<Line> out(lines.size());
   for (std::size_t i = 0; i < lines.size(); ++i) {

@@ -26,7 +26,8 @@ long previous_buildings_out(const std::string& target) {
 
 Result<bool> check_replacement(const std::string& target, std::size_t buildings_out, bool allow) {
   const long prev = previous_buildings_out(target);
-  if (allow || prev < 0) return Result<bool>::success(true);
+  // an empty result over an empty output loses nothing (a --shard share without buildings, run again)
+  if (allow || prev < 0 || (prev == 0 && buildings_out == 0)) return Result<bool>::success(true);
   const std::string counts = std::to_string(buildings_out) + " buildings, the previous output has " + std::to_string(prev);
   if (buildings_out == 0)
     return Result<bool>::failure(target + ": refusing to replace it with an empty result (" + counts +

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <fstream>
 #include <iterator>
+#include <set>
 #include <sstream>
 
 #include "merian/tiler.h"
@@ -27,6 +28,44 @@ Result<LandmarkRule> landmark_rule(const GeneralizeOptions& opt) {
   auto r = parse_landmark_rule(text.str());
   if (!r.ok()) return Result<LandmarkRule>::failure(opt.landmark_rules + ": " + r.errors.front());
   return r;
+}
+
+// --shard: keeps the buildings whose centroid lies in the share's cells, in
+// order; the counts of the report are recounted over them, so that the
+// shards' reports sum to the whole input's. The model stages before ran over
+// the whole input, so a building is the same in its shard as in one run
+// (party walls see their neighbours across a cell border).
+void keep_share(Prepared& p, const ShardOptions& shard, const std::vector<Counters>& tags_of) {
+  std::vector<Building> kept;
+  std::set<ShardCell> cells;
+  for (std::size_t i = 0; i < p.buildings.size(); ++i) {
+    const ShardCell c = shard_cell_of(p.frame, p.buildings[i].centroid);
+    if (shard_of(c, shard.count) != shard.index) continue;
+    if (!p.buildings[i].footprint.empty()) cells.insert(c);
+    for (const auto& [k, n] : tags_of[i].items) p.invalid_tags.add(k, n);
+    kept.push_back(std::move(p.buildings[i]));
+  }
+  p.buildings = std::move(kept);
+  p.shard_cells = cells.size();
+  p.source_buildings = p.buildings.size();
+  p.parts = std::count_if(p.buildings.begin(), p.buildings.end(), [](const Building& b) { return b.is_part; });
+  p.represented_by_parts = std::count_if(p.buildings.begin(), p.buildings.end(), [](const Building& b) {
+    return std::find(b.fallbacks.begin(), b.fallbacks.end(), "represented_by_parts") != b.fallbacks.end();
+  });
+  p.party_wall_buildings = std::count_if(p.buildings.begin(), p.buildings.end(), [](const Building& b) {
+    return b.roof.party_ridge.x != 0 || b.roof.party_ridge.y != 0;
+  });
+  p.landmark_tier = std::count_if(p.buildings.begin(), p.buildings.end(),
+                                  [](const Building& b) { return !b.landmark_tier.empty() && !b.footprint.empty(); });
+  // objects the readers could not build belong to no cell: share 0 reports them
+  if (shard.index != 0) p.source.incomplete.clear();
+}
+
+// The nodes above the grid's cells (their URIs name the share; those below are global).
+void name_share(TileNode& n, const std::string& share) {
+  if (n.level >= kShardLevel) return;
+  n.share = share;
+  for (auto& k : n.children) name_share(k, share);
 }
 
 }  // namespace
@@ -60,8 +99,11 @@ Result<Prepared> prepare(const TilerOptions& opt) {
     if (!r.ok()) return Result<Prepared>::failure(r.errors.front());
     rule = std::move(*r.value);
   }
+  // --shard counts a building's invalid tags only in its own share
+  std::vector<Counters> tags_of(opt.shard.enabled() ? src.buildings.size() : 0);
   for (const auto& sb : src.buildings) {
-    p.buildings.push_back(build_building(sb, p.frame, opt.repair, opt.heights, p.invalid_tags));
+    Counters& tags = opt.shard.enabled() ? tags_of[p.buildings.size()] : p.invalid_tags;
+    p.buildings.push_back(build_building(sb, p.frame, opt.repair, opt.heights, tags));
     // the landmark rule reads tags, which only the source object still has
     if (opt.generalize.enabled) p.buildings.back().landmark_tier = landmark_reason(sb.tags, p.buildings.back().height, rule);
   }
@@ -121,10 +163,16 @@ Result<Prepared> prepare(const TilerOptions& opt) {
       if (!r.measured) b.fallbacks.push_back("ground_without_dem_data");
     }
   if (opt.roofs.lod2) p.party_wall_buildings = find_party_walls(p.buildings);
+  for (const auto& b : p.buildings)
+    for (const auto& poly : b.footprint)
+      for (const auto& v : poly.outer) p.extent.add(Vec3{v.x, v.y, 0});
+  if (opt.shard.enabled()) keep_share(p, opt.shard, tags_of);
   p.repair_ms += ms_since(t);
 
   t = Clock::now();
-  p.root = partition(p.buildings, opt.partition);
+  p.root = opt.shard.enabled() ? partition_anchored(p.buildings, p.frame, opt.partition, p.orphans)
+                               : partition(p.buildings, opt.partition);
+  if (opt.shard.enabled()) name_share(p.root, "shard-" + std::to_string(opt.shard.index) + "-of-" + std::to_string(opt.shard.count));
   p.partition_ms = ms_since(t);
   return Result<Prepared>::success(std::move(p));
 }

@@ -62,4 +62,48 @@ nlohmann::json make_report(const TilerOptions& opt, const std::vector<std::strin
   return report;
 }
 
+nlohmann::json options_record(const TilerOptions& o) {
+  // everything that shapes the tiles; not where they go (output, allow_shrink)
+  // nor how many threads or processes make them (the output does not depend on it)
+  const auto& r = o.roofs;
+  const auto& g = o.generalize;
+  return {{"inputs", o.inputs},
+          {"landmarks", o.landmarks},
+          {"dem", {{"files", o.dem.files}, {"spacing", o.dem.spacing}, {"margin", o.dem.margin}}},
+          {"terrain", {{"error", o.terrain.error}, {"cells", o.terrain.cells}}},
+          {"repair", {{"snap", o.repair.snap}, {"collinear_sine", o.repair.collinear_sine}, {"min_area", o.repair.min_area}}},
+          {"heights",
+           {{"level_height", o.heights.level_height}, {"default_height", o.heights.default_height}, {"max_height", o.heights.max_height}}},
+          {"roofs",
+           {{"lod2", r.lod2}, {"default_shape", r.default_shape}, {"default_angle", r.default_angle},
+            {"max_roof_fraction", r.max_roof_fraction}, {"half_hip_fraction", r.half_hip_fraction},
+            {"roof_height_scale", r.roof_height_scale}, {"body_height_scale", r.body_height_scale},
+            {"simplify_tolerance", r.simplify_tolerance}, {"skeleton_timeout_ms", r.skeleton_timeout_ms},
+            {"skeleton_fault", r.skeleton_fault}, {"force_method", r.force_method}}},
+          {"edges", {{"crease_degrees", o.edges.crease_degrees}, {"roof_crease_degrees", o.edges.roof_crease_degrees}}},
+          {"shadows", {{"enabled", o.shadows.enabled}, {"weld", o.shadows.weld}}},
+          {"partition", {{"max_features_per_tile", o.partition.max_features_per_tile}, {"max_depth", o.partition.max_depth}}},
+          {"encode",
+           {{"position_error", o.encode.position_error}, {"normal_bits", o.encode.normal_bits},
+            {"position_bits", o.encode.position_bits}, {"speed", o.encode.speed}}},
+          {"generalize",
+           {{"enabled", g.enabled}, {"landmark_rules", g.landmark_rules}, {"max_cell_area", g.cells.max_cell_area},
+            {"pixels_per_tile", g.pixels_per_tile}, {"outlier_factor", g.outlier_factor},
+            {"outlier_min_excess", g.outlier_min_excess}, {"grid_pixels", g.grid_pixels}, {"min_grid", g.min_grid}}},
+          {"ground",
+           {{"enabled", o.ground.enabled}, {"tile_size", o.ground.tile_size}, {"lift", o.ground.lift},
+            {"max_segment_error", o.ground.max_segment_error}}},
+          {"shards", o.shard.count}};
+}
+
+nlohmann::json shard_report(const TilerOptions& opt, std::size_t cells, bool empty) {
+  return {{"index", opt.shard.index},
+          {"count", opt.shard.count},
+          {"grid", "web-mercator"},
+          {"level", kShardLevel},
+          {"cells", cells},
+          {"empty", empty},
+          {"options", options_record(opt)}};
+}
+
 }  // namespace merian

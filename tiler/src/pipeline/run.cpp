@@ -145,11 +145,9 @@ GroundRun build_ground(Prepared& P, const TilerOptions& opt, ClockFor clock_for)
   GroundRun g;
   g.incomplete = P.source.ground_incomplete;
   g.trees = P.source.trees.size();
-  // the extent: the buildings and every line (the sea is closed along its border)
-  Box extent;
-  for (const auto& b : P.buildings)
-    for (const auto& p : b.footprint)
-      for (const auto& v : p.outer) extent.add(Vec3{v.x, v.y, 0});
+  // the extent: the buildings (of the whole input, so that every --shard
+  // share draws the same grid) and every line (the sea is closed along its border)
+  Box extent = P.extent;
   for (const auto& l : P.ground_lines)
     for (const auto& v : l.points) extent.add(Vec3{v.x, v.y, 0});
   const GroundRules& rules = default_ground_rules();
@@ -158,6 +156,14 @@ GroundRun build_ground(Prepared& P, const TilerOptions& opt, ClockFor clock_for)
   g.features = features.size();
   for (const auto& f : features) g.by_class.add(ground_class_name(f.cls)), extent.add(f.bounds);
   g.tiles = ground_grid(features, extent, opt.ground.tile_size);
+  // --shard: a square belongs to the share of the cell holding its centre
+  if (opt.shard.enabled())
+    g.tiles.erase(std::remove_if(g.tiles.begin(), g.tiles.end(),
+                                 [&](const GroundTile& t) {
+                                   const Vec2 c{t.x0 + t.size / 2, t.y0 + t.size / 2};
+                                   return shard_of(shard_cell_of(P.frame, c), opt.shard.count) != opt.shard.index;
+                                 }),
+                  g.tiles.end());
   std::vector<GroundTile*> ptrs;
   for (auto& t : g.tiles) ptrs.push_back(&t);
   g.outs = build_leaves(ptrs, opt, clock_for(ptrs.size()),
@@ -289,6 +295,8 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   double model_ms = 0, derive_ms = 0, encode_ms = 0;
   RunCounts counts;
   std::vector<Incomplete> incomplete = P.source.incomplete;
+  for (uint32_t b : P.orphans)
+    incomplete.push_back({buildings[b].source_id, "no geometry, and no building with geometry in its shard cell to join"});
   std::map<uint32_t, std::vector<std::string>> extra;
   for (std::size_t i = 0; i < leaves.size(); ++i) {
     LeafOut& o = outs[i];
@@ -376,7 +384,10 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   std::sort(incomplete.begin(), incomplete.end(), [](const Incomplete& a, const Incomplete& b) { return a.id < b.id; });
 
   // ---- 11: tileset
-  if (leaves.empty()) res.warnings.push_back("no buildings with geometry: the tileset is empty");
+  if (leaves.empty())
+    res.warnings.push_back(opt.shard.enabled() ? "shard " + std::to_string(opt.shard.index) + "/" + std::to_string(opt.shard.count) +
+                                                     " holds no buildings with geometry: its tileset is empty"
+                                               : "no buildings with geometry: the tileset is empty");
   finish_bounds(P.root);
   finish_errors(P.root);
   P.root.bounds.add(ground_bounds);
@@ -420,6 +431,7 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   if (terrain.size > 0) timings["terrain"] = terrain_ms;
   json report = make_report(opt, P.source.inputs, P.frame, counts, fallbacks, incomplete, P.invalid_tags, timings);
   if (opt.ground.enabled) report["ground"] = ground_report(ground, ground_tiles.size());
+  if (opt.shard.enabled()) report["shard"] = shard_report(opt, P.shard_cells, leaves.empty());
   // the work bounds (roof_skeleton_bounded) give the same roofs on any
   // machine; only the wall-clock guard against a hang does not
   if (const long late = fallbacks.get("roof_skeleton_timeout"); late > 0) {

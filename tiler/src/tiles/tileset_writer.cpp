@@ -132,7 +132,7 @@ void finish_bounds(TileNode& n) {
 }
 
 std::string tile_uri(const TileNode& n) {
-  return "tiles/" + std::to_string(n.level) + "/" + std::to_string(n.x) + "/" + std::to_string(n.y) + ".glb";
+  return "tiles/" + (n.share.empty() ? "" : n.share + "/") + std::to_string(n.level) + "/" + std::to_string(n.x) + "/" + std::to_string(n.y) + ".glb";
 }
 
 json make_tileset(const TileNode& root, const Frame& frame, const std::string& generator) {
