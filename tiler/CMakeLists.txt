@@ -76,6 +76,7 @@ add_library(merian_tiler_core STATIC
   src/model/ground.cpp
   src/model/terrain.cpp
   src/model/footprint_repair.cpp
+  src/model/footprint_cap.cpp
   src/model/heights.cpp
   src/model/building.cpp
   src/model/extrude.cpp

@@ -146,13 +146,23 @@ TEST(BrokenInputs, RefusedWithTheReasonAndThePreviousOutputKept) {
       {"osm node at lat=nan", broken + "osm_nan_coordinate.osm", merian::kExitRead,
        {"osm_nan_coordinate.osm: wrong format for coordinate: 'nan'"}},
       {"every osm node at lat 95", broken + "osm_latitude_out_of_range.osm", merian::kExitShrink,
-       {out + ": refusing to replace it with an empty result"}},
+       {out + ": refusing to replace it with an empty result (0 buildings with geometry, the previous output has 5; "
+              // libosmium keeps no location outside ±90: the nodes read as missing
+              "without geometry: relation/201 (nodes missing from the extract), relation/202 (member ways missing "
+              "from the extract), way/104 (nodes missing from the extract) and 5 more)"}},
       {"geojson cut inside a feature", broken + "geojson_truncated_in_a_feature.geojson", merian::kExitRead,
-       {"geojson_truncated_in_a_feature.geojson: cannot open as a vector data source (Failed to read GeoJSON data)"}},
+       {"geojson_truncated_in_a_feature.geojson: cannot open as a vector data source (At line 78, character 7: Unterminated array)"}},
       {"geojson NaN in every building", broken + "geojson_nan_coordinates.geojson", merian::kExitShrink,
-       {out + ": refusing to replace it with an empty result"}},
+       {out + ": refusing to replace it with an empty result (0 buildings with geometry, the previous output has 5; "
+              "without geometry: courtyard (non-finite coordinate (lon nan, lat 60.17) at outer ring 0 point 1)"}},
       {"geojson 1e308 and 1e400 in every building", broken + "geojson_overflowing_coordinates.geojson",
-       merian::kExitShrink, {out + ": refusing to replace it with an empty result"}},
+       merian::kExitShrink,
+       {out + ": refusing to replace it with an empty result (0 buildings with geometry, the previous output has 5; "
+              "without geometry: courtyard (longitude outside ±180 (lon 1e+308"}},
+      {"geojson rows that parse, outlines that all fail", broken + "geojson_degenerate_outlines.geojson",
+       merian::kExitShrink,
+       {out + ": refusing to replace it with an empty result (0 buildings with geometry, the previous output has 5; "
+              "without geometry: empty_ring (zero_area_ring,no_footprint)"}},
       {"cityjson cut in half", broken + "cityjson_truncated.city.json", merian::kExitRead,
        {"cityjson_truncated.city.json: not JSON (", "unexpected end of input"}},
       {"cityjson scale 1e308", broken + "cityjson_overflowing_scale.city.json", merian::kExitRead,

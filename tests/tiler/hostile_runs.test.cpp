@@ -1,7 +1,7 @@
 // The tiler against hostile inputs and runs (the broken inputs are fixtures
 // in tests/data/tiler): each case asserts the exit code, the message, that a
 // previous output survives a refused run, and that no staging dir is left.
-// Inputs too large to keep as files (a 100,000-vertex ring) are written by
+// Inputs too large to keep as files (rings of 9,000 to 300,000 vertices) are written by
 // the test from a formula.
 #include <gtest/gtest.h>
 
@@ -18,6 +18,7 @@
 #include <fstream>
 
 #include "merian/exit_codes.h"
+#include "../../tiler/src/model/footprint_cap.h"
 #include "../../tiler/src/pipeline/output_dir.h"
 #include "run_helpers.h"
 
@@ -130,19 +131,41 @@ Signalled sigterm_while_writing(const std::string& out, bool commit) {
 }  // namespace
 
 // Issue: an empty or partial result (a PBF cut at a blob boundary, a GeoJSON
-// whose every feature is invalid) replaced a good tileset with exit 0.
+// whose every feature is invalid) replaced a good tileset with exit 0. The
+// guard counts buildings with geometry, not rows: rows that parse but whose
+// outlines all fail are as empty as no input, and the refusal names them.
 TEST(HostileRun, EmptyResultDoesNotReplaceAPreviousOutput) {
   const std::string out = previous_output("guard-empty");
   const auto before = merian::test::files_of(out);
-  const long prev = merian::test::read_back(out).report["counts"]["buildings_out"];
+  const auto prev_report = merian::test::read_back(out).report;
+  const long prev = prev_report["counts"]["buildings_with_geometry"];
   ASSERT_GT(prev, 0);
-  // every feature invalid: nothing to tile, or one building where there were four
-  for (const auto& [input, why] : {std::pair{"empty.geojson", "with an empty result (0 buildings"},
-                                   std::pair{"not_polygons.geojson", "below 90 % of it (1 buildings"}}) {
+  ASSERT_EQ(prev_report["counts"]["buildings_out"], prev);
+  const std::string has = ", the previous output has " + std::to_string(prev);
+  struct Case {
+    const char* input;
+    std::string why;
+  };
+  // nothing to tile; one polygon where there were four; four rows, one with geometry
+  // (the old guard counted rows and took it); rows whose outlines all fail
+  for (const auto& [input, why] :
+       {Case{"empty.geojson", "with an empty result (0 buildings with geometry" + has + ")"},
+        Case{"not_polygons.geojson", "with a result below 90 % of it (1 buildings with geometry" + has +
+                                         "; without geometry: a_line (geometry is not a polygon), a_point (geometry is "
+                                         "not a polygon), no_geometry (no geometry))"},
+        Case{"zero_area.geojson", "with a result below 90 % of it (1 buildings with geometry" + has +
+                                      "; without geometry: flat_line (zero_area_ring,no_footprint), one_point "
+                                      "(duplicate_vertices,zero_area_ring,no_footprint), sliver (duplicate_vertices,"
+                                      "zero_area_ring,no_footprint))"},
+        Case{"broken/geojson_degenerate_outlines.geojson",
+             "with an empty result (0 buildings with geometry" + has +
+                 "; without geometry: empty_ring (zero_area_ring,no_footprint), flat_line (zero_area_ring,no_footprint), "
+                 "one_point (duplicate_vertices,zero_area_ring,no_footprint) and 3 more)"}}) {
     SCOPED_TRACE(input);
     const Ran r = tiler(data(input) + " -q -o " + out);
     EXPECT_EQ(r.code, merian::kExitShrink) << r.text;
-    EXPECT_NE(r.text.find(std::string(why) + ", the previous output has " + std::to_string(prev) + ")"), std::string::npos)
+    EXPECT_NE(r.text.find(out + ": refusing to replace it " + why + "; --allow-shrink replaces it anyway"),
+              std::string::npos)
         << r.text;
     EXPECT_EQ(merian::test::files_of(out), before);  // byte for byte
     EXPECT_TRUE(leftovers(out).empty());
@@ -151,8 +174,8 @@ TEST(HostileRun, EmptyResultDoesNotReplaceAPreviousOutput) {
   const std::string fresh = merian::test::fresh_dir("guard-empty-fresh");
   EXPECT_EQ(tiler(data("empty.geojson") + " -q -o " + fresh).code, 0);
   // and --allow-shrink replaces the previous output with it
-  EXPECT_EQ(tiler(data("empty.geojson") + " -q --allow-shrink -o " + out).code, 0);
-  EXPECT_EQ(merian::test::read_back(out).report["counts"]["buildings_out"], 0);
+  EXPECT_EQ(tiler(data("broken/geojson_degenerate_outlines.geojson") + " -q --allow-shrink -o " + out).code, 0);
+  EXPECT_EQ(merian::test::read_back(out).report["counts"]["buildings_with_geometry"], 0);
 }
 
 // The drop guard: fewer than 90 % of the previous buildings_out is refused,
@@ -164,13 +187,13 @@ TEST(HostileRun, LargeDropIsRefusedUnlessAllowed) {
   // pretend the previous run had 10 times the buildings (a city cut short now)
   const std::string report = out + "/report.json";
   auto j = merian::test::read_back(out).report;
-  const long real = j["counts"]["buildings_out"];
-  j["counts"]["buildings_out"] = real * 10;
+  const long real = j["counts"]["buildings_with_geometry"];
+  j["counts"]["buildings_with_geometry"] = real * 10;
   std::ofstream(report) << j.dump();
   const auto before = merian::test::files_of(out);
   const Ran r = tiler(data("holes_touching_shell.geojson") + " -q -o " + out);
   EXPECT_EQ(r.code, merian::kExitShrink) << r.text;
-  EXPECT_NE(r.text.find("below 90 % of it (" + std::to_string(real) + " buildings, the previous output has " +
+  EXPECT_NE(r.text.find("below 90 % of it (" + std::to_string(real) + " buildings with geometry, the previous output has " +
                        std::to_string(real * 10) + ")"),
             std::string::npos)
       << r.text;
@@ -179,7 +202,17 @@ TEST(HostileRun, LargeDropIsRefusedUnlessAllowed) {
   EXPECT_TRUE(leftovers(out).empty());
   // with the option: replaced
   EXPECT_EQ(tiler(data("holes_touching_shell.geojson") + " -q --allow-shrink -o " + out).code, 0);
-  EXPECT_EQ(merian::test::read_back(out).report["counts"]["buildings_out"], real);
+  EXPECT_EQ(merian::test::read_back(out).report["counts"]["buildings_with_geometry"], real);
+  // a previous report without buildings_with_geometry (older runs) is compared by its rows
+  j.erase("counts");
+  j["counts"] = {{"buildings_out", real * 10}};
+  std::ofstream(report) << j.dump();
+  const Ran old = tiler(data("holes_touching_shell.geojson") + " -q -o " + out);
+  EXPECT_EQ(old.code, merian::kExitShrink) << old.text;
+  EXPECT_NE(old.text.find("below 90 % of it (" + std::to_string(real) + " buildings, the previous output has " +
+                          std::to_string(real * 10) + ")"),
+            std::string::npos)
+      << old.text;
 }
 
 // Issue: kill -9 left a hidden .OUT.tmp-* dir that no later run removed.
@@ -292,7 +325,54 @@ std::vector<std::pair<double, double>> star(std::size_t n, double lon, double la
   return r;
 }
 
+// n vertices around (lon, lat), radii alternating `radius` and half a metre more.
+std::vector<std::pair<double, double>> fringed_circle(std::size_t n, double lon, double lat, double radius) {
+  std::vector<std::pair<double, double>> r;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * static_cast<double>(i) / static_cast<double>(n), m = radius + (i % 2) * 0.5;
+    r.push_back({lon + m * std::cos(a) / (111320 * std::cos(lat * M_PI / 180)), lat + m * std::sin(a) / 111320});
+  }
+  return r;
+}
+
+// Tiles `input` twice into dir/out0 and dir/out1: each must exit 0 and pass
+// `check`, and the two outputs must be the same bytes (report.json aside: its timings).
+template <class Check>
+void tile_twice(const std::string& dir, const std::string& input, Check check) {
+  std::map<std::string, std::string> first;
+  for (int run = 0; run < 2; ++run) {
+    const std::string out = dir + "/out" + std::to_string(run);
+    const Ran r = tiler(input + " -q -o " + out);
+    ASSERT_EQ(r.code, merian::kExitOk) << r.text;
+    check(merian::test::read_back(out));
+    auto files = merian::test::files_of(out);
+    files.erase("report.json");
+    if (run == 0) first = files;
+    else EXPECT_EQ(files, first);
+  }
+}
+
 }  // namespace
+
+// Issue: a 10^6-vertex ring took minutes. Over kMaxFootprintVertices
+// (src/model/footprint_cap.h) the footprint is simplified to the cap: the
+// building tiles, names footprint_vertex_cap in its row and report.json,
+// and two runs give the same bytes.
+TEST(HostileInput, VertexCapBoundsAHugeRing) {
+  const std::string dir = merian::test::fresh_dir("vertex-cap");
+  const std::string input = write_geojson(dir, "in.geojson",
+                                          {building("ring", fringed_circle(300000, 24.94, 60.17, 200), {{"height", 10}}),
+                                           building("house", fringed_circle(40, 24.95, 60.17, 10), {{"height", 8}})});
+  tile_twice(dir, input, [&](const merian::test::ReadBack& back) {
+    ASSERT_TRUE(back.features.count("ring"));
+    EXPECT_TRUE(back.features.at("ring").geometry);
+    const std::string fb = back.features.at("ring").row["fallbacks"];
+    EXPECT_NE(fb.find("footprint_vertex_cap"), std::string::npos) << fb;
+    EXPECT_EQ(back.features.at("house").row["fallbacks"], "");
+    EXPECT_EQ(back.report["fallbacks"]["footprint_vertex_cap"], 1);
+    EXPECT_LT(back.report["counts"]["vertices"].get<long>(), 40 * static_cast<long>(merian::kMaxFootprintVertices));
+  });
+}
 
 // Issue: the wall-clock skeleton timeout turned a hipped roof flat on a busy
 // machine. A roof over the count bounds (skeleton.h) takes the flat roof,
@@ -305,12 +385,7 @@ TEST(HostileInput, RoofOverTheWorkBoundFallsBackTheSameWayEveryRun) {
       {building("star", star(1200, 24.94, 60.17), {{"height", 12}, {"roof:shape", "hipped"}}),
        building("house", {{24.95, 60.17}, {24.9502, 60.17}, {24.9502, 60.1701}, {24.95, 60.1701}},
                 {{"height", 8}, {"roof:shape", "hipped"}})});
-  std::map<std::string, std::string> first;
-  for (int run = 0; run < 2; ++run) {
-    const std::string out = dir + "/out" + std::to_string(run);
-    const Ran r = tiler(input + " -q -o " + out);
-    ASSERT_EQ(r.code, merian::kExitOk) << r.text;
-    const auto back = merian::test::read_back(out);
+  tile_twice(dir, input, [&](const merian::test::ReadBack& back) {
     ASSERT_TRUE(back.features.count("star"));
     EXPECT_TRUE(back.features.at("star").geometry);
     const std::string fb = back.features.at("star").row["fallbacks"];
@@ -319,11 +394,7 @@ TEST(HostileInput, RoofOverTheWorkBoundFallsBackTheSameWayEveryRun) {
     EXPECT_EQ(back.features.at("house").row["fallbacks"], "");
     EXPECT_EQ(back.report["fallbacks"]["roof_skeleton_bounded"], 1);
     EXPECT_FALSE(back.report.contains("load_dependent"));
-    auto files = merian::test::files_of(out);
-    files.erase("report.json");  // its timings differ
-    if (run == 0) first = files;
-    else EXPECT_EQ(files, first);
-  }
+  });
 }
 
 // Issue: a signal after the swap exited 123 ("stopped") though the new
@@ -339,19 +410,18 @@ TEST(HostileRun, SignalAfterTheSwapSaysTheOutputIsComplete) {
   EXPECT_TRUE(leftovers(out).empty());
 }
 
-// A real kill -9 of merian-tiler while it works on a large input (a
-// 100,000-vertex ring): the previous output is untouched byte for byte, and
-// the next run removes the staging dir the killed one left.
+// A real kill -9 of merian-tiler while it works on a large input (twelve
+// 9,000-vertex rings, each under the vertex cap): the previous output is
+// untouched byte for byte, and the next run removes the staging dir the
+// killed one left.
 TEST(HostileRun, KillNineMidRunLeavesThePreviousOutput) {
   const std::string out = previous_output("kill9");
   const auto before = merian::test::files_of(out);
-  std::vector<std::pair<double, double>> ring;
-  for (int i = 0; i < 100000; ++i) {
-    const double a = 2 * M_PI * i / 100000.0, m = 200 + (i % 2) * 0.5;
-    ring.push_back({24.94 + m * std::cos(a) / 55600, 60.17 + m * std::sin(a) / 111320});
-  }
-  const std::string input = write_geojson(merian::test::fresh_dir("kill9-in"), "ring.geojson",
-                                          {building("ring", ring, {{"height", 10}})});
+  std::vector<nlohmann::json> rings;
+  for (int k = 0; k < 12; ++k)
+    rings.push_back(building("ring" + std::to_string(k), fringed_circle(9000, 24.94 + 0.01 * (k % 4), 60.17 + 0.005 * (k / 4), 200),
+                             {{"height", 10}}));
+  const std::string input = write_geojson(merian::test::fresh_dir("kill9-in"), "rings.geojson", rings);
   const pid_t pid = fork();
   if (pid == 0) {
     std::freopen("/dev/null", "w", stderr);

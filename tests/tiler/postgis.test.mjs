@@ -126,6 +126,17 @@ test('PostGIS tables tile like the GeoJSON files they were loaded from', { skip:
     // the report names the source without its password
     assert.deepEqual(fromTable.input.files, [conn.replace('password=secret', 'password=***')]);
   }
+  // A table that does not exist read as a layer without features (exit 0, an
+  // empty city): it is an input error (exit 105, tiler/include/merian/exit_codes.h)
+  // naming the table, and the previous output stays as it was.
+  const previous = path.join(dir, `${fixtures[0]}-pg`);
+  const before = filesOf(previous);
+  const missing = `PG:host=127.0.0.1 port=${port} user=merian password=secret dbname=merian tables=no_such_table`;
+  const r = spawnSync(tilerBin, [missing, '-q', '-o', previous], { encoding: 'utf8' });
+  assert.equal(r.status, 105, r.stderr);
+  assert.match(r.stderr, /password=\*\*\* dbname=merian tables=no_such_table: layer 'no_such_table' cannot be read: ERROR: +relation "no_such_table" does not exist/);
+  assert.ok(!r.stderr.includes('secret'), r.stderr);
+  assert.deepEqual(filesOf(previous), before);
 });
 
 after(() => {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "../../tiler/src/model/footprint_cap.h"
 #include "../../tiler/src/model/geometry2d.h"
 #include "../../tiler/src/model/skeleton.h"
 #include "merian/pipeline.h"
@@ -149,4 +150,53 @@ TEST(WorkBounds, SkeletonRefusesByCountsNotByTheClock) {
       }
     }
   }
+}
+
+// Issue: a 10^6-vertex ring took minutes in the later stages (linear, but
+// long). Over kMaxFootprintVertices a footprint is simplified to the cap
+// (Visvalingam–Whyatt) and repaired again: the result is under the cap,
+// still a simple polygon of about the same area, and the same every time.
+TEST(WorkBounds, VertexCapSimplifiesToTheCapTheSameWayEveryTime) {
+  std::vector<std::string> fallbacks;
+  // 200,000 vertices around a circle, radii alternating 200 m and 200.5 m
+  Ring big;
+  for (std::size_t i = 0; i < 200000; ++i) {
+    const double a = 2 * M_PI * static_cast<double>(i) / 200000.0, r = 200 + (i % 2) * 0.5;
+    big.push_back({r * std::cos(a), r * std::sin(a)});
+  }
+  big.push_back(big.front());
+  const auto polys = repair_footprint({big}, {}, RepairOptions{}, fallbacks);
+  ASSERT_EQ(polys.size(), 1u);
+  ASSERT_GT(footprint_vertices(polys), kMaxFootprintVertices);
+  const auto [outers, inners] = simplify_to_vertex_cap(polys, kMaxFootprintVertices);
+  ASSERT_EQ(outers.size(), 1u);
+  EXPECT_TRUE(inners.empty());
+  EXPECT_EQ(outers[0].size(), kMaxFootprintVertices + 1);  // closed: the first vertex again
+  const auto again = simplify_to_vertex_cap(polys, kMaxFootprintVertices);
+  ASSERT_EQ(again.first.size(), 1u);
+  ASSERT_EQ(again.first[0].size(), outers[0].size());
+  for (std::size_t i = 0; i < outers[0].size(); ++i)
+    ASSERT_TRUE(again.first[0][i].x == outers[0][i].x && again.first[0][i].y == outers[0][i].y) << i;
+  std::vector<std::string> fb2;
+  const auto capped = repair_footprint(outers, inners, RepairOptions{}, fb2);
+  ASSERT_EQ(capped.size(), 1u);
+  EXPECT_LE(footprint_vertices(capped), kMaxFootprintVertices);
+  EXPECT_EQ(ring_crossing(capped[0].outer), Meet::no);
+  EXPECT_NEAR(signed_area(capped[0].outer) / signed_area(polys[0].outer), 1.0, 0.002);
+
+  // 10,000 holes of 4 vertices: not even a triangle each fits, so the holes
+  // of least area go first; the shell stays
+  std::vector<Ring> holes;
+  for (int i = 0; i < 100; ++i)
+    for (int j = 0; j < 100; ++j) holes.push_back(square(5 + 10 * i, 5 + 10 * j, (i + j) % 3 == 0 ? 3 : 2));
+  const auto holed = repair_footprint({square(0, 0, 1000)}, holes, RepairOptions{}, fallbacks);
+  ASSERT_EQ(holed[0].holes.size(), 10000u);
+  const auto [o2, i2] = simplify_to_vertex_cap(holed, kMaxFootprintVertices);
+  ASSERT_EQ(o2.size(), 1u);
+  EXPECT_EQ(o2[0].size(), 5u);
+  std::size_t n = o2[0].size() - 1;
+  for (const auto& h : i2) n += h.size() - 1;
+  EXPECT_LE(n, kMaxFootprintVertices);
+  EXPECT_EQ(i2.size(), kMaxFootprintVertices / 3 - 1);  // cap / 3 rings, the shell one of them
+  for (const auto& h : i2) EXPECT_GE(std::fabs(signed_area(h)), 4.5 - 1e-6);  // of the 3 m squares (9 m², 4.5 as triangles)
 }

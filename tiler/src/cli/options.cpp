@@ -31,7 +31,7 @@ const std::vector<Opt>& table() {
       {"Output", "output", 'o', "DIR", "output directory (tileset.json, tiles/, report.json); replaced atomically",
        [](CliArgs& a, const std::string& s, const fs::path&) { a.tiler.output = s; return std::string(); }},
       {"Output", "allow-shrink", 0, nullptr,
-       "replace a previous output even with an empty result or fewer than 90 % of its buildings_out",
+       "replace a previous output even with an empty result or fewer than 90 % of its buildings with geometry",
        [](CliArgs& a, const std::string&, const fs::path&) { a.tiler.allow_shrink = true; return std::string(); }},
       {"Tiling", "max-features-per-tile", 0, "N", "split a quadtree node holding more buildings",
        num(1, 65535, &O::partition, &PartitionOptions::max_features_per_tile),

@@ -51,6 +51,28 @@ std::string shown(const std::string& path) {
   return out;
 }
 
+// GDAL's first error since the last reset (later ones follow from it: a
+// missing PG table's "relation does not exist", then "cursor does not
+// exist"), as one line of a message: its first line, trimmed, the password
+// hidden (a PG: message may quote the connection string).
+std::string& first_gdal_error() {
+  thread_local std::string first;
+  return first;
+}
+void CPL_STDCALL keep_first_error(CPLErr cls, CPLErrorNum, const char* msg) {
+  if (cls >= CE_Failure && first_gdal_error().empty() && msg) first_gdal_error() = msg;
+}
+std::string gdal_reason() {
+  std::string s = shown(first_gdal_error().empty() ? CPLGetLastErrorMsg() : first_gdal_error());
+  s = s.substr(0, s.find('\n'));
+  const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t\r");
+  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
+}
+void reset_gdal_errors() {
+  CPLErrorReset();
+  first_gdal_error().clear();
+}
+
 }  // namespace
 
 Result<SourceData> read_ogr(const std::string& source) {
@@ -58,14 +80,13 @@ Result<SourceData> read_ogr(const std::string& source) {
   GDALAllRegister();
   // GDAL's own warnings (e.g. "Non closed ring detected") are not errors of
   // the run: repair names what it fixed, per building, in the report.
-  CPLPushErrorHandler(CPLQuietErrorHandler);
+  CPLPushErrorHandler(keep_first_error);
   struct Pop { ~Pop() { CPLPopErrorHandler(); } } pop;
-  CPLErrorReset();
+  reset_gdal_errors();
   std::unique_ptr<GDALDataset> ds(
       GDALDataset::Open(source.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
   if (!ds) {
-    // GDAL's reason (e.g. where a truncated GeoJSON ends); a PG: message may quote the connection string
-    const std::string why = shown(CPLGetLastErrorMsg());
+    const std::string why = gdal_reason();  // e.g. that a GeoJSON ends early
     return Result<SourceData>::failure(path + ": cannot open as a vector data source" + (why.empty() ? "" : " (" + why + ")"));
   }
   if (ds->GetLayerCount() == 0)
@@ -80,6 +101,10 @@ Result<SourceData> read_ogr(const std::string& source) {
     if (const OGRSpatialReference* srs = layer->GetSpatialRef(); srs && !srs->IsSame(&wgs84))
       ct.reset(OGRCreateCoordinateTransformation(srs, &wgs84));
     const std::string lname = ds->GetLayerCount() > 1 ? std::string(layer->GetName()) + "/" : "";
+    // a layer that fails while it is read (PG: a table in tables= that does
+    // not exist reads as a layer without features) is an input error, not an
+    // empty city
+    reset_gdal_errors();
     for (auto& f : *layer) {
       SourceBuilding b;
       const int idf = f->GetFieldIndex("id");
@@ -103,6 +128,8 @@ Result<SourceData> read_ogr(const std::string& source) {
       }
       out.buildings.push_back(std::move(b));
     }
+    if (CPLGetLastErrorType() >= CE_Failure)
+      return Result<SourceData>::failure(path + ": layer '" + layer->GetName() + "' cannot be read: " + gdal_reason());
   }
   return Result<SourceData>::success(std::move(out));
 }

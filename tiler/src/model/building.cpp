@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <unordered_map>
 
+#include "footprint_cap.h"
 #include "geometry2d.h"
 #include "merian/pipeline.h"
 
@@ -27,6 +28,11 @@ Building build_building(const SourceBuilding& src, const Frame& frame, const Rep
   for (std::size_t i = 0; i < outers.size(); ++i) to_enu(frame, src.outers[i], outers[i]);
   for (std::size_t i = 0; i < inners.size(); ++i) to_enu(frame, src.inners[i], inners[i]);
   b.footprint = repair_footprint(outers, inners, ropt, b.fallbacks);
+  if (footprint_vertices(b.footprint) > kMaxFootprintVertices) {
+    b.fallbacks.emplace_back("footprint_vertex_cap");
+    const auto [capped_outers, capped_inners] = simplify_to_vertex_cap(b.footprint, kMaxFootprintVertices);
+    b.footprint = repair_footprint(capped_outers, capped_inners, ropt, b.fallbacks);
+  }
   if (b.footprint.empty()) {
     b.fallbacks.emplace_back("no_footprint");
     // keep a partition point: the mean of whatever vertices there were

@@ -4,20 +4,33 @@
 #pragma once
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "merian/result.h"
 
 namespace merian {
 
-// The share of the previous output's buildings_out a run must reach to
-// replace it without --allow-shrink.
+// The share of the previous output's buildings a run must reach to replace
+// it without --allow-shrink.
 inline constexpr double kMinKeptShare = 0.9;
+// How many buildings without geometry a refusal names.
+inline constexpr std::size_t kNamedWithoutGeometry = 3;
 
-// Fails, naming both counts, when `target` holds a previous output (its
-// report.json) and the new result has no buildings, or fewer than
-// kMinKeptShare of the previous buildings_out; `allow` lifts both. A target
-// without a previous output (missing, empty, no readable report.json with
-// counts.buildings_out) takes any result.
-Result<bool> check_replacement(const std::string& target, std::size_t buildings_out, bool allow);
+// What the guard compares: buildings that have triangles, not rows (a run
+// whose rows all parse but whose outlines all fail is as empty as no input).
+struct ReplacementCounts {
+  std::size_t with_geometry = 0;  // report.json counts.buildings_with_geometry
+  std::size_t buildings_out = 0;  // rows; compared when the previous report predates buildings_with_geometry
+  // "ID (reason)" of input buildings without geometry (refused at reading,
+  // or no outline left after repair), by id; the first few are named
+  std::vector<std::string> without_geometry;
+};
+
+// Fails, naming both counts and the first buildings without geometry, when
+// `target` holds a previous output (its report.json) and the new result has
+// no building with geometry, or fewer than kMinKeptShare of the previous
+// count; `allow` lifts both. A target without a previous output (missing,
+// empty, no readable report.json with counts) takes any result.
+Result<bool> check_replacement(const std::string& target, const ReplacementCounts& n, bool allow);
 
 }  // namespace merian

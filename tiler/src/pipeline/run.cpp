@@ -224,6 +224,32 @@ Result<TerrainCounts> write_terrain(TerrainNode& root, const Ground& ground, con
   return R::success(n);
 }
 
+// The shrink guard's view of the run: the buildings with geometry, and the
+// input buildings without (refused at reading, or no outline or triangles
+// left) with their reasons, by id. An outline represented by its parts has
+// its geometry in them and is not named.
+ReplacementCounts replacement_counts(std::size_t with_geometry, const RunCounts& counts, const std::vector<Building>& buildings,
+                                     const std::vector<uint32_t>& without_geometry,
+                                     const std::map<uint32_t, std::vector<std::string>>& extra,
+                                     const std::vector<Incomplete>& incomplete) {
+  ReplacementCounts n;
+  n.with_geometry = with_geometry;
+  n.buildings_out = counts.buildings_out;
+  std::vector<std::pair<std::string, std::string>> named;
+  for (const auto& i : incomplete) named.emplace_back(i.id, i.reason);
+  for (uint32_t b : without_geometry) {
+    std::vector<std::string> why = buildings[b].fallbacks;
+    if (std::find(why.begin(), why.end(), "represented_by_parts") != why.end()) continue;
+    if (auto it = extra.find(b); it != extra.end()) why.insert(why.end(), it->second.begin(), it->second.end());
+    std::string s;
+    for (const auto& w : why) s += (s.empty() ? "" : ",") + w;
+    named.emplace_back(buildings[b].source_id, s.empty() ? "no geometry" : s);
+  }
+  std::sort(named.begin(), named.end());
+  for (const auto& [id, why] : named) n.without_geometry.push_back(id + " (" + why + ")");
+  return n;
+}
+
 }  // namespace
 
 Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) {
@@ -298,6 +324,8 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   for (uint32_t b : P.orphans)
     incomplete.push_back({buildings[b].source_id, "no geometry, and no building with geometry in its shard cell to join"});
   std::map<uint32_t, std::vector<std::string>> extra;
+  std::vector<uint32_t> without_geometry;
+  std::vector<bool> placed(buildings.size(), false);
   for (std::size_t i = 0; i < leaves.size(); ++i) {
     LeafOut& o = outs[i];
     TileNode& leaf = *leaves[i];
@@ -306,6 +334,7 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
     leaf.max_height = o.max_height;
     model_ms += o.stats.model_ms, derive_ms += o.stats.derive_ms, encode_ms += o.encode_ms;
     for (auto& [b, why] : o.extra_fallbacks) extra[b].push_back(why);
+    for (uint32_t b : leaf.buildings) placed[b] = true;
     if (!o.error.empty()) {
       // a tile that cannot be encoded: its buildings are reported, not lost;
       // the leaf keeps its place in the tileset without content
@@ -319,6 +348,13 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
     counts.shadow.casters += o.stats.shadow.casters, counts.shadow.repaired += o.stats.shadow.repaired;
     counts.shadow.left_out += o.stats.shadow.left_out, counts.shadow.quads += o.stats.shadow.quads;
     counts.buildings_out += leaf.buildings.size();
+    // a row without triangles: no footprint left after repair, or not even its hull extruded (build_tile)
+    for (uint32_t b : leaf.buildings) {
+      const auto it = extra.find(b);
+      if (buildings[b].footprint.empty() ||
+          (it != extra.end() && std::find(it->second.begin(), it->second.end(), "no_geometry") != it->second.end()))
+        without_geometry.push_back(b);
+    }
     if (auto w = dir.value->write(tile_uri(leaf), o.glb.data(), o.glb.size()); !w.ok())
       return fail(RunError::write, w.errors.front());
     std::vector<uint8_t>().swap(o.glb);
@@ -430,6 +466,12 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   timings["total"] = ms_since(t_start);
   if (terrain.size > 0) timings["terrain"] = terrain_ms;
   json report = make_report(opt, P.source.inputs, P.frame, counts, fallbacks, incomplete, P.invalid_tags, timings);
+  const std::size_t with_geometry = counts.buildings_out - without_geometry.size();
+  // buildings no leaf holds are named too: the partition places footprint-less
+  // rows beside buildings with a footprint, so when none has one they get no tile
+  for (uint32_t b = 0; b < buildings.size(); ++b)
+    if (!placed[b]) without_geometry.push_back(b);
+  report["counts"]["buildings_with_geometry"] = with_geometry;
   if (opt.ground.enabled) report["ground"] = ground_report(ground, ground_tiles.size());
   if (opt.shard.enabled()) report["shard"] = shard_report(opt, P.shard_cells, leaves.empty());
   // the work bounds (roof_skeleton_bounded) give the same roofs on any
@@ -455,7 +497,10 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
                         {"terrain_skirt", terrain_counts.skirt}};
   }
   if (auto w = dir.value->write("report.json", canonical_json(report)); !w.ok()) return fail(RunError::write, w.errors.front());
-  if (auto g = check_replacement(opt.output, counts.buildings_out, opt.allow_shrink); !g.ok())
+  if (auto g = check_replacement(
+          opt.output, replacement_counts(with_geometry, counts, buildings, without_geometry, extra, incomplete),
+          opt.allow_shrink);
+      !g.ok())
     return fail(RunError::shrink, g.errors.front());
   if (auto c = dir.value->commit(); !c.ok()) return fail(RunError::write, c.errors.front());
   stage("write", leaves.size()).report(leaves.size(), totals.buildings_total);
