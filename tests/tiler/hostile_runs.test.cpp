@@ -425,13 +425,14 @@ TEST(HostileRun, KillNineMidRunLeavesThePreviousOutput) {
   const pid_t pid = fork();
   if (pid == 0) {
     std::freopen("/dev/null", "w", stderr);
-    execl(MERIAN_TILER_BIN, MERIAN_TILER_BIN, input.c_str(), "-q", "--allow-shrink", "-o", out.c_str(), nullptr);
+    // LoD1: the prisms' walls make the large output; roofs would only lengthen the stages before it
+    execl(MERIAN_TILER_BIN, MERIAN_TILER_BIN, input.c_str(), "-q", "--lod1", "--allow-shrink", "-o", out.c_str(), nullptr);
     _exit(97);
   }
   ASSERT_GT(pid, 0);
   // kill it once its staging dir exists (the run is past reading and repair)
   bool staged = false;
-  for (int i = 0; i < 600 && !staged; ++i) {
+  for (int i = 0; i < 1800 && !staged; ++i) {  // 90 s: the suite runs it beside other tests
     staged = !leftovers(out).empty();
     if (!staged) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
