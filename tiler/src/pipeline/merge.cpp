@@ -300,7 +300,10 @@ Result<MergeOutcome> merge_shards(const std::string& out_dir, const std::vector<
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   json report = merged_report(shards, ms);
   if (auto w = dir.value->write("report.json", canonical_json(report)); !w.ok()) return refuse(MergeError::write, w.errors.front());
-  if (auto g = check_replacement(out_dir, report["counts"]["buildings_out"].get<std::size_t>(), allow_shrink); !g.ok())
+  ReplacementCounts n;  // the shares' counts summed (merged_report)
+  n.buildings_out = report["counts"]["buildings_out"].get<std::size_t>();
+  n.with_geometry = report["counts"].value("buildings_with_geometry", n.buildings_out);
+  if (auto g = check_replacement(out_dir, n, allow_shrink); !g.ok())
     return refuse(MergeError::shrink, g.errors.front());
   if (auto c = dir.value->commit(); !c.ok()) return refuse(MergeError::write, c.errors.front());
   res.value->report = std::move(report);
