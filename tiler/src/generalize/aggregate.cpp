@@ -208,8 +208,10 @@ GenLevel generalize_level(const std::vector<Building>& bs, const std::vector<uin
     // own extent, not by the distance to the next block.
     // Only what can raise the error is measured (the value is the same): a
     // building whose capped distance (its extent) is not above the error so
-    // far, or that the depiction covers whole (distance 0: one covered_by
-    // test against the depicted polygons its box meets) is not sampled.
+    // far is not sampled. (A covered_by test to skip the buildings the
+    // depiction covers cost more than the sampling it saved: Boost's areal
+    // relate computes all turns, rescaled — Helsinki 2 x 2, 16,400 vs 12,090
+    // perf samples for the run.)
     const double step = std::max(tol / 4, 0.25);
     double e = directed_hausdorff(depicted, original, step);
     const Multi shown = to_bg(depicted);
@@ -223,8 +225,6 @@ GenLevel generalize_level(const std::vector<Building>& bs, const std::vector<uin
       }
       const Multi own = to_bg(bs[i].footprint);
       if (own.empty()) continue;
-      const Multi near = shown_set.meeting(bg::return_envelope<Box2>(own));
-      if (!near.empty() && bg::covered_by(own, near)) continue;
       e = std::min(directed_sampled(own, shown_set, step, e, extent), extent);
     }
     out.error_xy = std::max(out.error_xy, e);

@@ -32,15 +32,6 @@ double PolygonSet::distance(const Pt& p) const {
   return best;
 }
 
-Multi PolygonSet::meeting(const Box2& b) const {
-  std::vector<std::pair<Box2, std::size_t>> hits;
-  tree_.query(bgi::intersects(b), std::back_inserter(hits));
-  std::sort(hits.begin(), hits.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
-  Multi out;
-  for (const auto& h : hits) out.push_back(polys_[h.second]);
-  return out;
-}
-
 double directed_sampled(const Multi& from, const PolygonSet& to, double step, double floor, double cap) {
   // The distance to a set is 1-Lipschitz: a sample `t` metres along the
   // boundary from one at distance d is at most d + t away, so where that

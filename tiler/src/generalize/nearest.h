@@ -21,8 +21,6 @@ class PolygonSet {
   bool empty() const { return polys_.empty(); }
   // 0 inside or on a polygon
   double distance(const Pt& p) const;
-  // the polygons whose boxes meet `b`, in the set's order
-  Multi meeting(const Box2& b) const;
 
  private:
   const Multi& polys_;
