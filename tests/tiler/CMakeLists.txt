@@ -22,6 +22,7 @@ gtest_discover_tests(merian_shadow_volumes_test)
 # Unit tests per stage and end-to-end runs on fixtures (tests/data) and on
 # the Helsinki extract.
 file(GLOB MERIAN_TILER_STAGE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stage_*.test.cpp)
+list(REMOVE_ITEM MERIAN_TILER_STAGE_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/stage_levels.test.cpp)
 add_executable(merian_tiler_test ${MERIAN_TILER_STAGE_TESTS} metadata_conformance.test.cpp metadata_conformance.cpp
   test_meshes.cpp run_helpers.cpp test_dem.cpp)
 target_link_libraries(merian_tiler_test PRIVATE merian_tiler_core merian_roof_accuracy GTest::gtest_main)
@@ -32,6 +33,21 @@ target_compile_definitions(merian_tiler_test PRIVATE
 add_dependencies(merian_tiler_test merian-tiler)
 merian_target(merian_tiler_test)
 gtest_discover_tests(merian_tiler_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+
+# Generalized levels on a 2 × 2 Helsinki: the city is tiled once, by the fixture
+# levels_city, for every Levels.* case (its own main takes --tile-city=DIR).
+add_executable(merian_levels_test stage_levels.test.cpp run_helpers.cpp metadata_conformance.cpp test_meshes.cpp)
+target_link_libraries(merian_levels_test PRIVATE merian_tiler_core GTest::gtest)
+target_compile_definitions(merian_levels_test PRIVATE
+  MERIAN_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../data"
+  MERIAN_HELSINKI_PBF="${CMAKE_CURRENT_SOURCE_DIR}/../../data/osm/Helsinki.osm.pbf"
+  MERIAN_TILER_BIN="$<TARGET_FILE:merian-tiler>")
+merian_target(merian_levels_test)
+set(MERIAN_LEVELS_CITY ${CMAKE_CURRENT_BINARY_DIR}/levels-city)
+add_test(NAME levels_city COMMAND merian_levels_test --tile-city=${MERIAN_LEVELS_CITY})
+set_tests_properties(levels_city PROPERTIES FIXTURES_SETUP levels_city TIMEOUT 600)
+gtest_discover_tests(merian_levels_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300
+  FIXTURES_REQUIRED levels_city ENVIRONMENT MERIAN_LEVELS_CITY=${MERIAN_LEVELS_CITY})
 
 add_executable(merian_cli_test option_table.test.cpp)
 target_link_libraries(merian_cli_test PRIVATE merian_cli GTest::gtest_main)

@@ -6,7 +6,10 @@
 // between runs.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <set>
@@ -21,28 +24,58 @@ namespace fs = std::filesystem;
 namespace {
 
 struct City {
-  std::string pbf, dir, flat_dir;
+  std::string pbf, dir, flat_dir, again_dir;
   json tileset;
 };
 
-// Tiled once for all tests of this file (the run is the expensive part).
+// The three runs every test of this file reads: the city generalized, the same
+// without --generalize, and the generalized run again (determinism). Tiling is
+// the expensive part, so ctest runs it once as the fixture `levels_city`
+// (`merian_levels_test --tile-city=DIR`, tests/tiler/CMakeLists.txt) and hands
+// DIR to every case through MERIAN_LEVELS_CITY; run alone, the binary tiles
+// into a fresh directory of its own.
+City paths(const std::string& base) {
+  City c;
+  c.pbf = base + "/city.osm.pbf";
+  c.dir = base + "/tiles";
+  c.flat_dir = base + "/flat";
+  c.again_dir = base + "/again";
+  return c;
+}
+
+TilerOptions options(const City& c, const std::string& out, bool generalize) {
+  TilerOptions opt;
+  opt.inputs = {c.pbf};
+  opt.output = out;
+  opt.roofs.skeleton_workers = 2;
+  opt.generalize.enabled = generalize;
+  return opt;
+}
+
+// Tiles the city into base; the empty file `complete` says all three runs succeeded.
+bool tile_city(const std::string& base) {
+  fs::remove_all(base);
+  fs::create_directories(base);
+  const City c = paths(base);
+  if (!replicate_osm(MERIAN_HELSINKI_PBF, c.pbf, ReplicateOptions{2, 0.05}).ok()) return false;
+  for (const auto& [out, generalize] : {std::pair{c.dir, true}, {c.flat_dir, false}, {c.again_dir, true}}) {
+    auto r = run_tiler(options(c, out, generalize));
+    for (const auto& e : r.errors) std::fprintf(stderr, "%s: %s\n", out.c_str(), e.c_str());
+    if (!r.errors.empty()) return false;
+  }
+  std::ofstream(base + "/complete");
+  return true;
+}
+
 const City& city() {
   static City c = [] {
-    City c;
-    const std::string base = test::fresh_dir("levels");
-    fs::create_directories(base);
-    c.pbf = base + "/city.osm.pbf";
-    EXPECT_TRUE(replicate_osm(MERIAN_HELSINKI_PBF, c.pbf, ReplicateOptions{2, 0.05}).ok());
-    TilerOptions opt;
-    opt.inputs = {c.pbf};
-    opt.output = c.dir = base + "/tiles";
-    opt.roofs.skeleton_workers = 2;
-    opt.generalize.enabled = true;
-    auto r = run_tiler(opt);
-    EXPECT_TRUE(r.errors.empty()) << (r.errors.empty() ? "" : r.errors.front());
-    opt.output = c.flat_dir = base + "/flat";
-    opt.generalize.enabled = false;
-    EXPECT_TRUE(run_tiler(opt).errors.empty());
+    const char* given = std::getenv("MERIAN_LEVELS_CITY");
+    const std::string base = given ? given : test::fresh_dir("levels");
+    if (!given) {
+      EXPECT_TRUE(tile_city(base));
+    }
+    EXPECT_TRUE(fs::exists(base + "/complete")) << base << ": the fixture levels_city did not finish";
+    City c = paths(base);
     c.tileset = test::read_back(c.dir).tileset;
     return c;
   }();
@@ -202,14 +235,15 @@ TEST(Levels, LeavesUnchangedAndRunsByteIdentical) {
   EXPECT_GT(leaves, 4u);
   EXPECT_GT(gen.size(), flat.size());  // plus the inner tiles
   // a second run: every file byte-identical except the report's timings
-  TilerOptions opt;
-  opt.inputs = {c.pbf};
-  opt.output = fs::path(c.dir).parent_path().string() + "/again";
-  opt.roofs.skeleton_workers = 2;
-  opt.generalize.enabled = true;
-  ASSERT_TRUE(run_tiler(opt).errors.empty());
-  const auto again = test::files_of(opt.output);
+  const auto again = test::files_of(c.again_dir);
   ASSERT_EQ(again.size(), gen.size());
   for (const auto& [path, bytes] : gen)
     if (path != "report.json") EXPECT_EQ(again.at(path), bytes) << path;
+}
+
+int main(int argc, char** argv) {
+  const std::string flag = "--tile-city=";
+  if (argc == 2 && std::string(argv[1]).rfind(flag, 0) == 0) return tile_city(std::string(argv[1]).substr(flag.size())) ? 0 : 1;
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
 }
