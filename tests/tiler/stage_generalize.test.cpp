@@ -189,6 +189,42 @@ TEST(Aggregate, BlocksTouchingAtAPointArePartedIntoClosedSolids) {
   EXPECT_GT(c.volume, 0);
 }
 
+// Four 30 m houses 15 m apart in one block (tests/data/tiler/all_landmark_cell.osm,
+// as the tiler places them): Boost 1.74's shrinking of the grown block lost
+// one to three of them at 7 % of the tolerances near 0.28 m. A closing keeps
+// every house; the measured error stays near the pixel.
+TEST(Aggregate, ClosingKeepsEveryBuildingOfABlock) {
+  const std::vector<std::vector<Vec2>> rings = {
+      {{-87.55761530833297, 12.507380868694586}, {-57.53881341255105, 12.506787106587982},
+       {-57.538342373495098, 42.533135365865419}, {-87.556898521400754, 42.533729123264351}},
+      {{-42.529412462585015, 12.506582357293599}, {-12.510610560206237, 12.506357123355686},
+       {-12.510508142734531, 42.532705385814907}, {-42.529064297354317, 42.53293061865655}},
+      {{-87.556539994446553, 57.552474462455493}, {-57.538106766010536, 57.55188070774372},
+       {-57.537635724984519, 87.578230810574311}, {-87.555823204699877, 87.578824560237621}},
+      {{-42.528890149695457, 57.551675961469613}, {-12.510456914697777, 57.551450729594634},
+       {-12.510354496719053, 87.577800835751972}, {-42.528541983098677, 87.57802606573847}}};
+  std::vector<Building> bs;
+  for (const auto& r : rings) {
+    Building b = box("house" + std::to_string(bs.size()), 0, 0, 1, 1, 7.5);
+    b.footprint = {{r, {}}};
+    b.area = 900;
+    b.centroid = {(r[0].x + r[2].x) / 2, (r[0].y + r[2].y) / 2};
+    bs.push_back(b);
+  }
+  CellMap one_block;
+  one_block.cell_of = {0, 0, 0, 0};
+  one_block.cells = 1;
+  int lost = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double tol = 0.28 + k * 1e-6;
+    const GenLevel g = generalize_level(bs, all(bs), one_block, tol);
+    ASSERT_EQ(g.solids.size(), 1u);
+    lost += g.solids[0].footprint.size() < 4;
+    EXPECT_LT(g.error_xy, 3 * tol) << tol;
+  }
+  EXPECT_EQ(lost, 0);
+}
+
 TEST(Aggregate, TowerStaysItsOwnSolid) {
   std::vector<Building> bs = {box("low1", 10, 10, 40, 40, 10), box("low2", 41, 10, 80, 40, 12), box("tower", 50, 60, 60, 70, 80)};
   const GenLevel g = level_on_grid(bs, 1.0);

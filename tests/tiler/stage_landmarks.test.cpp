@@ -3,9 +3,14 @@
 // overlapping nothing becomes a building of its own. Fixture:
 // tests/data/tiler/cityjson_landmarks.city.json over cityjson_small.city.json
 // (TOWER: 10×10×40 m LoD3 part over B2; "B3" by id, 8×6×12 m; FAR: 5×5×5 m).
+// A street block whose every building is a landmark, through every level
+// (tests/data/tiler/all_landmark_cell.osm).
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <functional>
+#include <set>
+#include <sstream>
 
 #include "merian/tiler.h"
 #include "run_helpers.h"
@@ -71,4 +76,78 @@ TEST(Landmarks, OptionIsInTheTable) {
   pclose(p);
   EXPECT_NE(help.find("--landmarks FILE"), std::string::npos);
   EXPECT_NE(help.find("CityJSON"), std::string::npos);
+}
+
+// tests/data/tiler/all_landmark_cell.osm: streets every 100 m close four
+// blocks; the south-west one holds a church, a chapel and a museum (all
+// landmarks by config/landmarks.json), each other block four 30 m houses 15 m
+// apart. With two features per tile the landmark block is an inner tile of
+// landmarks alone, above three leaves.
+TEST(Landmarks, CellOfLandmarksOnlyKeepsThemAtEveryLevel) {
+  TilerOptions opt;
+  opt.inputs = {data + "all_landmark_cell.osm"};
+  opt.output = test::fresh_dir("all_landmark_cell");
+  opt.roofs.skeleton_workers = 0;
+  opt.partition.max_features_per_tile = 2;
+  opt.generalize.enabled = true;
+  auto r = run_tiler(opt);
+  ASSERT_TRUE(r.ok()) << (r.errors.empty() ? "" : r.errors.front());
+  const auto back = test::read_back(opt.output);
+  for (const auto& e : back.errors) ADD_FAILURE() << e;
+  EXPECT_EQ(back.features_not_closed, 0u);
+  EXPECT_EQ(back.report["generalization"]["landmark_tier"], 3);
+  const std::set<std::string> landmarks = {"way/1007", "way/1008", "way/1009"};
+
+  using json = nlohmann::json;
+  auto props = [&](const json& t) {
+    auto tile = read_glb_file(opt.output + "/" + t["content"]["uri"].get<std::string>());
+    EXPECT_TRUE(tile.ok());
+    return tile.ok() ? tile.value->properties["properties"] : json::object();
+  };
+  std::function<void(const json&, std::set<std::string>&)> below = [&](const json& t, std::set<std::string>& ids) {
+    if (!t.contains("children")) {
+      const json p = props(t);
+      for (const auto& s : p["source_id"]) ids.insert(s.get<std::string>());
+      return;
+    }
+    for (const auto& k : t["children"])
+      if (k.contains("content") && k["content"]["uri"].get<std::string>().rfind("tiles/ground/", 0) != 0) below(k, ids);
+  };
+  int landmark_only = 0;
+  std::function<void(const json&, double)> visit = [&](const json& t, double parent_error) {
+    if (!t.contains("content") || t["content"]["uri"].get<std::string>().rfind("tiles/ground/", 0) == 0) return;
+    const double e = t["geometricError"].get<double>();
+    EXPECT_LE(e, parent_error);
+    if (!t.contains("children")) return;
+    std::set<std::string> ids;
+    below(t, ids);
+    // each building below is a member of exactly one solid; a landmark is its own
+    const json p = props(t);
+    std::multiset<std::string> members;
+    for (std::size_t f = 0; f < p["members"].size(); ++f) {
+      std::stringstream in(p["members"][f].get<std::string>());
+      std::vector<std::string> ms;
+      for (std::string m; std::getline(in, m, ',');) ms.push_back(m);
+      members.insert(ms.begin(), ms.end());
+      if (landmarks.count(p["source_id"][f].get<std::string>())) {
+        EXPECT_EQ(ms, std::vector<std::string>{p["source_id"][f].get<std::string>()});
+        EXPECT_FALSE(p["landmark"][f].get<std::string>().empty());
+      }
+    }
+    for (const auto& id : ids) EXPECT_EQ(members.count(id), 1u) << id << " in " << t["content"]["uri"];
+    EXPECT_EQ(members.size(), ids.size()) << t["content"]["uri"];
+    // the measured error: a 30 m house lost from its block would count its
+    // half-diagonal, 21 m; here only the roofs (3 m) go (the root also takes
+    // the ground subtree's error, the tallest building)
+    if (&t != &back.tileset["root"]) EXPECT_LT(e, 3.0) << t["content"]["uri"];
+    bool all_landmarks = true;
+    for (const auto& id : ids) all_landmarks = all_landmarks && landmarks.count(id);
+    if (all_landmarks) {
+      ++landmark_only;
+      EXPECT_EQ(p["source_id"].size(), ids.size());  // nothing merged: one solid per landmark
+    }
+    for (const auto& k : t["children"]) visit(k, e);
+  };
+  visit(back.tileset["root"], back.tileset["geometricError"].get<double>());
+  EXPECT_EQ(landmark_only, 1);
 }

@@ -39,6 +39,25 @@ Multi buffered(const Multi& m, double d) {
   return out;
 }
 
+// Closing by r (grow, then shrink). Boost 1.74's negative buffer of a
+// multipolygon can lose a whole polygon (four 30 m houses of one block at
+// r = 0.28 m: three came back, tests/data/tiler/all_landmark_cell.osm). A
+// closing contains what it closes, so a grown polygon with nothing left of it
+// is shrunk alone, or else keeps the footprints it grew from.
+Multi closing(const Multi& m, double r) {
+  const Multi grown = buffered(m, r);
+  Multi out = buffered(grown, -r);
+  for (const auto& g : grown) {
+    if (bg::intersects(g, out)) continue;  // grown polygons are disjoint: its own part is there
+    Multi alone = buffered(Multi{g}, -r);
+    if (alone.empty())
+      for (const auto& q : m)
+        if (bg::within(q, g)) alone.push_back(q);
+    out.insert(out.end(), alone.begin(), alone.end());
+  }
+  return out;
+}
+
 double half_diagonal(const std::vector<Polygon>& polys) {
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
   for (const auto& p : polys)
@@ -180,7 +199,7 @@ GenLevel generalize_level(const std::vector<Building>& bs, const std::vector<uin
         parts.push_back(to_bg(bs[i].footprint));
         ba += bs[i].area, bh += bs[i].area * mean_height(bs[i]);
       }
-      const Multi closed = buffered(buffered(union_all(std::move(parts)), tol), -tol);
+      const Multi closed = closing(union_all(std::move(parts)), tol);
       Multi opened = buffered(buffered(closed, -tol / 2), tol / 2);
       // opening takes thin parts off blocks; a whole narrow building of at
       // least a pixel's area stays as it was closed (a row house 5 m wide is
