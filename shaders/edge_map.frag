@@ -45,13 +45,13 @@ void main() {
     // Ground features (surface tag >= 3) border where the class changes: the
     // street network reads as one area and ground tile seams draw nothing;
     // elsewhere every feature (and drawable) has its outline.
-    float sq = texelFetch(u_normal, q[i], 0).w;
-    if (s > 3.5 || sq > 3.5) {
-      if (abs(s - sq) > 0.5) edge = 1.0;
+    vec4 nq = texelFetch(u_normal, q[i], 0);  // one fetch for the normal and the tag
+    if (s > 3.5 || nq.w > 3.5) {
+      if (abs(s - nq.w) > 0.5) edge = 1.0;
     } else if (texelFetch(u_feature, q[i], 0).xy != f) {
       edge = 1.0;
     }
-    if (geo && r > 0.0 && 1.0 - dot(n, texelFetch(u_normal, q[i], 0).xyz) > u_normal_threshold) edge = 1.0;
+    if (geo && r > 0.0 && 1.0 - dot(n, nq.xyz) > u_normal_threshold) edge = 1.0;
   }
   // Second differences: zero on planes seen head-on, large at depth steps.
   float lap = max(abs(dq[0] + dq[1] - 2.0 * d), abs(dq[2] + dq[3] - 2.0 * d));

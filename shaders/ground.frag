@@ -37,6 +37,18 @@ uniform float u_hatch_angle;       // degrees from east
 layout(location = 0) out vec4 o_lit;
 layout(location = 1) out float o_depth;
 
+// Soft ground shadows' taps (constants, so both GL implementations take the same
+// ones): 8 texels on a ring of 6 px that find the nearest caster's height, and 16
+// points of a golden-angle spiral over the unit disc, sqrt((i + 0.5) / 16) ×
+// (cos, sin)(i × 2.3999632).
+const ivec2 RING[8] = ivec2[8](ivec2(6, 0), ivec2(4, 4), ivec2(0, 6), ivec2(-4, 4),
+                               ivec2(-6, 0), ivec2(-4, -4), ivec2(0, -6), ivec2(4, -4));
+const vec2 SPIRAL[16] = vec2[16](
+  vec2(0.1767767, 0.0), vec2(-0.2257722, 0.2068259), vec2(0.0345580, -0.3937712), vec2(0.2845714, 0.3711726),
+  vec2(-0.5222232, -0.0923737), vec2(0.4946953, -0.3146848), vec2(-0.1654653, 0.6155252), vec2(-0.3155620, -0.6075941),
+  vec2(0.6846423, 0.2500297), vec2(-0.7122559, 0.2940094), vec2(0.3433542, -0.7337287), vec2(0.2537305, 0.8089319),
+  vec2(-0.7647468, -0.4431843), vec2(0.8971336, -0.1972341), vec2(-0.5475056, 0.7787732), vec2(-0.1264883, -0.9760895));
+
 // Window coordinates (pixels) of a point of the ground plane z = 0.
 vec2 groundToScreen(vec2 g) {
   vec4 c = u_projection * (u_view * vec4(g, 0.0, 1.0));
@@ -75,23 +87,26 @@ float groundShadow(ivec2 p, vec2 g, float volume) {
     // visible fraction of a sun disc of angular radius softness × sin(elevation)
     // (tests/server/render_shadow.test.cpp "SoftPenumbra").
     float h = cov.g;
-    for (int i = 0; i < 8; ++i) {
-      float ang = float(i) * 0.7853982;
-      h = max(h, texelFetch(u_ground_shadow, p + ivec2(6.0 * vec2(cos(ang), sin(ang))), 0).g);
-    }
+    for (int i = 0; i < 8; ++i) h = max(h, texelFetch(u_ground_shadow, p + RING[i], 0).g);
+    // No caster point near: every tap would land on g itself, so the average is
+    // the coverage at p (most ground pixels: the 16 taps only where a shadow is near).
+    if (h <= 0.0) return max(volume, step(0.5, cov.r));
     vec3 l = normalize(u_light_dir);
     float flat_len = length(l.xy);
     vec2 along = flat_len > 1e-4 ? l.xy / flat_len : vec2(1.0, 0.0);
     vec2 across = vec2(-along.y, along.x);
     float r = u_softness * h;
     float stretch = 1.0 / max(l.z, 0.05);
+    // The taps lie on the plane z = 0, where clip coordinates are affine in the
+    // ground point: clip(g + a x + b y) = clip(g) + x clip_a + y clip_b.
+    mat4 m = u_projection * u_view;
+    vec4 cg = m * vec4(g, 0.0, 1.0);
+    vec4 ca = (m[0] * along.x + m[1] * along.y) * (r * stretch);
+    vec4 cb = (m[0] * across.x + m[1] * across.y) * r;
     float sum = 0.0;
     for (int i = 0; i < 16; ++i) {
-      float ang = float(i) * 2.3999632;     // golden angle spiral over the unit disc
-      vec2 o = sqrt((float(i) + 0.5) / 16.0) * vec2(cos(ang), sin(ang));
-      vec2 q = g + r * (along * o.x * stretch + across * o.y);
-      vec4 c = u_projection * (u_view * vec4(q, 0.0, 1.0));
-      ivec2 s = ivec2(floor(groundToScreen(q)));
+      vec4 c = cg + ca * SPIRAL[i].x + cb * SPIRAL[i].y;
+      ivec2 s = ivec2(floor((c.xy / max(c.w, 1e-6) * 0.5 + 0.5) * u_viewport));
       bool inside = c.w > 0.0 && all(greaterThanEqual(s, ivec2(0))) && all(lessThan(s, ivec2(u_viewport)));
       sum += inside ? step(0.5, texelFetch(u_ground_shadow, s, 0).r) : 0.0;
     }

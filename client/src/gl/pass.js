@@ -28,12 +28,14 @@ export class Pass {
     });
   }
 
-  // passes.json "skip_unless": a style number; 0 switches the pass off (its outputs stay cleared).
+  // passes.json "skip_unless": a style number; 0 or absent (a style without a `shadows`
+  // block draws no shadows) switches the pass off (its outputs stay cleared).
   skipped(frame) {
     const path = this.desc.skip_unless;
     if (!path) return false;
     const v = styleLookup(frame.style, path);
-    if (typeof v !== 'number') throw new Error(`pass ${this.desc.name}: style has no number '${path}'`);
+    if (v === undefined) return true;
+    if (typeof v !== 'number') throw new Error(`pass ${this.desc.name}: style field '${path}' is not a number`);
     return v === 0;
   }
 

@@ -345,10 +345,12 @@ Result<bool> PassRunner::render(const std::vector<Drawable>& drawables, const Fr
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, p.fbo);
     clear(p);
     if (!p.desc.skip_unless.empty()) {
+      // 0 or absent (a style without a `shadows` block draws no shadows): switched
+      // off, its outputs stay cleared
       const json* on = style_lookup(style, p.desc.skip_unless);
-      if (!on || !on->is_number())
-        return Result<bool>::failure("pass " + p.desc.name + ": style has no number '" + p.desc.skip_unless + "'");
-      if (on->get<double>() == 0) continue;  // switched off: outputs stay cleared
+      if (on && !on->is_number())
+        return Result<bool>::failure("pass " + p.desc.name + ": style field '" + p.desc.skip_unless + "' is not a number");
+      if (!on || on->get<double>() == 0) continue;
     }
     p.desc.depth_test ? glEnable(GL_DEPTH_TEST) : glDisable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
