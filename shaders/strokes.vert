@@ -1,19 +1,20 @@
 #version 300 es
 // Stylized strokes, vertex stage (Döllner & Walther 2003, "Real-Time Expressive
 // Rendering of City Models", §4: principal edges as camera-facing billboards with
-// stroke textures). One instance per principal edge (MERIAN_npr_edges), 6
-// vertices per stroke quad and up to 3 strokes per edge (passes.json
-// vertices_per_instance 18). Everything random comes from the edge's seed,
-// never from the frame, so strokes don't flicker when the camera moves.
+// stroke textures). 6 vertices per stroke quad, ceil(strokes.count) (at most 3)
+// strokes per principal edge (MERIAN_npr_edges), drawn without instancing: the
+// edge's record comes from u_edge_records by gl_VertexID (passes.json "strokes";
+// SwiftShader runs every instance of an instanced draw as a draw of its own, which
+// cost more than the strokes themselves). Everything random comes from the edge's
+// seed, never from the frame, so strokes don't flicker when the camera moves.
 precision highp float;
 precision highp int;
+precision highp sampler2D;
 
-layout(location = 3) in vec3 a_p0;     // endpoints, glTF tile frame
-layout(location = 4) in vec3 a_p1;
-layout(location = 5) in vec3 a_n0;     // face A normal (the face whose triangle holds the pair)
-layout(location = 6) in vec3 a_n1;     // face B normal (= A for borders)
-layout(location = 7) in float a_info;  // class | smooth << 3 | seed << 4
-
+// 4 RGBA32F texels per edge, 1024 edges per row: (p0, info) (p1, 0) (nA, 0) (nB, 0);
+// endpoints in the glTF tile frame, nA the normal of the face whose triangle holds
+// the pair, nB = nA for borders, info = class | smooth << 3 | seed << 4.
+uniform sampler2D u_edge_records;
 uniform mat4 u_model_view;
 uniform mat4 u_projection;
 uniform vec2 u_viewport;
@@ -49,9 +50,16 @@ void cull() { gl_Position = vec4(2.0, 2.0, 2.0, 1.0); v_uv = vec2(0.0); v_stroke
 vec2 toScreen(vec4 q) { vec4 c = u_projection * q; return (c.xy / c.w * 0.5 + 0.5) * u_viewport; }
 
 void main() {
-  int stroke = gl_VertexID / 6;
-  vec2 corner = QUAD[gl_VertexID % 6];
-  uint info = uint(a_info + 0.5);
+  int perEdge = 6 * clamp(int(ceil(u_count)), 1, 3);
+  int e = gl_VertexID / perEdge, v = gl_VertexID - e * perEdge;
+  int stroke = v / 6;
+  vec2 corner = QUAD[v % 6];
+  ivec2 r = ivec2((e % 1024) * 4, e / 1024);
+  vec4 r0 = texelFetch(u_edge_records, r, 0);
+  vec3 a_p0 = r0.xyz, a_p1 = texelFetch(u_edge_records, r + ivec2(1, 0), 0).xyz;
+  vec3 a_n0 = texelFetch(u_edge_records, r + ivec2(2, 0), 0).xyz;
+  vec3 a_n1 = texelFetch(u_edge_records, r + ivec2(3, 0), 0).xyz;
+  uint info = uint(r0.w + 0.5);
   uint cls = info & 7u;
   bool smoothSeam = (info & 8u) != 0u;
   uint seed = info >> 4;

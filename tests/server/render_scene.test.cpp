@@ -238,3 +238,29 @@ TEST(RenderScene, FeatureIdsReadBack) {
 
 }  // namespace
 }  // namespace merian::render
+
+// The strokes' vertex stage finds edge i at texels 4 (i mod 1024) .. + 3 of row
+// i / 1024 (shaders/strokes.vert): (p0, info) (p1, 0) (normal A, 0) (normal B, 0).
+TEST(RenderScene, EdgeRecordsAreFourTexelsPerEdgeInRowsOf1024) {
+  const size_t n = merian::render::kEdgesPerRow + 2;
+  std::vector<float> edges(13 * n);
+  for (size_t i = 0; i < edges.size(); ++i) edges[i] = float(i);
+  int w = 0, h = 0;
+  const std::vector<float> t = merian::render::edge_records(edges, w, h);
+  ASSERT_EQ(w, 4 * merian::render::kEdgesPerRow);
+  ASSERT_EQ(h, 2);
+  ASSERT_EQ(t.size(), size_t(w) * size_t(h) * 4);
+  for (size_t i : {size_t(0), size_t(1023), size_t(1024), n - 1}) {
+    const float* e = &edges[13 * i];
+    const float* o = &t[(i / 1024) * size_t(w) * 4 + (i % 1024) * 16];
+    for (int k = 0; k < 4; ++k)
+      for (int c = 0; c < 3; ++c) EXPECT_EQ(o[4 * k + c], e[3 * k + c]) << "edge " << i << " texel " << k;
+    EXPECT_EQ(o[3], e[12]) << "edge " << i << " info";
+    EXPECT_EQ(o[7], 0.0f);
+  }
+  EXPECT_EQ(t.back(), 0.0f);  // the last row's padding
+  int w1 = 0, h1 = 0;
+  EXPECT_EQ(merian::render::edge_records(std::vector<float>(13 * 3), w1, h1).size(), size_t(12 * 4));
+  EXPECT_EQ(w1, 12);
+  EXPECT_EQ(h1, 1);
+}

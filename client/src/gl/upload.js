@@ -35,7 +35,6 @@ export function uploadPrimitive(gl, prim, { id = 0, matrix = null } = {}) {
   gl.bindVertexArray(null);
   gl.bindBuffer(gl.ARRAY_BUFFER, null);
   const edges = prim.nprEdges ? uploadEdges(gl, prim.positions, prim.nprEdges) : null;
-  if (edges) buffers.push(edges.buffer);
   const identity = Float64Array.from([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
   // the tile's MERIAN_shadow_volume mesh (glb.js shadowVolume), drawn by passes with
   // "geometry": "shadow_volume"; same frame and matrix as the mesh
@@ -53,42 +52,41 @@ export function uploadPrimitive(gl, prim, { id = 0, matrix = null } = {}) {
     indexType: gl.UNSIGNED_INT,
     modelMatrix: matrix ? Float64Array.from(matrix) : identity,
     buffers,
-    edgeVao: edges ? edges.vao : null,
+    edgeTexture: edges ? edges.texture : null,
     edgeCount: edges ? edges.count : 0,
-    byteLength: n * 36 + prim.indices.length * 4 + (edges ? edges.count * 52 : 0) + (shadow ? shadow.byteLength : 0),
+    byteLength: n * 36 + prim.indices.length * 4 + (edges ? edges.byteLength : 0) + (shadow ? shadow.byteLength : 0),
   };
 }
 
-// MERIAN_npr_edges (core/npr_edges.js, or {endpoints} for synthetic scenes) as one
-// instance per edge: locations 3 p0, 4 p1, 5 normal A, 6 normal B, 7 info — the
-// layout of MeshData::edges in server/src/render/pass_runner.h.
+// MERIAN_npr_edges (core/npr_edges.js, or {endpoints} for synthetic scenes) as the
+// RGBA32F texture "edges" passes read by gl_VertexID (shaders/strokes.vert): 4 texels
+// per edge, EDGES_PER_ROW edges per row — (p0, info) (p1, 0) (normal A, 0) (normal B, 0);
+// the layout of edge_records() in server/src/render/pass_runner.cpp.
+export const EDGES_PER_ROW = 1024;
+
 function uploadEdges(gl, positions, e) {
   if (!e.count) return null;
-  const data = new Float32Array(13 * e.count);
+  const width = 4 * Math.min(e.count, EDGES_PER_ROW);
+  const height = Math.ceil(e.count / EDGES_PER_ROW);
+  const data = new Float32Array(4 * width * height);
   for (let i = 0; i < e.count; i++) {
-    const o = 13 * i;
+    const o = 16 * i;
     for (let k = 0; k < 2; k++) {
       for (let c = 0; c < 3; c++) {
-        data[o + 3 * k + c] = e.endpoints ? e.endpoints[6 * i + 3 * k + c] : positions[3 * e.lines[2 * i + k] + c];
+        data[o + 4 * k + c] = e.endpoints ? e.endpoints[6 * i + 3 * k + c] : positions[3 * e.lines[2 * i + k] + c];
       }
     }
-    for (let c = 0; c < 6; c++) data[o + 6 + c] = e.normals[6 * i + c];
-    data[o + 12] = e.info[i];
+    for (let k = 0; k < 2; k++) for (let c = 0; c < 3; c++) data[o + 8 + 4 * k + c] = e.normals[6 * i + 3 * k + c];
+    data[o + 3] = e.info[i];
   }
-  const vao = gl.createVertexArray();
-  gl.bindVertexArray(vao);
-  const buffer = gl.createBuffer();
-  gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
-  gl.bufferData(gl.ARRAY_BUFFER, data, gl.STATIC_DRAW);
-  [3, 3, 3, 3, 1].reduce((off, size, k) => {
-    gl.enableVertexAttribArray(3 + k);
-    gl.vertexAttribPointer(3 + k, size, gl.FLOAT, false, 52, off * 4);
-    gl.vertexAttribDivisor(3 + k, 1);
-    return off + size;
-  }, 0);
-  gl.bindVertexArray(null);
-  gl.bindBuffer(gl.ARRAY_BUFFER, null);
-  return { vao, buffer, count: e.count };
+  const texture = gl.createTexture();
+  gl.bindTexture(gl.TEXTURE_2D, texture);
+  gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA32F, width, height);
+  gl.pixelStorei(gl.UNPACK_ALIGNMENT, 4);
+  gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, width, height, gl.RGBA, gl.FLOAT, data);
+  for (const p of [gl.TEXTURE_MIN_FILTER, gl.TEXTURE_MAG_FILTER]) gl.texParameteri(gl.TEXTURE_2D, p, gl.NEAREST);
+  gl.bindTexture(gl.TEXTURE_2D, null);
+  return { texture, count: e.count, byteLength: data.byteLength };
 }
 
 // Derives locations 3 and 4 of d from a compiled feature style (null: none, the
@@ -125,8 +123,8 @@ export function disposeDrawable(gl, d) {
   if (!d) return;
   if (d.shadow) disposeDrawable(gl, d.shadow);
   if (d.vao) gl.deleteVertexArray(d.vao);
-  if (d.edgeVao) gl.deleteVertexArray(d.edgeVao);
-  d.edgeVao = null;
+  if (d.edgeTexture) gl.deleteTexture(d.edgeTexture);
+  d.edgeTexture = null;
   d.edgeCount = 0;
   for (const b of d.buffers || []) gl.deleteBuffer(b);
   d.vao = null;

@@ -117,7 +117,11 @@ Result<PassGraph> parse_pass_graph(const json& doc, const std::string& shader_di
     PassDesc d;
     d.name = p["name"].get<std::string>();
     d.type = p["type"].get<std::string>();
-    d.vertices_per_instance = p.value("vertices_per_instance", 0);
+    if (p.contains("strokes")) {
+      d.stroke_vertices = p["strokes"]["vertices"].get<int>();
+      d.stroke_count = p["strokes"]["count"].get<std::string>();
+      d.stroke_max = p["strokes"]["max"].get<int>();
+    }
     d.skip_unless = p.value("skip_unless", "");
     // Keep value() copies alive while iterating over them.
     const json textures = p.value("textures", json::object()), inputs = p.value("inputs", json::object()),

@@ -46,7 +46,10 @@ struct PassDesc {
   std::string geometry = "mesh";                            // scene passes: mesh | shadow_volume
   std::string cull = "none";                                // none | back | front
   std::vector<UniformDesc> uniforms;
-  int vertices_per_instance = 0;                              // edges: vertices drawn per edge instance
+  // edges passes (passes.json "strokes"): vertices per stroke; strokes per edge
+  // ceil(style value at stroke_count), at most stroke_max
+  int stroke_vertices = 0, stroke_max = 0;
+  std::string stroke_count;
   std::vector<std::pair<std::string, std::string>> textures;  // sampler uniform → image file (shader dir)
   std::string skip_unless;                                    // style path: 0 → the pass only clears
 };

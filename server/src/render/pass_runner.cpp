@@ -1,6 +1,7 @@
 #include "pass_runner.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 
@@ -85,9 +86,8 @@ std::vector<float> to_floats(const glm::dmat4& m) {
 void GpuMesh::release() {
   if (vao) glDeleteVertexArrays(1, &vao);
   glDeleteBuffers(7, buffers);
-  if (edge_vao) glDeleteVertexArrays(1, &edge_vao);
-  if (edge_buffer) glDeleteBuffers(1, &edge_buffer);
-  vao = edge_vao = edge_buffer = 0;
+  if (edge_texture) glDeleteTextures(1, &edge_texture);
+  vao = edge_texture = 0;
   edge_count = 0;
   std::fill(std::begin(buffers), std::end(buffers), 0);
 }
@@ -132,27 +132,38 @@ GpuMesh upload_mesh(const MeshData& m) {
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(m.indices.size() * 4), m.indices.data(), GL_STATIC_DRAW);
   g.bytes += m.indices.size() * 4;
   g.count = GLsizei(m.indices.size());
-  if (!m.edges.empty()) {
-    // One instance per edge: locations 3 p0, 4 p1, 5 normal A, 6 normal B, 7 info.
-    glGenVertexArrays(1, &g.edge_vao);
-    glBindVertexArray(g.edge_vao);
-    glGenBuffers(1, &g.edge_buffer);
-    glBindBuffer(GL_ARRAY_BUFFER, g.edge_buffer);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(m.edges.size() * sizeof(float)), m.edges.data(), GL_STATIC_DRAW);
-    const GLsizei stride = 13 * sizeof(float);
-    const int sizes[5] = {3, 3, 3, 3, 1};
-    for (int i = 0, off = 0; i < 5; off += sizes[i], ++i) {
-      glEnableVertexAttribArray(GLuint(3 + i));
-      glVertexAttribPointer(GLuint(3 + i), sizes[i], GL_FLOAT, GL_FALSE, stride,
-                            reinterpret_cast<const void*>(size_t(off) * sizeof(float)));
-      glVertexAttribDivisor(GLuint(3 + i), 1);
-    }
-    g.edge_count = GLsizei(m.edges.size() / 13);
-    g.bytes += m.edges.size() * sizeof(float);
-  }
   glBindVertexArray(0);
+  if (m.edges.size() >= 13) {
+    int w = 0, h = 0;
+    const std::vector<float> texels = edge_records(m.edges, w, h);
+    glGenTextures(1, &g.edge_texture);
+    glBindTexture(GL_TEXTURE_2D, g.edge_texture);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, w, h);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, GL_FLOAT, texels.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    g.edge_count = GLsizei(m.edges.size() / 13);
+    g.bytes += texels.size() * sizeof(float);
+  }
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   return g;
+}
+
+std::vector<float> edge_records(const std::vector<float>& edges, int& width, int& height) {
+  const size_t n = edges.size() / 13;
+  width = 4 * int(std::min<size_t>(n, kEdgesPerRow));
+  height = int((n + kEdgesPerRow - 1) / kEdgesPerRow);
+  std::vector<float> t(size_t(width) * size_t(height) * 4, 0.0f);
+  for (size_t i = 0; i < n; ++i) {
+    const float* e = &edges[13 * i];
+    float* o = &t[16 * i];  // rows are full but the last: edge i starts at texel 4 i
+    for (int k = 0; k < 4; ++k)
+      for (int c = 0; c < 3; ++c) o[4 * k + c] = e[3 * k + c];  // p0, p1, normal A, normal B
+    o[3] = e[12];                                               // info
+  }
+  return t;
 }
 
 Result<std::unique_ptr<PassRunner>> PassRunner::create(const PassGraph& graph) {
@@ -196,6 +207,7 @@ Result<std::unique_ptr<PassRunner>> PassRunner::create(const PassGraph& graph) {
       p.uniforms.push_back(uu);
     }
     for (const auto& [name, target] : d.inputs) p.samplers.emplace_back(glGetUniformLocation(p.program, name.c_str()), target);
+    if (d.type == "edges") p.edge_records = glGetUniformLocation(p.program, "u_edge_records");
     for (const auto& [name, file] : d.textures) {
       const Image& img = graph.images.at(file);
       GLuint tex = 0;
@@ -393,6 +405,18 @@ Result<bool> PassRunner::render(const std::vector<Drawable>& drawables, const Fr
       auto r = set_uniform(u, cam, style, nullptr, 0);
       if (!r.ok()) return Result<bool>::failure("pass " + p.desc.name + ": " + r.errors[0]);
     }
+    GLsizei per_edge = 0;  // edges passes: vertices per edge (passes.json "strokes")
+    if (p.desc.type == "edges") {
+      const json* c = style_lookup(style, p.desc.stroke_count);
+      if (c && !c->is_number())
+        return Result<bool>::failure("pass " + p.desc.name + ": style field '" + p.desc.stroke_count + "' is not a number");
+      const double strokes = std::min<double>(p.desc.stroke_max, std::max(0.0, std::ceil(c ? c->get<double>() : 0.0)));
+      per_edge = GLsizei(p.desc.stroke_vertices * int(strokes));
+      const GLint unit = GLint(p.samplers.size() + p.textures.size());
+      glActiveTexture(GLenum(GL_TEXTURE0 + unit));
+      glUniform1i(p.edge_records, unit);
+      if (per_edge == 0) continue;
+    }
     if (p.desc.type == "scene" || p.desc.type == "edges") {
       const bool edges = p.desc.type == "edges";
       for (size_t i = 0; i < drawables.size(); ++i) {
@@ -405,8 +429,10 @@ Result<bool> PassRunner::render(const std::vector<Drawable>& drawables, const Fr
           if (!r.ok()) return Result<bool>::failure("pass " + p.desc.name + ": " + r.errors[0]);
         }
         if (edges) {
-          glBindVertexArray(mesh->edge_vao);
-          glDrawArraysInstanced(GL_TRIANGLES, 0, p.desc.vertices_per_instance, mesh->edge_count);
+          // no instancing: the vertex stage reads the edge's record by gl_VertexID
+          glBindVertexArray(empty_vao_);
+          glBindTexture(GL_TEXTURE_2D, mesh->edge_texture);
+          glDrawArrays(GL_TRIANGLES, 0, per_edge * mesh->edge_count);
           continue;
         }
         glBindVertexArray(mesh->vao);

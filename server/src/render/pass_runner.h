@@ -38,12 +38,19 @@ struct MeshData {
 struct GpuMesh {
   GLuint vao = 0, buffers[7] = {0, 0, 0, 0, 0, 0, 0};  // position, normal, feature id, indices, style colour, flags, surface
   GLsizei count = 0;
-  GLuint edge_vao = 0, edge_buffer = 0;  // instanced attributes 3..7 (shaders/strokes.vert)
+  GLuint edge_texture = 0;  // edge records, RGBA32F (edge_records(); shaders/strokes.vert)
   GLsizei edge_count = 0;
   size_t bytes = 0;
   void release();
 };
 GpuMesh upload_mesh(const MeshData& mesh);
+
+// The texels of MeshData::edges as "edges" passes read them by gl_VertexID
+// (shaders/strokes.vert): 4 RGBA texels per edge, kEdgesPerRow edges per row,
+// (p0, info) (p1, 0) (normal A, 0) (normal B, 0); rows padded with zeros.
+// client/src/gl/upload.js uploadEdges is the twin.
+constexpr int kEdgesPerRow = 1024;
+std::vector<float> edge_records(const std::vector<float>& edges, int& width, int& height);
 
 struct Drawable {
   const GpuMesh* mesh = nullptr;
@@ -86,6 +93,7 @@ class PassRunner {
     std::vector<std::pair<GLint, std::string>> samplers;  // location, target
     std::vector<std::pair<GLint, GLuint>> textures;       // location, texture (passes.json "textures")
     std::vector<Uniform> uniforms;
+    GLint edge_records = -1;  // edges passes: the u_edge_records sampler
   };
 
   Result<bool> resize(int width, int height);
