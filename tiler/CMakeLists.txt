@@ -1,13 +1,14 @@
 # merian-tiler and its libraries; the tile contract is docs/tile-format.md.
 
 # merian_tiles_io: the tile contract's reader and writer. The server's renderer
-# links it; it holds the project's one tinygltf implementation (with Draco).
+# links it; it holds the project's one tinygltf implementation (with Draco), and
+# the edge-record and shadow-volume derivations the reader runs on every decoded tile.
 add_library(merian_tiles_io STATIC
   src/tiles/tinygltf_impl.cpp
   src/tiles/tile_reader.cpp
   src/tiles/gltf_writer.cpp
-  src/tiles/edge_extension.cpp
-  src/tiles/shadow_writer.cpp)
+  src/derive/edge_records.cpp
+  src/derive/shadow_volumes.cpp)
 target_include_directories(merian_tiles_io PUBLIC include)
 target_include_directories(merian_tiles_io SYSTEM PRIVATE /usr/include/stb)
 target_link_libraries(merian_tiles_io PUBLIC draco::draco nlohmann_json::nlohmann_json)
@@ -93,8 +94,6 @@ add_library(merian_tiler_core STATIC
   src/model/ground_features.cpp
   src/model/ground_sea.cpp
   src/derive/edges.cpp
-  src/derive/edge_records.cpp
-  src/derive/shadow_volumes.cpp
   src/tiles/partition.cpp
   src/tiles/shard_grid.cpp
   src/tiles/tileset_writer.cpp

@@ -30,26 +30,31 @@ const box = JSON.parse(readFileSync(boxFile, 'utf8'));
 const helsinki = JSON.parse(readFileSync(helsinkiFile, 'utf8'));
 const tileset = helsinkiTileset();
 
-// ---- shadow-volume bytes per building: the MERIAN_shadow_volume primitive's Draco
-// buffer view over the features of every tile
+// ---- shadow-volume bytes per building: buffer views that only the volume uses, over the
+// features of every tile. Since the readers derive the volume from the drawn primitive
+// (docs/tile-format.md "Shadow volumes"), that is a volume mesh's own Draco buffer where a
+// tile still has one (a marked primitive of a mesh no node draws), else nothing.
 function volumeBytes(dir) {
-  let bytes = 0, features = 0;
+  let bytes = 0, features = 0, derived = 0;
   for (const f of readdirSync(dir, { recursive: true }).filter((f) => String(f).endsWith('.glb'))) {
     const b = readFileSync(path.join(dir, String(f)));
     const json = JSON.parse(b.subarray(20, 20 + b.readUInt32LE(12)).toString('utf8'));
-    for (const mesh of json.meshes ?? []) {
+    const drawn = new Set((json.nodes ?? []).map((n) => n.mesh));
+    for (const [mi, mesh] of (json.meshes ?? []).entries()) {
       for (const p of mesh.primitives) {
         const draco = p.extensions?.KHR_draco_mesh_compression;
-        if (p.extensions?.MERIAN_shadow_volume && draco) bytes += json.bufferViews[draco.bufferView].byteLength;
+        if (!p.extensions?.MERIAN_shadow_volume) continue;
+        if (drawn.has(mi)) ++derived;
+        else if (draco) bytes += json.bufferViews[draco.bufferView].byteLength;
       }
     }
-    const fs = json.meshes?.[0]?.primitives?.[0]?.extensions?.EXT_mesh_features?.featureIds?.[0];
-    features += fs?.featureCount ?? 0;
+    features += json.extensions?.EXT_structural_metadata?.propertyTables?.[0]?.count ?? 0;
   }
-  return { bytes, features, per_building: features ? bytes / features : null };
+  return { bytes, features, derived_tiles: derived, per_building: features ? bytes / features : null };
 }
 const volumes = volumeBytes(tileset);
-console.log(`shadow volumes: ${volumes.bytes} B over ${volumes.features} buildings = ${volumes.per_building?.toFixed(1)} B/building`);
+console.log(`shadow volumes: ${volumes.bytes} B over ${volumes.features} buildings = ${volumes.per_building?.toFixed(1)} B/building ` +
+  `(${volumes.derived_tiles} tiles derive theirs from the drawn primitive)`);
 
 // ---- browser ms/frame: the Helsinki rows' view and sun, each method
 let browser = [];

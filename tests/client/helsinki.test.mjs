@@ -48,7 +48,8 @@ test('every Helsinki tile parses and is consistent', { skip }, async () => {
       continue;
     }
     assert.ok(c.featureCount > 0, `${tile.contentUri}: no features`);
-    assert.equal(c.propertyTable.count, c.featureCount, `${tile.contentUri}: rows vs features`);
+    assert.ok(c.propertyTable.count >= c.featureCount, `${tile.contentUri}: rows vs features`);
+    assert.deepEqual(g.warnings, [], `${tile.contentUri}: warnings`);
     assert.ok(c.outlineIndices && c.outlineIndices.length > 0, `${tile.contentUri}: no outline`);
     let maxOutline = 0;
     for (const i of c.outlineIndices) if (i > maxOutline) maxOutline = i;
@@ -57,7 +58,8 @@ test('every Helsinki tile parses and is consistent', { skip }, async () => {
     // its building:part features, or one without a usable footprint).
     const seen = new Set();
     for (const f of c.featureIds) seen.add(f);
-    for (let i = 0; i < c.featureCount; i++) {
+    assert.equal(seen.size, c.featureCount, `${tile.contentUri}: featureCount is the distinct ids of the vertices`);
+    for (let i = 0; i < c.propertyTable.count; i++) {
       if (seen.has(i)) continue;
       const fb = c.propertyTable.properties.fallbacks[i];
       assert.match(fb, /represented_by_parts|no_footprint/, `${tile.contentUri}: feature ${i} (${c.propertyTable.properties.source_id[i]}) has no vertices and no reason`);
@@ -88,7 +90,7 @@ test('every Helsinki tile parses and is consistent', { skip }, async () => {
         assert.ok(Math.abs(t) <= len + 1, `${tile.contentUri}: vertex ${v} outside the bounding box`);
       }
     }
-    if (leaf) features += c.featureCount;
+    if (leaf) features += c.propertyTable.count;
     vertices += c.vertexCount; triangles += c.indices.length / 3; lines += c.outlineIndices.length / 2;
   }
   const ms = performance.now() - t0;

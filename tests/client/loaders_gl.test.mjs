@@ -75,7 +75,7 @@ test('loaders.gl reads feature ids, surface tags and properties of every Helsink
     // Property columns: loaders.gl gives the columns in the table; a column left out
     // (all strings empty) it does not fill with the class default, as merian's reader does.
     const table = gltf.json.extensions.EXT_structural_metadata.propertyTables[0];
-    assert.equal(table.count, c.featureCount);
+    assert.equal(table.count, c.propertyTable.count);
     for (const [key, col] of Object.entries(table.properties)) {
       assert.deepEqual(Array.from(col.data), c.propertyTable.properties[key], `${uri}: column ${key}`);
     }
@@ -87,7 +87,16 @@ test('loaders.gl reads feature ids, surface tags and properties of every Helsink
 test('without the documented options loaders.gl misses _FEATURE_ID_0 (why docs/clients.md names them)', { skip }, async () => {
   const uri = contentUris(JSON.parse(readFileSync(path.join(dir, 'tileset.json'), 'utf8')).root)[0];
   const buf = readFileSync(path.join(dir, uri));
-  const gltf = await loaders.parse(arrayBufferOf(buf), loaders.GLTFLoader, { modules: { draco3d: require('draco3d') }, worker: false, gltf: { loadImages: false } });
-  const names = Object.keys(gltf.json.meshes[0].primitives[0].attributes);
+  // It reads EXT_mesh_features before Draco: the feature id accessor has no buffer view
+  // yet, so it either reads the Draco bytes as ids or, where they are shorter than the
+  // ids would be, fails its own assertion ("assert failed: gltf").
+  let names;
+  try {
+    const gltf = await loaders.parse(arrayBufferOf(buf), loaders.GLTFLoader, { modules: { draco3d: require('draco3d') }, worker: false, gltf: { loadImages: false } });
+    names = Object.keys(gltf.json.meshes[0].primitives[0].attributes);
+  } catch (err) {
+    assert.match(String(err && err.message), /assert failed: gltf/);
+    return;
+  }
   assert.ok(!names.includes('_FEATURE_ID_0'), `loaders.gl now names the Draco feature ids itself (${names}): the workaround may go`);
 });

@@ -1,6 +1,8 @@
 // MERIAN_npr_edges through client/src/core/glb.js on real Helsinki tiles: every
-// decoded edge is an edge of a decoded triangle and its two normals are the normals
-// of triangles at that edge (docs/tile-format.md); classes and seeds are in range.
+// derived edge is an edge of a decoded triangle and its two normals are the normals
+// of triangles at that edge (docs/tile-format.md); classes and seeds are in range; and
+// the records equal, value for value, those the C++ reader derives (`merian-tiler
+// inspect`), so the browser and OSMesa stroke the same edges.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { existsSync, readFileSync, readdirSync, statSync } from 'node:fs';
@@ -8,7 +10,8 @@ import path from 'node:path';
 import draco3d from 'draco3d';
 import { parseGlb } from '../../client/src/core/glb.js';
 import { edgeClass, edgeSmooth, edgeSeed } from '../../client/src/core/npr_edges.js';
-import { helsinkiTileset } from '../support/paths.mjs';
+import { helsinkiTileset, tilerBin } from '../support/paths.mjs';
+import { spawnSync } from 'node:child_process';
 
 const dir = helsinkiTileset();
 const skip = !existsSync(path.join(dir, 'tileset.json')) && `no Helsinki tileset at ${dir} (MERIAN_HELSINKI_TILESET)`;
@@ -81,6 +84,14 @@ test('Helsinki tiles: edges are decoded triangle edges with the faces\' normals'
     }
     assert.ok(notTriangleEdge <= e.count / 100, `${f}: ${notTriangleEdge} of ${e.count} edges are not decoded triangle edges`);
     edges += e.count;
+    const r2 = spawnSync(tilerBin, ['inspect', f], { encoding: 'utf8', maxBuffer: 1 << 30 });
+    assert.equal(r2.status, 0, r2.stderr);
+    const cpp = JSON.parse(r2.stdout).primitives[0];
+    for (const [js, key] of [[e.lines, 'edge_lines'], [e.normals, 'edge_normals'], [e.info, 'edge_info']]) {
+      assert.equal(js.length, cpp[key].length, `${f}: ${key} length, JS vs C++`);
+      const bad = js.findIndex((v, k) => v !== cpp[key][k]);
+      assert.equal(bad, -1, `${f}: ${key}[${bad}] JS ${js[bad]} vs C++ ${cpp[key][bad]}`);
+    }
   }
   console.log(`npr edges: ${edges} edges (${smooth} smooth) in ${sample.length} tiles, classes ${[...classes].sort()}`);
   // LoD1 prisms at least: wall corners, footprint, eaves (flat roof rims)

@@ -1,5 +1,5 @@
 // Shadow volumes of the real Helsinki tiles (MERIAN_HELSINKI_TILESET: Draco
-// glbs with their MERIAN_shadow_volume primitives, as the server draws them)
+// glbs with the shadow volumes the reader derives from them, as the server draws them)
 // against CPU ground truth over the same decoded building triangles
 // (tests/server/shadow_truth.h), for sun elevations 60°, 30°, 10° and 3°, and
 // from far away, where depth precision is thinnest.

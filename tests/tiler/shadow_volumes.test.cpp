@@ -125,15 +125,17 @@ TEST(ShadowVolumes, GlbRoundTripKeepsAClosedVolume) {
   ASSERT_EQ(t.primitives.size(), 1u);  // viewers draw the buildings only
   const auto& sv = t.shadow_volume;
   ASSERT_FALSE(sv.indices.empty());
+  // derived by the reader from the decoded primitive: the tiler's volume, triangle for triangle
   EXPECT_EQ(sv.indices.size(), c.shadow.indices.size());
-  EXPECT_EQ(sv.feature_ids.size(), sv.positions.size() / 3);
+  EXPECT_EQ(sv.positions.size(), c.shadow.positions.size());
+  EXPECT_EQ(sv.feature_ids, c.shadow.feature_ids);
   for (uint32_t f : sv.feature_ids) EXPECT_LT(f, 4u);
-  // used, never required; the shadow mesh is not in the scene's node
+  // a marker on the drawn primitive, used, never required; no mesh of its own
   const auto& used = t.gltf["extensionsUsed"];
   EXPECT_NE(std::find(used.begin(), used.end(), "MERIAN_shadow_volume"), used.end());
   for (const auto& r : t.gltf["extensionsRequired"]) EXPECT_NE(r, "MERIAN_shadow_volume");
-  EXPECT_EQ(t.gltf["nodes"].size(), 1u);
-  EXPECT_EQ(t.gltf["nodes"][0]["mesh"], 0);
+  EXPECT_EQ(t.gltf["meshes"].size(), 1u);
+  EXPECT_EQ(t.gltf["meshes"][0]["primitives"][0]["extensions"]["MERIAN_shadow_volume"], nlohmann::json({{"version", 2}}));
   // decoded: still closed after extrusion (quantisation keeps equal positions equal)
   Mesh d;
   d.positions = sv.positions, d.normals = sv.normals, d.feature_ids = sv.feature_ids, d.indices = sv.indices;
@@ -146,76 +148,27 @@ TEST(ShadowVolumes, GlbRoundTripKeepsAClosedVolume) {
   EXPECT_GT(cc.volume, 0);
 }
 
-namespace {
+// A tile without the marker (shadows off, or no caster) has no volume; a
+// version-1 marker (the volume as a mesh of its own) is refused by name.
+TEST(ShadowVolumes, ReaderDerivesOnlyWhereMarked) {
+  TileContent c = test::boxes(2);
+  auto plain = write_glb(c, {});
+  ASSERT_TRUE(plain.ok());
+  auto t = read_glb_bytes(*plain.value);
+  ASSERT_TRUE(t.ok()) << t.errors.front();
+  EXPECT_TRUE(t.value->shadow_volume.indices.empty());
+  EXPECT_FALSE(t.value->gltf["meshes"][0]["primitives"][0]["extensions"].contains("MERIAN_shadow_volume"));
 
-// The shadow primitive's accessors describe the decoded mesh (glTF 2.0 §5.1.1,
-// KHR_draco_mesh_compression: counts and POSITION min/max of what Draco gives back),
-// although the writer takes them from the encoder instead of decoding.
-void expect_accessors_match_decoded(const DecodedTile& t) {
-  const auto& sv = t.shadow_volume;
-  const auto& prim = t.gltf["meshes"][1]["primitives"][0];
-  const auto& pos = t.gltf["accessors"][prim["attributes"]["POSITION"].get<int>()];
-  EXPECT_EQ(pos["count"], sv.positions.size() / 3);
-  EXPECT_EQ(t.gltf["accessors"][prim["attributes"]["NORMAL"].get<int>()]["count"], sv.normals.size() / 3);
-  EXPECT_EQ(t.gltf["accessors"][prim["attributes"]["_FEATURE_ID_0"].get<int>()]["count"], sv.feature_ids.size());
-  EXPECT_EQ(t.gltf["accessors"][prim["indices"].get<int>()]["count"], sv.indices.size());
-  float lo[3] = {1e30f, 1e30f, 1e30f}, hi[3] = {-1e30f, -1e30f, -1e30f};
-  for (std::size_t i = 0; i < sv.positions.size(); ++i)
-    lo[i % 3] = std::min(lo[i % 3], sv.positions[i]), hi[i % 3] = std::max(hi[i % 3], sv.positions[i]);
-  for (int k = 0; k < 3; ++k) {
-    EXPECT_EQ(pos["min"][k].get<float>(), lo[k]) << "axis " << k;
-    EXPECT_EQ(pos["max"][k].get<float>(), hi[k]) << "axis " << k;
-  }
-}
-
-}  // namespace
-
-TEST(ShadowVolumes, AccessorsDescribeTheDecodedVolume) {
-  TileContent c = test::boxes(4, 7.3f, 11.1f);
   derive_shadow_volumes(c.mesh, {}, c.shadow);
   auto glb = write_glb(c, {});
-  ASSERT_TRUE(glb.ok()) << glb.errors.front();
-  auto tile = read_glb_bytes(*glb.value);
-  ASSERT_TRUE(tile.ok()) << tile.errors.front();
-  expect_accessors_match_decoded(*tile.value);
-}
-
-// What Draco changes on the way: two tetrahedra sharing one vertex (edgebreaker
-// splits the non-manifold vertex, so there are more decoded points than written)
-// and a triangle with a repeated vertex whose third vertex lies far outside
-// (edgebreaker drops the degenerate face, and its far vertex with it).
-TEST(ShadowVolumes, AccessorsFollowDracoSplitsAndDroppedFaces) {
-  TileContent c = test::boxes(1);
-  Mesh& s = c.shadow;
-  s = Mesh{};
-  const float apex[3] = {0, 0, 0};
-  auto tetra = [&](float dx, uint32_t fid) {
-    const uint32_t base = static_cast<uint32_t>(s.vertex_count());
-    const float p[4][3] = {{apex[0], apex[1], apex[2]}, {dx, 0, 1}, {dx, 1, -1}, {dx, -1, -1}};
-    for (const auto& v : p) {
-      s.positions.insert(s.positions.end(), v, v + 3);
-      s.normals.insert(s.normals.end(), {0, 1, 0});
-      s.feature_ids.push_back(fid);
-    }
-    s.indices.insert(s.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3, base, base + 3, base + 1,
-                                       base + 1, base + 3, base + 2});
-  };
-  tetra(2.5f, 0);
-  tetra(-3.25f, 0);
-  // the shared apex: both tetrahedra use vertex 0
-  for (std::size_t t = 12; t < s.indices.size(); ++t)
-    if (s.indices[t] == 4) s.indices[t] = 0;
-  const uint32_t far = static_cast<uint32_t>(s.vertex_count());
-  s.positions.insert(s.positions.end(), {400, 300, -200});
-  s.normals.insert(s.normals.end(), {0, 1, 0});
-  s.feature_ids.push_back(0);
-  s.indices.insert(s.indices.end(), {1, 1, far});
-  auto glb = write_glb(c, {});
-  ASSERT_TRUE(glb.ok()) << glb.errors.front();
-  auto tile = read_glb_bytes(*glb.value);
-  ASSERT_TRUE(tile.ok()) << tile.errors.front();
-  expect_accessors_match_decoded(*tile.value);
-  // 7 distinct used vertices written (the apex shared), 8 decoded: the apex split in two
-  EXPECT_EQ(tile.value->shadow_volume.positions.size() / 3, 8u);
-  for (float v : tile.value->shadow_volume.positions) EXPECT_LT(std::abs(v), 100.0f) << "the degenerate face's far vertex was decoded";
+  ASSERT_TRUE(glb.ok());
+  std::vector<uint8_t> bytes = *glb.value;
+  const std::string v2 = "\"MERIAN_shadow_volume\":{\"version\":2}";
+  std::string text(bytes.begin(), bytes.end());
+  const auto at = text.find(v2);
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + v2.size() - 2] = '1';
+  auto old = read_glb_bytes(bytes);
+  ASSERT_FALSE(old.ok());
+  EXPECT_NE(old.errors.front().find("MERIAN_shadow_volume: version 2 expected"), std::string::npos) << old.errors.front();
 }

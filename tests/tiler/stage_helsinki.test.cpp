@@ -22,14 +22,15 @@
 using namespace merian;
 
 // Per-part budgets in bytes per building (BytesPerBuildingPerPartWithinBudget), each the
-// measurement on this extract with default options plus ~5 % headroom. Measured
+// measurement on this extract with default options plus a little headroom. Measured
 // 2026-12-13: geometry (main Draco buffer) 182.7, outline 138.8, npr_edges 152.6,
 // shadow (volume Draco buffer) 432.4, properties 66.2, container (JSON chunk, headers,
-// padding) 50.1, surfaces 13.0 — total 1,035.7 (1,022.7 before surface tags, against
-// the old single budget of 1,024). With the roof_colour property: properties 70.6,
-// container 52.7 (its schema entry), total 1,043.4.
-constexpr double BUDGET_GEOMETRY = 192, BUDGET_OUTLINE = 146, BUDGET_NPR = 160, BUDGET_SHADOW = 454,
-                 BUDGET_PROPERTIES = 74, BUDGET_CONTAINER = 56, BUDGET_SURFACES = 14;
+// padding) 50.1, surfaces 13.0 — total 1,035.7; with the roof_colour property 1,043.4.
+// 2026-12-17: the edge records and shadow volumes are derived by the readers (0 bytes),
+// string offsets take the smallest type, Draco encodes at speed 0 — total 382.2
+// (geometry and surfaces 146.2 together, outline 138.9, properties 54.6, container 42.5).
+constexpr double BUDGET_GEOMETRY = 142, BUDGET_OUTLINE = 146, BUDGET_PROPERTIES = 58, BUDGET_CONTAINER = 46,
+                 BUDGET_SURFACES = 14, BUDGET_TOTAL = 400;
 
 namespace {
 
@@ -224,11 +225,12 @@ TEST_F(Helsinki, BytesPerBuildingPerPartWithinBudget) {
               per.geometry, per.outline, per.npr_edges, per.shadow, per.properties, per.container, per.surfaces, total / n);
   EXPECT_LE(per.geometry, BUDGET_GEOMETRY);
   EXPECT_LE(per.outline, BUDGET_OUTLINE);
-  EXPECT_LE(per.npr_edges, BUDGET_NPR);
-  EXPECT_LE(per.shadow, BUDGET_SHADOW);
+  EXPECT_EQ(per.npr_edges, 0) << "MERIAN_npr_edges stores nothing beside the outline";
+  EXPECT_EQ(per.shadow, 0) << "the shadow volume has no mesh of its own";
   EXPECT_LE(per.properties, BUDGET_PROPERTIES);
   EXPECT_LE(per.container, BUDGET_CONTAINER);
   EXPECT_LE(per.surfaces, BUDGET_SURFACES);
+  EXPECT_LE(total / n, BUDGET_TOTAL);
 }
 
 // Surface tags (_FEATURE_ID_1) agree with the geometry: a triangle's three vertices

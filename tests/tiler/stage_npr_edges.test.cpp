@@ -16,10 +16,8 @@ using namespace merian;
 
 namespace {
 
-// Derives the edge records of `c` as build_tile does (after any edit of the
-// mesh, edges or source ids), then encodes and decodes.
-DecodedPrimitive decode(TileContent c) {
-  c.edge_records = derive_edge_records(c);
+// Encodes and decodes `c`: the reader derives the edge records.
+DecodedPrimitive decode(const TileContent& c) {
   auto glb = write_glb(c, {});
   EXPECT_TRUE(glb.ok()) << (glb.errors.empty() ? "" : glb.errors.front());
   auto t = read_glb_bytes(*glb.value);
@@ -104,6 +102,20 @@ TEST(NprEdges, BoxesDecodeOntoTrianglesWithClasses) {
   EXPECT_EQ(n.at(4), 16);
   for (std::size_t e = 0; e < p.edge_info.size(); ++e)  // box edges are right angles
     EXPECT_NEAR(dot3(&p.edge_normals[6 * e], &p.edge_normals[6 * e + 3]), 0.0f, 0.02f) << e;
+}
+
+// The tile stores the outline accessor and a version, nothing more; the reader's
+// records are the tiler-side derivation's, class for class and seed for seed.
+TEST(NprEdges, StoredAsAMarkerAndDerivedAsTheTilerWould) {
+  const TileContent c = test::boxes(3);
+  auto glb = write_glb(c, {});
+  ASSERT_TRUE(glb.ok());
+  auto t = read_glb_bytes(*glb.value);
+  ASSERT_TRUE(t.ok()) << t.errors.front();
+  EXPECT_EQ(t.value->gltf["meshes"][0]["primitives"][0]["extensions"]["MERIAN_npr_edges"],
+            nlohmann::json({{"indices", 4}, {"version", 2}}));
+  const EdgeRecords r = derive_edge_records(c);
+  EXPECT_EQ(t.value->primitives[0].edge_info, r.info);
 }
 
 TEST(NprEdges, SeedsAreStableAndSpread) {

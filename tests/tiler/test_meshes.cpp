@@ -51,7 +51,6 @@ TileContent boxes(int n, float s, float spacing) {
     row.fallbacks = b == 1 ? "default_height" : "";
     c.features.push_back(row);
   }
-  c.edge_records = derive_edge_records(c);
   return c;
 }
 

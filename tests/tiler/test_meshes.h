@@ -5,8 +5,7 @@
 namespace merian::test {
 
 // `n` axis-aligned boxes in a row (glTF frame), each its own feature, with
-// flat normals (24 vertices, 12 triangles each) and its 12 edges as outline;
-// edge records derived (derive_edge_records), so write_glb can encode it.
+// flat normals (24 vertices, 12 triangles each) and its 12 edges as outline.
 TileContent boxes(int n, float size = 10.0f, float spacing = 15.0f);
 
 // Checks that every outline pair is an edge of some triangle. Returns the

@@ -88,6 +88,19 @@ TEST(TilesIo, FeatureIdsAndStringsSurvive) {
   }
 }
 
+// EXT_mesh_features featureCount is the number of distinct feature ids of the
+// vertices; a row without vertices (a building drawn by its parts) is in the table only.
+TEST(TilesIo, FeatureCountCountsFeaturesWithVertices) {
+  TileContent c = test::boxes(2);
+  c.features.insert(c.features.begin() + 1, c.features[0]);
+  c.features[1].source_id = "way/parts-only";
+  for (auto& f : c.mesh.feature_ids)
+    if (f == 1) f = 2;
+  const DecodedTile t = round_trip(c);
+  EXPECT_EQ(t.gltf["meshes"][0]["primitives"][0]["extensions"]["EXT_mesh_features"]["featureIds"][0]["featureCount"], 2);
+  EXPECT_EQ(t.properties["count"], 3);
+}
+
 TEST(TilesIo, ContractFieldsInJson) {
   const DecodedTile t = round_trip(test::boxes(2));
   const auto& g = t.gltf;
@@ -178,14 +191,3 @@ TEST(TilesIo, BadSurfaceTagIsAnError) {
   EXPECT_FALSE(write_glb(c, {}).ok());
 }
 
-TEST(TilesIo, ContentWithoutEdgeRecordsIsAnError) {
-  // write_glb only encodes: the records come from derive_edge_records (build_tile)
-  TileContent c = test::boxes(2);
-  c.edge_records = {};
-  auto glb = write_glb(c, {});
-  ASSERT_FALSE(glb.ok());
-  EXPECT_NE(glb.errors.front().find("edge records"), std::string::npos) << glb.errors.front();
-  c = test::boxes(2);
-  c.edge_records.info.pop_back();
-  EXPECT_FALSE(write_glb(c, {}).ok());
-}

@@ -8,7 +8,8 @@
 import { ok, fail } from './result.js';
 import { decodePropertyTable } from './metadata.js';
 import { bufferViewBytes, readAccessor } from './buffers.js';
-import { decodeNprEdges } from './npr_edges.js';
+import { deriveNprEdges } from './npr_edges.js';
+import { deriveShadowVolume } from './shadow_volume.js';
 
 export { bufferViewBytes };
 
@@ -112,8 +113,6 @@ function copyFromHeap(draco, n, Ctor, fill) {
 }
 
 const ATTRIBUTE_COMPONENTS = { POSITION: 3, NORMAL: 3, _FEATURE_ID_0: 1 };
-// The shadow volume carries exactly these (docs/tile-format.md "Shadow-volume primitive").
-const SHADOW_ATTRIBUTE_COMPONENTS = { POSITION: 3, NORMAL: 3, _FEATURE_ID_0: 1 };
 
 // Surface tag → name (docs/tile-format.md "Surface tags"): the building surfaces,
 // then the ground classes of ground tiles (config/ground.json "classes").
@@ -138,9 +137,11 @@ function findSurfaceSet(prim, what) {
 //   json, vertexCount, positions (Float32Array xyz, glTF y-up, tile-local metres),
 //   normals (Float32Array|null), featureIds (Float32Array|null), indices (Uint32Array),
 //   surfaces (Uint8Array|null: per vertex 0 ground, 1 wall, 2 roof — SURFACE_NAMES),
-//   outlineIndices (Uint32Array|null, line pairs), nprEdges (npr_edges.js|null), featureCount,
+//   outlineIndices (Uint32Array|null, line pairs), nprEdges (npr_edges.js|null), featureCount
+//   (distinct feature ids of the vertices; propertyTable.count rows may be more),
 //   propertyTable ({class, count, properties: {name: array}}|null), bounds {min, max},
-//   shadowVolume ({positions, normals, featureIds, indices, vertexCount}|null: MERIAN_shadow_volume)
+//   shadowVolume ({positions, normals, featureIds, indices, vertexCount, casters, repaired, leftOut,
+//     quads}|null: derived from the primitive where it carries MERIAN_shadow_volume)
 // }>.
 // options: {draco (decoder module), name (for messages), requireDraco (default false)}.
 export function parseGlb(buffer, options = {}) {
@@ -167,7 +168,7 @@ function parseGlbUnsafe(buffer, options, name) {
   }
   const mesh = json.meshes && json.meshes[0];
   if (!mesh || !Array.isArray(mesh.primitives) || mesh.primitives.length === 0) return fail(`${name}: no mesh with a primitive`);
-  const drawn = json.meshes.reduce((n, m) => n + (m.primitives || []).filter((p) => !p.extensions?.MERIAN_shadow_volume).length, 0);
+  const drawn = json.meshes.reduce((n, m) => n + (m.primitives || []).length, 0);
   if (drawn > 1) warnings.push(`${name}: only the first primitive of the first mesh is read`);
   const prim = mesh.primitives[0];
   const what = `${name} mesh 0 primitive 0`;
@@ -216,15 +217,6 @@ function parseGlbUnsafe(buffer, options, name) {
     }
   }
 
-  // MERIAN_npr_edges: what stylized strokes need per principal edge.
-  let nprEdges = null;
-  const npr = prim.extensions && prim.extensions.MERIAN_npr_edges;
-  if (npr) {
-    const e = decodeNprEdges(json, bin, npr, data.NORMAL || null, vertexCount, what);
-    if (!e.ok) return e;
-    nprEdges = e.value;
-  }
-
   // EXT_mesh_features: feature count and the property table it points to.
   let featureCount = 0;
   let tableIndex = null;
@@ -235,15 +227,6 @@ function parseGlbUnsafe(buffer, options, name) {
     featureCount = fid.featureCount;
     if (fid.attribute !== undefined && fid.attribute !== 0) warnings.push(`${what}: feature id attribute ${fid.attribute}, only _FEATURE_ID_0 is read`);
     if (fid.propertyTable !== undefined) tableIndex = fid.propertyTable;
-    if (data._FEATURE_ID_0) {
-      const ids = data._FEATURE_ID_0;
-      for (let i = 0; i < ids.length; i++) {
-        const v = ids[i];
-        if (!(v >= 0 && v < featureCount && Number.isInteger(v))) {
-          return fail(`${what}: _FEATURE_ID_0 value ${v} at vertex ${i} outside 0..${featureCount - 1}`);
-        }
-      }
-    }
   }
 
   let propertyTable = null;
@@ -251,12 +234,42 @@ function parseGlbUnsafe(buffer, options, name) {
     const table = decodePropertyTable(json, bin, tableIndex, name);
     if (!table.ok) return table;
     propertyTable = table.value;
-    if (propertyTable.count !== featureCount) {
+    // featureCount counts the distinct ids the vertices carry (EXT_mesh_features); rows
+    // without vertices are in the table only, so it may hold more rows, never fewer
+    if (propertyTable.count < featureCount) {
       return fail(`${name}: property table ${tableIndex} has ${propertyTable.count} rows but EXT_mesh_features declares ${featureCount} features`);
     }
   }
+  if (features && data._FEATURE_ID_0) {
+    const ids = data._FEATURE_ID_0;
+    const rows = propertyTable ? propertyTable.count : featureCount;
+    const distinct = new Uint8Array(rows);
+    let n = 0;
+    for (let i = 0; i < ids.length; i++) {
+      const v = ids[i];
+      if (!(v >= 0 && v < rows && Number.isInteger(v))) {
+        return fail(`${what}: _FEATURE_ID_0 value ${v} at vertex ${i} outside 0..${rows - 1}`);
+      }
+      if (!distinct[v]) distinct[v] = 1, ++n;
+    }
+    if (n !== featureCount) warnings.push(`${what}: EXT_mesh_features declares ${featureCount} features, the vertices carry ${n}`);
+  }
 
-  const shadow = readShadowVolume(json, bin, options, name, featureCount);
+  // MERIAN_npr_edges: what stylized strokes need per principal edge, derived from the
+  // decoded primitive, its outline and the buildings' source ids (seeds).
+  let nprEdges = null;
+  const npr = prim.extensions && prim.extensions.MERIAN_npr_edges;
+  if (npr) {
+    if (npr.version !== 2) return fail(`${what} MERIAN_npr_edges: version 2 expected (the records are derived from the primitive)`);
+    if (!outlineIndices) return fail(`${what} MERIAN_npr_edges: needs CESIUM_primitive_outline`);
+    const sourceIds = propertyTable?.properties?.source_id ?? [];
+    const e = deriveNprEdges({ positions: data.POSITION, normals: data.NORMAL || null, featureIds: data._FEATURE_ID_0 || null,
+      indices, outline: outlineIndices, sourceIds }, what);
+    if (!e.ok) return e;
+    nprEdges = e.value;
+  }
+
+  const shadow = readShadowVolume(prim, data, indices, what);
   if (!shadow.ok) return shadow;
 
   return ok({
@@ -276,24 +289,14 @@ function parseGlbUnsafe(buffer, options, name) {
   }, warnings);
 }
 
-// The MERIAN_shadow_volume primitive (docs/tile-format.md "Shadow-volume primitive"):
-// {positions, normals (each vertex's face normal), featureIds, indices} or null.
-function readShadowVolume(json, bin, options, name, featureCount) {
-  for (const [mi, m] of (json.meshes || []).entries()) {
-    for (const [pi, prim] of (m.primitives || []).entries()) {
-      if (!prim.extensions?.MERIAN_shadow_volume) continue;
-      const what = `${name} mesh ${mi} primitive ${pi} (shadow volume)`;
-      const geometry = readPrimitiveGeometry(json, bin, prim, SHADOW_ATTRIBUTE_COMPONENTS, { draco: options.draco, required: true }, what);
-      if (!geometry.ok) return geometry;
-      const { data, indices, vertexCount } = geometry.value;
-      const ids = data._FEATURE_ID_0;
-      for (let i = 0; i < ids.length; i++) {
-        if (!(ids[i] >= 0 && ids[i] < featureCount && Number.isInteger(ids[i]))) return fail(`${what}: _FEATURE_ID_0 value ${ids[i]} outside 0..${featureCount - 1}`);
-      }
-      return ok({ positions: data.POSITION, normals: data.NORMAL, featureIds: ids, indices, vertexCount });
-    }
-  }
-  return ok(null);
+// MERIAN_shadow_volume on the primitive (docs/tile-format.md "Shadow volumes"): the
+// volume derived from the decoded primitive (shadow_volume.js), or null without it.
+function readShadowVolume(prim, data, indices, what) {
+  const ext = prim.extensions?.MERIAN_shadow_volume;
+  if (!ext) return ok(null);
+  if (ext.version !== 2) return fail(`${what} MERIAN_shadow_volume: version 2 expected (the volume is derived from the primitive)`);
+  if (!data.NORMAL || !data._FEATURE_ID_0) return fail(`${what} MERIAN_shadow_volume: the primitive needs NORMAL and _FEATURE_ID_0`);
+  return ok(deriveShadowVolume({ positions: data.POSITION, normals: data.NORMAL, featureIds: data._FEATURE_ID_0, indices }));
 }
 
 // The geometry of one triangle primitive, Draco-compressed or plain (the main primitive and

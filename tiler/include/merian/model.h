@@ -268,7 +268,6 @@ struct FeatureRow {
 struct TileContent {
   Mesh mesh;
   EdgeSet edges;                     // outline (CESIUM_primitive_outline)
-  EdgeRecords edge_records;          // MERIAN_npr_edges, of `edges` then the smooth seams
   std::vector<FeatureRow> features;  // feature id i = row i
   Mesh shadow;  // light-independent shadow volumes (shadow_volume.h); empty: none
 };

@@ -77,7 +77,10 @@ struct EncodeOptions {
   double position_error = 0.001;  // m
   int normal_bits = 10;
   int position_bits = 0;          // >0 forces the bit count (benchmarks)
-  int speed = 5;                  // Draco encoder speed 0 (best) .. 10
+  // Draco encoder speed 0 (best) .. 10. 0 (edgebreaker valence coding, more
+  // prediction schemes): geometry 194 -> 146 B per building on Helsinki, encoding
+  // +50 % (+13 % of the run), decoding no slower (scripts/bench/tiler.sh sweeps it)
+  int speed = 0;
 };
 struct CellOptions {
   double max_cell_area = 250000;  // m²: a larger face is no block (a park, the sea, the whole extract)
@@ -355,6 +358,8 @@ void derive_edges(const Mesh& mesh, std::size_t first_index,
 // edge, then the smooth seams whose dihedral angle is at least
 // `smooth_min_degrees` (below that they are triangulation diagonals and can
 // never be seen as silhouettes). Welds vertices by (feature, exact position).
+// Not stored in tiles: the readers run it on the decoded primitive
+// (tile_reader.cpp; client/src/core/npr_edges.js is its twin).
 EdgeRecords derive_edge_records(const TileContent& c, double smooth_min_degrees = 1.0);
 
 // 9d shadow volumes (src/derive/shadow_volumes.cpp): derive_shadow_volumes in

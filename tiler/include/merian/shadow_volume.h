@@ -13,6 +13,13 @@
 // silhouette edges' quads open into the volume's sides. That is closed and
 // consistently oriented only if the caster is a closed 2-manifold, so other
 // casters are repaired (welded) or left out.
+//
+// Nothing of the volume is stored in a tile: every vertex it needs is a vertex
+// of the building mesh (positions, flat face normals), and its triangles follow
+// from the mesh's connectivity. The tiler derives it for its counts and marks
+// the primitive; readers derive it again from the decoded primitive
+// (tile_reader.cpp with this function, client/src/core/shadow_volume.js), so
+// the volume costs no bytes (docs/tile-format.md "Shadow volumes").
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -43,21 +50,5 @@ ShadowStats derive_shadow_volumes(const Mesh& mesh, const ShadowOptions& opt, Me
 // every undirected edge (by vertex index) is used exactly twice, once in each
 // direction. For tests and the ground-truth tools.
 bool closed_two_manifold(const std::vector<uint32_t>& triangles);
-
-}  // namespace merian
-
-#include <string>
-
-#include <nlohmann/json.hpp>
-
-namespace merian {
-
-// Encodes `shadow` as a Draco primitive (POSITION, NORMAL = face normal,
-// _FEATURE_ID_0) for the .glb being written: appends its buffer view to
-// `views`/`bin` and four accessors to `accessors`, and returns the primitive
-// JSON (with the MERIAN_shadow_volume marker), or a null JSON with `error`.
-nlohmann::json write_shadow_primitive(const Mesh& shadow, int position_bits, int normal_bits, int speed,
-                                      nlohmann::json& views, nlohmann::json& accessors,
-                                      std::vector<uint8_t>& bin, std::string& error);
 
 }  // namespace merian

@@ -24,8 +24,16 @@ int inspect(const std::string& path) {
                      {"feature_ids", p.feature_ids},
                      {"surfaces", p.surfaces},
                      {"indices", p.indices},
-                     {"outline", p.outline}});
+                     {"outline", p.outline},
+                     // MERIAN_npr_edges as the reader derives them
+                     {"edge_lines", p.edge_lines},
+                     {"edge_normals", p.edge_normals},
+                     {"edge_info", p.edge_info}});
   nlohmann::json out = {{"gltf", tile.value->gltf}, {"properties", tile.value->properties}, {"primitives", prims}};
+  // the shadow volume the reader derives (docs/tile-format.md "Shadow volumes")
+  if (const auto& sv = tile.value->shadow_volume; !sv.indices.empty())
+    out["shadow_volume"] = {{"positions", sv.positions}, {"normals", sv.normals},
+                            {"feature_ids", sv.feature_ids}, {"indices", sv.indices}};
   std::cout << canonical_json(out);
   return kExitOk;
 }

@@ -152,10 +152,8 @@ BuiltTile build_ground_tile(const GroundTile& tile, const std::vector<GroundFeat
   for (std::size_t v = 0; v < c.mesh.vertex_count(); ++v)
     out.bounds.add(Vec3{c.mesh.positions[3 * v] + out.centre.x, -c.mesh.positions[3 * v + 2] + out.centre.y, c.mesh.positions[3 * v + 1]});
   out.bounds.lo.z = 0;
-  // no shadow volumes: flat ground casts no shadow
-  const auto t1 = Clock::now();
-  c.edge_records = derive_edge_records(c);
-  out.stats.derive_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
+  // no shadow volumes: flat ground casts no shadow; the edge records are derived
+  // by the readers from the decoded tile (docs/tile-format.md "MERIAN_npr_edges")
   out.stats.vertices = c.mesh.vertex_count();
   out.stats.triangles = c.mesh.indices.size() / 3;
   out.stats.edges = c.edges.lines.size() / 2;

@@ -79,9 +79,9 @@ BuiltTile build_terrain_tile(const TerrainNode& n, const Ground& g, const Terrai
   row.source_id = "terrain/" + std::to_string(n.level) + "/" + std::to_string(n.x) + "/" + std::to_string(n.y);
   row.building = "terrain";
   c.features.push_back(row);
-  // no outline and no edge records: the terrain's smooth seams are no strokes'
-  // business (its silhouettes come from the image-space edge map)
-  c.edge_records = EdgeRecords{};
+  // no outline, hence no MERIAN_npr_edges to derive edge records from: the
+  // terrain's smooth seams are no strokes' business (its silhouettes come from the
+  // image-space edge map); no shadow volume
   out.stats.vertices = c.mesh.vertex_count();
   out.stats.triangles = m.surface_triangles;
   return out;

@@ -97,10 +97,10 @@ BuiltTile build_tile(const TileNode& leaf, const std::vector<Building>& bs, cons
 }
 
 void finish_tile(TileContent& c, const TilerOptions& opt, TileStats& stats) {
-  // 9c edge records and 9d shadow volumes of the finished tile mesh; casters
-  // left out of the shadow volume are counted
+  // 9d shadow volumes of the finished tile mesh, for the counts (casters left
+  // out are counted; readers derive the volumes and 9c's edge records again
+  // from the decoded tile)
   const auto t2 = Clock::now();
-  c.edge_records = derive_edge_records(c);
   stats.shadow = derive_shadow_volumes(c.mesh, opt.shadows, c.shadow);
   stats.derive_ms += ms_between(t2, Clock::now());
   stats.vertices = c.mesh.vertex_count();

@@ -16,10 +16,8 @@
 #include <draco/compression/encode.h>
 #include <draco/mesh/mesh.h>
 
-#include "edge_extension.h"
 #include "gltf_enums.h"
 #include "merian/pipeline.h"
-#include "merian/shadow_volume.h"
 
 namespace merian {
 namespace {
@@ -211,8 +209,20 @@ json string_property(json& views, std::vector<uint8_t>& bin,
   }
   if (chars.empty()) return nullptr;
   const int values = add_view(views, bin, chars.data(), chars.size());
-  const int offs = add_view(views, bin, offsets.data(), offsets.size() * 4);
-  return {{"values", values}, {"stringOffsets", offs}, {"stringOffsetType", "UINT32"}};
+  // offsets in the smallest type that holds the column's length (3D Metadata
+  // stringOffsetType): most columns of a tile are under 64 KiB, many under 256 B
+  int offs;
+  const char* type;
+  if (chars.size() <= 0xFF) {
+    const std::vector<uint8_t> o(offsets.begin(), offsets.end());
+    offs = add_view(views, bin, o.data(), o.size()), type = "UINT8";
+  } else if (chars.size() <= 0xFFFF) {
+    const std::vector<uint16_t> o(offsets.begin(), offsets.end());
+    offs = add_view(views, bin, o.data(), o.size() * 2), type = "UINT16";
+  } else {
+    offs = add_view(views, bin, offsets.data(), offsets.size() * 4), type = "UINT32";
+  }
+  return {{"values", values}, {"stringOffsets", offs}, {"stringOffsetType", type}};
 }
 
 template <class T, class F>
@@ -282,13 +292,6 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
     }
   // building tiles keep the three building surfaces; ground tiles count every class
   const int surface_count = ground_classes ? kSurfaceCount : 3;
-  // The edge records are derived (derive_edge_records), not computed here: one
-  // per outline pair, then one per smooth seam.
-  const EdgeRecords& er = c.edge_records;
-  const std::size_t n_records = (c.edges.lines.size() + er.smooth.lines.size()) / 2;
-  if (er.info.size() != n_records || er.normal_a.size() != 3 * n_records || er.normal_b.size() != 3 * n_records)
-    return Result<std::vector<uint8_t>>::failure(std::to_string(er.info.size()) + " edge records for " + std::to_string(n_records) +
-                                                 " outline and smooth edges (derive_edge_records not run on this content?)");
 
   // --- Draco mesh. Attribute values are deduplicated here (sorting bit
   // patterns is cheaper than Draco's hashing): positions shared by walls and
@@ -372,14 +375,6 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   std::vector<uint32_t> outline;
   const std::size_t failed = remap_outline(m, c.edges, d, grid, outline);
   if (failed) return Result<std::vector<uint8_t>>::failure(std::to_string(failed) + " outline edges not found after Draco");
-  // MERIAN_npr_edges: outline edges, then the smooth seams, remapped the same way.
-  const EdgeRecords& records = c.edge_records;
-  std::vector<uint32_t> smooth;
-  if (const std::size_t sf = remap_outline(m, records.smooth, d, grid, smooth))
-    return Result<std::vector<uint8_t>>::failure(std::to_string(sf) + " smooth edges not found after Draco");
-  std::vector<uint32_t> all_pairs = outline;
-  all_pairs.insert(all_pairs.end(), smooth.begin(), smooth.end());
-  const std::vector<int8_t> other_normals = encode_other_normals(records, all_pairs, d.nrm);
 
   const std::size_t np = d.fid.size();
   float dlo[3] = {1e30f, 1e30f, 1e30f}, dhi[3] = {-1e30f, -1e30f, -1e30f};
@@ -395,26 +390,18 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   const int draco_view = add_view(views, bin, eb.data(), eb.size());
   const bool short_idx = np <= 65535;
   const int idx_type = short_idx ? gltf_enum::component_u16 : gltf_enum::component_u32;
-  // A tile without edges (a ground square wholly inside one feature) has neither
-  // outline nor edge records: a bufferView may not be empty (glTF 2.0).
+  // A tile without edges (a terrain tile, a ground square wholly inside one
+  // feature) has neither outline nor MERIAN_npr_edges: a bufferView may not be
+  // empty (glTF 2.0).
   const bool has_edges = !outline.empty();
-  int outline_view = -1, npr_normals_view = -1, npr_info_view = -1;
-  if (!has_edges) {
-  } else if (short_idx) {
+  int outline_view = -1;
+  if (has_edges && short_idx) {
     std::vector<uint16_t> o16(outline.begin(), outline.end());
     outline_view = add_view(views, bin, o16.data(), o16.size() * 2);
   } else if (has_edges) {
     outline_view = add_view(views, bin, outline.data(), outline.size() * 4);
   }
   if (has_edges) views[outline_view]["target"] = gltf_enum::target_element_array_buffer;
-  const int smooth_view = smooth.empty() || !has_edges ? -1
-                          : short_idx ? [&] { std::vector<uint16_t> s16(smooth.begin(), smooth.end());
-                                              return add_view(views, bin, s16.data(), s16.size() * 2); }()
-                                      : add_view(views, bin, smooth.data(), smooth.size() * 4);
-  if (has_edges) {
-    npr_normals_view = add_view(views, bin, other_normals.data(), other_normals.size());
-    npr_info_view = add_view(views, bin, records.info.data(), records.info.size() * 2);
-  }
 
   json props = json::object();
   const std::pair<const char*, std::string FeatureRow::*> strings[] = {
@@ -441,21 +428,22 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
       {{"componentType", gltf_enum::component_u16}, {"count", np}, {"type", "SCALAR"}},
       {{"componentType", idx_type}, {"count", d.tri.size()}, {"type", "SCALAR"}},
   });
-  if (has_edges) {
+  if (has_edges)
     accessors.push_back({{"bufferView", outline_view}, {"componentType", idx_type}, {"count", outline.size()}, {"type", "SCALAR"}});
-    accessors.push_back({{"bufferView", npr_normals_view}, {"componentType", gltf_enum::component_i8}, {"normalized", true}, {"count", records.info.size()}, {"type", "VEC2"}});
-    accessors.push_back({{"bufferView", npr_info_view}, {"componentType", gltf_enum::component_u16}, {"count", records.info.size()}, {"type", "SCALAR"}});
-  }
-  json npr = {{"indices", 4}, {"normals", 5}, {"info", 6}};
-  if (smooth_view >= 0) {
-    accessors.push_back({{"bufferView", smooth_view}, {"componentType", idx_type}, {"count", smooth.size()}, {"type", "SCALAR"}});
-    npr["smoothIndices"] = accessors.size() - 1;
-  }
+  // MERIAN_npr_edges: the outline accessor and a version; readers derive the records
+  // from the decoded primitive (docs/tile-format.md "MERIAN_npr_edges").
+  json npr = {{"indices", 4}, {"version", 2}};
   json attributes = {{"POSITION", 0}, {"NORMAL", 1}, {"_FEATURE_ID_0", 2}};
   json draco_attributes = {{"POSITION", dm.attribute(pos_id)->unique_id()},
                            {"NORMAL", dm.attribute(nrm_id)->unique_id()},
                            {"_FEATURE_ID_0", dm.attribute(fid_id)->unique_id()}};
-  json feature_ids = json::array({{{"featureCount", c.features.size()}, {"attribute", 0}, {"propertyTable", 0}}});
+  // EXT_mesh_features: featureCount is the number of distinct ids the vertices carry;
+  // rows without vertices (parts' outlines, no footprint) are in the table only.
+  std::vector<uint8_t> has_vertex(c.features.size(), 0);
+  for (uint32_t f : m.feature_ids)
+    if (f < has_vertex.size()) has_vertex[f] = 1;
+  const auto drawn_features = std::count(has_vertex.begin(), has_vertex.end(), 1);
+  json feature_ids = json::array({{{"featureCount", drawn_features}, {"attribute", 0}, {"propertyTable", 0}}});
   if (has_surfaces) {
     // docs/tile-format.md "Surface tags": the second feature id set, no property table.
     accessors.push_back({{"componentType", gltf_enum::component_u8}, {"count", np}, {"type", "SCALAR"}});
@@ -472,19 +460,15 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
       {"material", 0},
       {"mode", gltf_enum::mode_triangles},
       {"extensions", extensions}};
-  // Shadow volumes: a second mesh that no node draws, so that other viewers
-  // ignore it (docs/tile-format.md "Shadow-volume primitive").
   json meshes = json::array({{{"primitives", json::array({primitive})}}});
   json used = has_edges ? json::array({"CESIUM_primitive_outline", "EXT_mesh_features", "EXT_structural_metadata",
                                       "KHR_draco_mesh_compression", "MERIAN_npr_edges"})
                         : json::array({"EXT_mesh_features", "EXT_structural_metadata", "KHR_draco_mesh_compression"});
+  // Shadow volumes: a marker only; readers derive the volume from this primitive's
+  // decoded vertices and triangles (docs/tile-format.md "Shadow volumes").
   if (!c.shadow.indices.empty()) {
-    std::string err;
-    json sp = write_shadow_primitive(c.shadow, bits, opt.normal_bits, opt.speed, views, accessors, bin, err);
-    if (sp.is_null()) return Result<std::vector<uint8_t>>::failure(err);
-    meshes.push_back({{"primitives", json::array({sp})}});
+    meshes[0]["primitives"][0]["extensions"]["MERIAN_shadow_volume"] = {{"version", 2}};
     used.push_back("MERIAN_shadow_volume");
-    align(bin, 8);
   }
   json gltf = {
       {"asset", {{"version", "2.0"}, {"generator", "merian-tiler"}}},

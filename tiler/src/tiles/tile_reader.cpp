@@ -10,8 +10,8 @@
 
 #include <tiny_gltf.h>
 
-#include "edge_extension.h"
 #include "merian/model.h"
+#include "merian/pipeline.h"
 
 namespace merian {
 namespace {
@@ -106,12 +106,18 @@ Result<json> read_properties(const tinygltf::Model& m, const json& gltf) {
     if (type == "STRING") {
       const uint8_t* offs;
       std::size_t no;
-      if (!view_bytes(m, p["stringOffsets"], offs, no) || no < (count + 1) * 4)
+      const std::string ot = p.value("stringOffsetType", "UINT32");
+      const std::size_t os = ot == "UINT8" ? 1 : ot == "UINT16" ? 2 : ot == "UINT32" ? 4 : 0;
+      if (!os) return Result<json>::failure("property " + name + ": stringOffsetType " + ot + " is not UINT8, UINT16 or UINT32");
+      if (!view_bytes(m, p["stringOffsets"], offs, no) || no < (count + 1) * os)
         return Result<json>::failure("property " + name + ": bad stringOffsets");
+      auto offset = [&](std::size_t i) {
+        uint32_t v = 0;
+        std::memcpy(&v, offs + os * i, os);  // little-endian, as glTF
+        return v;
+      };
       for (std::size_t i = 0; i < count; ++i) {
-        uint32_t a, b;
-        std::memcpy(&a, offs + 4 * i, 4);
-        std::memcpy(&b, offs + 4 * (i + 1), 4);
+        const uint32_t a = offset(i), b = offset(i + 1);
         if (a > b || b > n) return Result<json>::failure("property " + name + ": string offset out of range");
         values.push_back(std::string(reinterpret_cast<const char*>(data + a), b - a));
       }
@@ -139,36 +145,30 @@ Result<json> read_properties(const tinygltf::Model& m, const json& gltf) {
   return Result<json>::success({{"class", cls}, {"count", count}, {"properties", props}});
 }
 
-// MERIAN_npr_edges: pairs (outline accessor, then smoothIndices), face A's
-// normal from the decoded first vertex, face B's from the octahedral pairs.
-// Returns an error message, empty on success. Needs positions/normals read.
-std::string read_npr_edges(const tinygltf::Model& m, const tinygltf::Value& ext, std::size_t views,
-                           DecodedPrimitive& out) {
-  std::string e;
-  auto index = [&](const char* key) { return ext.Has(key) ? ext.Get(key).GetNumberAsInt() : -1; };
-  if (!read_accessor(m, index("indices"), views, out.edge_lines, e)) return e;
-  if (index("smoothIndices") >= 0) {
-    std::vector<uint32_t> s;
-    if (!read_accessor(m, index("smoothIndices"), views, s, e)) return e;
-    out.edge_lines.insert(out.edge_lines.end(), s.begin(), s.end());
-  }
-  std::vector<int> oct;
-  std::vector<uint32_t> info;
-  if (!read_accessor(m, index("normals"), views, oct, e) || !read_accessor(m, index("info"), views, info, e)) return e;
-  const std::size_t n = out.edge_lines.size() / 2;
-  if (out.edge_lines.size() % 2 || oct.size() != 2 * n || info.size() != n)
-    return std::to_string(n) + " edges but " + std::to_string(oct.size() / 2) + " normals, " + std::to_string(info.size()) + " infos";
-  const std::size_t nv = out.normals.size() / 3;
+// MERIAN_npr_edges (docs/tile-format.md): the records derived from the decoded
+// primitive, its outline and the rows' source ids (seeds), as derive_edge_records
+// does. Returns an error message, empty on success. Needs the geometry read.
+std::string derive_npr_edges(const tinygltf::Value& ext, const json& properties, DecodedPrimitive& out) {
+  if (!ext.Has("version") || ext.Get("version").GetNumberAsInt() != 2)
+    return "version 2 expected (the records are derived from the primitive)";
+  const std::size_t nv = out.positions.size() / 3;
+  if (out.normals.size() != 3 * nv || out.feature_ids.size() != nv) return "the primitive needs NORMAL and _FEATURE_ID_0";
+  TileContent c;
+  c.mesh.positions = out.positions, c.mesh.normals = out.normals;
+  c.mesh.feature_ids = out.feature_ids, c.mesh.indices = out.indices;
+  c.edges.lines = out.outline;
+  const json ids = properties.value("properties", json::object()).value("source_id", json::array());
+  for (const auto& id : ids) c.features.push_back({}), c.features.back().source_id = id.is_string() ? id.get<std::string>() : "";
+  const EdgeRecords r = derive_edge_records(c);
+  out.edge_lines = out.outline;
+  out.edge_lines.insert(out.edge_lines.end(), r.smooth.lines.begin(), r.smooth.lines.end());
+  const std::size_t n = r.info.size();
   out.edge_normals.resize(6 * n);
-  out.edge_info.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const uint32_t a = out.edge_lines[2 * i];
-    if (a >= nv) return "index out of range";
-    std::copy_n(&out.normals[3 * a], 3, &out.edge_normals[6 * i]);
-    const int8_t q[2] = {static_cast<int8_t>(oct[2 * i]), static_cast<int8_t>(oct[2 * i + 1])};
-    oct_decode8(q, &out.edge_normals[6 * i + 3]);
-    out.edge_info[i] = static_cast<uint16_t>(info[i]);
+    std::copy_n(&r.normal_a[3 * i], 3, &out.edge_normals[6 * i]);
+    std::copy_n(&r.normal_b[3 * i], 3, &out.edge_normals[6 * i + 3]);
   }
+  out.edge_info = r.info;
   return {};
 }
 
@@ -189,6 +189,19 @@ std::string surface_attribute(const json& prim, int& count, std::string& err) {
     return "_FEATURE_ID_" + std::to_string(set["attribute"].get<int>());
   }
   return {};
+}
+
+// The shadow volume of a decoded primitive, as the tiler derived it before
+// encoding (merian/shadow_volume.h): Draco keeps equal positions equal and
+// normals within its quantisation, so the casters and quads are the same.
+DecodedPrimitive derive_shadow_volume(const DecodedPrimitive& p) {
+  Mesh m, sv;
+  m.positions = p.positions, m.normals = p.normals, m.feature_ids = p.feature_ids, m.indices = p.indices;
+  derive_shadow_volumes(m, {}, sv);
+  DecodedPrimitive out;
+  out.positions = std::move(sv.positions), out.normals = std::move(sv.normals);
+  out.feature_ids = std::move(sv.feature_ids), out.indices = std::move(sv.indices);
+  return out;
 }
 
 }  // namespace
@@ -213,6 +226,10 @@ Result<DecodedTile> read_glb_bytes(const std::vector<uint8_t>& bytes) {
   std::string err, warn;
   if (!loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size())))
     return R::failure("tinygltf: " + err);
+  // the property table first: the edge records' seeds need the source ids
+  auto props = read_properties(model, tile.gltf);
+  if (!props.ok()) return R::failure(props.errors.front());
+  tile.properties = std::move(*props.value);
   for (std::size_t mi = 0; mi < model.meshes.size(); ++mi) {
     for (std::size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
       const auto& prim = model.meshes[mi].primitives[pi];
@@ -250,24 +267,27 @@ Result<DecodedTile> read_glb_bytes(const std::vector<uint8_t>& bytes) {
         if (!read_accessor(model, ext->second.Get("indices").GetNumberAsInt(), original_views, out.outline, e))
           return R::failure("outline: " + e);
       }
-      if (auto npr = prim.extensions.find("MERIAN_npr_edges"); npr != prim.extensions.end()) {
-        if (auto r = read_npr_edges(model, npr->second, original_views, out); !r.empty()) return R::failure("MERIAN_npr_edges: " + r);
-      }
       const std::size_t nv = out.positions.size() / 3;
       if (!out.surfaces.empty() && out.surfaces.size() != nv) return R::failure("surfaces: not one per vertex");
       for (uint32_t i : out.indices)
         if (i >= nv) return R::failure("triangle index out of range");
       for (uint32_t i : out.outline)
         if (i >= nv) return R::failure("outline index out of range");
-      for (uint32_t i : out.edge_lines)
-        if (i >= nv) return R::failure("MERIAN_npr_edges: index out of range");
-      if (prim.extensions.count("MERIAN_shadow_volume")) tile.shadow_volume = std::move(out);
-      else tile.primitives.push_back(std::move(out));
+      if (auto npr = prim.extensions.find("MERIAN_npr_edges"); npr != prim.extensions.end()) {
+        if (auto r = derive_npr_edges(npr->second, tile.properties, out); !r.empty()) return R::failure("MERIAN_npr_edges: " + r);
+      }
+      if (auto sv = prim.extensions.find("MERIAN_shadow_volume"); sv != prim.extensions.end()) {
+        // docs/tile-format.md "Shadow volumes": derived from this primitive as decoded
+        if (!sv->second.Has("version") || sv->second.Get("version").GetNumberAsInt() != 2)
+          return R::failure("MERIAN_shadow_volume: version 2 expected (the volume is derived from the primitive)");
+        if (!tile.shadow_volume.indices.empty()) return R::failure("MERIAN_shadow_volume: on more than one primitive");
+        if (out.feature_ids.size() != nv || out.normals.size() != 3 * nv)
+          return R::failure("MERIAN_shadow_volume: the primitive needs NORMAL and _FEATURE_ID_0");
+        tile.shadow_volume = derive_shadow_volume(out);
+      }
+      tile.primitives.push_back(std::move(out));
     }
   }
-  auto props = read_properties(model, tile.gltf);
-  if (!props.ok()) return R::failure(props.errors.front());
-  tile.properties = std::move(*props.value);
   return R::success(std::move(tile));
 }
 
