@@ -111,10 +111,18 @@ TEST(MetadataConformance, ZeroLengthBufferView) {
   EXPECT_TRUE(mentions(e, "byteLength 0")) << all(e);
 }
 
+// Bytes per string offset of a property (the writer takes the smallest type that fits).
+std::size_t offset_size(Glb& g, const char* prop) {
+  const std::string t = table(g)["properties"][prop].value("stringOffsetType", "UINT32");
+  return t == "UINT8" ? 1 : t == "UINT16" ? 2 : 4;
+}
+
 TEST(MetadataConformance, CountDisagreesWithTheColumns) {
-  const auto e = planted([](Glb& g) { table(g)["count"] = 4; });
+  std::size_t os = 0;
+  const auto e = planted([&](Glb& g) { os = offset_size(g, "source_id"), table(g)["count"] = 4; });
   EXPECT_TRUE(mentions(e, "'height' values: byteLength 12, expected 16")) << all(e);
-  EXPECT_TRUE(mentions(e, "'source_id' stringOffsets: byteLength 16, expected (4 + 1) × 4 = 20")) << all(e);
+  EXPECT_TRUE(mentions(e, "'source_id' stringOffsets: byteLength " + std::to_string(4 * os) + ", expected (4 + 1) × " +
+                              std::to_string(os) + " = " + std::to_string(5 * os))) << all(e);
 }
 
 TEST(MetadataConformance, MisalignedView) {
@@ -137,16 +145,18 @@ TEST(MetadataConformance, ViewPastTheBinChunk) {
 
 TEST(MetadataConformance, StringOffsetsDecreaseOrDoNotStartAtZero) {
   const auto e = planted([](Glb& g) {
+    const std::size_t os = offset_size(g, "source_id");
     const auto& v = view_of(g, "source_id", "stringOffsets");
-    const std::size_t at = v["byteOffset"].get<std::size_t>() + 4;
-    const uint32_t big = 1000;
-    std::memcpy(g.bin.data() + at, &big, 4);
+    const std::size_t at = v["byteOffset"].get<std::size_t>() + os;
+    const uint32_t big = 250;  // fits every offset type, beyond the next offset
+    std::memcpy(g.bin.data() + at, &big, os);
   });
   EXPECT_TRUE(mentions(e, "offsets decrease at 2")) << all(e);
   const auto e0 = planted([](Glb& g) {
+    const std::size_t os = offset_size(g, "source_id");
     const auto& v = view_of(g, "source_id", "stringOffsets");
     const uint32_t one = 1;
-    std::memcpy(g.bin.data() + v["byteOffset"].get<std::size_t>(), &one, 4);
+    std::memcpy(g.bin.data() + v["byteOffset"].get<std::size_t>(), &one, os);
   });
   EXPECT_TRUE(mentions(e0, "first offset 1, expected 0")) << all(e0);
 }
