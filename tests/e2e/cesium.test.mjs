@@ -101,8 +101,11 @@ async function checkTileset(name, { expectTiles }) {
         assert.ok(s.ids.includes(key), `${s.url}: property ${key} in ${s.ids}`);
       }
       assert.match(String(s.source_id), /^(way|relation|node)\/\d+$|.+/);
-      assert.ok(Number.isFinite(s.height) && s.height > 0, `${s.url}: height ${s.height}`);
+      // Ground rows (docs/tile-format.md "Ground features") stand at height 0.
+      if (String(s.building).startsWith('ground:')) assert.equal(s.height, 0, `${s.url}: ground row height`);
+      else assert.ok(Number.isFinite(s.height) && s.height > 0, `${s.url}: height ${s.height}`);
     }
+    assert.ok(result.samples.some((s) => !String(s.building).startsWith('ground:')), `a building tile became visible: ${result.samples.map((s) => s.url)}`);
     const hit = await pickSomething(page);
     assert.ok(hit, 'a pick on the canvas hits a building feature');
     assert.ok(typeof hit.props.source_id === 'string' && hit.props.source_id.length > 0, JSON.stringify(hit.props));

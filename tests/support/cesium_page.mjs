@@ -54,9 +54,9 @@ export async function openCesium({ browser, server, name, camera = null, width =
     ts.tileLoad.addEventListener((tile) => loaded.push(tile.content.url));
     ts.tileVisible.addEventListener((tile) => {
       const c = tile.content;
-      if (samples.length < 5 && c.featuresLength > 0) {
+      if (samples.length < 10 && c.featuresLength > 0 && !samples.some((s) => s.url === c.url)) {
         const f = c.getFeature(0);
-        samples.push({ url: c.url, features: c.featuresLength, ids: f.getPropertyIds(), source_id: f.getProperty('source_id'), height: f.getProperty('height') });
+        samples.push({ url: c.url, features: c.featuresLength, ids: f.getPropertyIds(), source_id: f.getProperty('source_id'), building: f.getProperty('building'), height: f.getProperty('height') });
       }
     });
     viewer.scene.primitives.add(ts);

@@ -1,5 +1,5 @@
 // Shadow volumes of the tile's buildings in a light-independent form
-// (docs/tile-format.md "Shadow-volume primitive"): the renderer extrudes them
+// (docs/tile-format.md "Shadow volumes"): the renderer extrudes them
 // for any sun direction in its vertex shader, so the sun can move freely.
 //
 // The form (after Brennan, "Shadow Volume Extrusion using a Vertex Shader",
