@@ -1,7 +1,10 @@
 // server/src/render/pass_graph.cpp: the real passes.json parses; every broken variant
 // of tests/data/passes/broken.json is refused with the reason the case names
-// (tests/client/pass_graph.test.mjs runs the same cases in JS).
+// (tests/client/pass_graph.test.mjs runs the same cases in JS); the scene scale
+// against tests/data/passes/scene_scale.json.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include "pass_graph.h"
 #include "render_test_util.h"
@@ -61,3 +64,19 @@ TEST(RenderPassGraph, AMissingSchemaIsAnError) {
 }
 
 }  // namespace
+
+TEST(RenderPassGraph, SceneScaleCases) {
+  const json doc = test::read_json(test::source_dir() + "/tests/data/passes/scene_scale.json");
+  for (const json& c : doc["cases"])
+    EXPECT_DOUBLE_EQ(scene_scale(c["radius"].get<double>(), c["reference"].get<double>()), c["scale"].get<double>())
+        << c["name"].get<std::string>();
+  auto g = load_pass_graph(kShaders);
+  ASSERT_TRUE(g.ok()) << g.errors[0];
+  EXPECT_EQ(g.value->reference_radius, doc["reference_radius"].get<double>());
+  std::vector<std::string> scaled;
+  for (const auto& p : g.value->passes)
+    for (const auto& u : p.uniforms)
+      if (u.scene_reference > 0) scaled.push_back(p.name + "/" + u.name);
+  std::sort(scaled.begin(), scaled.end());
+  EXPECT_EQ(scaled, doc["scaled"].get<std::vector<std::string>>());
+}

@@ -25,6 +25,7 @@ struct Scene {
   nlohmann::json style = test::style();
   std::vector<uint8_t> rgba;
   MeshData mesh_data = box({-10, -10, 0}, {10, 10, 20}, 0);
+  double scene_radius = 0;  // FrameCamera::scene_radius
 
   void render(int w = 256, int h = 256) {
     auto graph = load_pass_graph(test::source_dir() + "/shaders");
@@ -41,6 +42,7 @@ struct Scene {
     const double heading = glm::degrees(std::atan2(d.x, d.y));
     const double pitch = glm::degrees(std::atan2(d.z, std::hypot(d.x, d.y)));
     cam = camera_at(eye, heading, pitch, 45, w, h);
+    cam.scene_radius = scene_radius;
     ASSERT_TRUE(gl->bind(w, h).ok());
     auto mesh = gl->mesh("box", [&] { return Result<MeshData>::success(mesh_data); });
     ASSERT_TRUE(mesh.ok());
@@ -117,6 +119,24 @@ struct StyledBox {
     s.style["features"] = features;
   }
 };
+
+// docs/rendering.md "Scene scale": fog tuned for a 1 km scene fogs the box
+// (about 90 m away) in full; for a scene a hundred times larger it starts a
+// hundred times farther and leaves the box as it is without fog.
+TEST(RenderScene, FogScalesWithTheScene) {
+  auto top = [](double radius, double start, double end) {
+    Scene s;
+    s.style["fog"] = {{"color", {1, 0, 1}}, {"start", start}, {"end", end}};
+    s.scene_radius = radius;
+    s.render();
+    return s.color(s.px({0, 0, 20}));
+  };
+  const glm::dvec3 fog(1, 0, 1), clear = top(0, 1e5, 2e5);
+  EXPECT_GT(glm::length(clear - fog), 0.3);
+  EXPECT_LT(glm::length(top(0, 10, 20) - fog), 0.02);
+  EXPECT_LT(glm::length(top(900, 10, 20) - fog), 0.02);   // below the reference radius: unscaled
+  EXPECT_LT(glm::length(top(1e5, 10, 20) - clear), 0.02);  // 1,000 to 2,000 m
+}
 
 TEST(RenderScene, RoofColourRuleWeightedIntoTheBaseColour) {
   for (double weight : {1.0, 0.0}) {

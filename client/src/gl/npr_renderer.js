@@ -81,7 +81,8 @@ class NprRenderer {
     disposeDrawable(this.gl, d);
   }
 
-  // camera: cameraAt() of client/src/core/camera.js; drawn at camera.width × camera.height.
+  // camera: cameraAt() of client/src/core/camera.js; drawn at camera.width × camera.height;
+  // camera.sceneRadius (m, optional): the tileset root box's half-diagonal (scales fog and fades).
   // profile: an array that gets {name, type, ms} per pass, each pass timed alone by a
   // 1-pixel read of the canvas after it (the read drains the GL command stream, so
   // a profiled frame is slower than a plain one; scripts/bench/frame_vs_cesium.mjs).
@@ -92,7 +93,8 @@ class NprRenderer {
     gl.viewport(0, 0, camera.width, camera.height);
     gl.disable(gl.SCISSOR_TEST);
     this.styleDrawables(drawables);
-    const frame = { camera, style: this.style, drawables };
+    // style distances scale with the scene (docs/rendering.md "Scene scale"): camera.sceneRadius, the root box's half-diagonal
+    const frame = { camera, style: this.style, drawables, sceneReference: this.graph.scene_scale?.reference_radius ?? 0 };
     if (!profile) for (const p of this.passes) p.render(frame);
     else {
       const px = new Uint8Array(4);

@@ -1,6 +1,6 @@
 // Checks shaders/passes.json before the runner builds anything: first against
 // shaders/passes.schema.json (client/src/core/json_schema.js), then what a schema
-// cannot say — every target a pass names exists. The twin of parse_pass_graph in
+// cannot say — every target a pass names exists, a uniform scaled by the scene has a scene_scale. The twin of parse_pass_graph in
 // server/src/render/pass_graph.cpp: same order, same reasons (tests/data/passes/broken.json
 // runs both). No GL. Returns the reason of the first failure, or null.
 import { schemaFailure } from '../core/json_schema.js';
@@ -22,6 +22,9 @@ export function passGraphFailure(graph, schema) {
     if (p.depth_stencil !== undefined && !names.has(p.depth_stencil)) return unknown(`${where}/depth_stencil`, p.depth_stencil);
     for (const [k] of sortedEntries(p.clear)) {
       if (k !== 'depth' && k !== 'stencil' && !names.has(k)) return unknown(`${where}/clear/${k}`, k);
+    }
+    for (const [u, spec] of sortedEntries(p.uniforms)) {
+      if (spec.scale === 'scene' && graph.scene_scale === undefined) return `passes.json: ${where}/uniforms/${u}/scale: no scene_scale to scale by`;
     }
   }
   return null;

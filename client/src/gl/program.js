@@ -14,6 +14,21 @@ function compile(gl, stage, name, source) {
   return s;
 }
 
+// One uniform of passes.json as setUniform reads it; location and size from the linked program.
+export function uniformOf(name, spec, location, size = 1) {
+  return {
+    name,
+    type: spec.type,
+    kind: Object.keys(spec.source)[0],
+    key: Object.values(spec.source)[0],
+    source: spec.source,
+    fallback: spec.default, // used when the style has no such field
+    scale: spec.scale, // "scene": times sceneScale(camera.sceneRadius, passes.json scene_scale)
+    location,
+    size,
+  };
+}
+
 export function createProgram(gl, desc, sources) {
   for (const f of [desc.vertex, desc.fragment]) {
     if (typeof sources[f] !== 'string') throw new Error(`pass ${desc.name}: shader ${f} not loaded`);
@@ -36,21 +51,21 @@ export function createProgram(gl, desc, sources) {
     const info = gl.getActiveUniform(program, i);
     sizes.set(info.name.replace(/\[0\]$/, ''), info.size);
   }
-  const uniforms = Object.entries(desc.uniforms || {}).map(([name, spec]) => ({
-    name,
-    type: spec.type,
-    kind: Object.keys(spec.source)[0],
-    key: Object.values(spec.source)[0],
-    source: spec.source,
-    fallback: spec.default, // used when the style has no such field
-    location: gl.getUniformLocation(program, name),
-    size: sizes.get(name) ?? 1,
-  }));
+  const uniforms = Object.entries(desc.uniforms || {}).map(([name, spec]) =>
+    uniformOf(name, spec, gl.getUniformLocation(program, name), sizes.get(name) ?? 1));
   const samplers = Object.entries(desc.inputs || {}).map(([name, target]) => ({
     location: gl.getUniformLocation(program, name),
     target,
   }));
   return { program, uniforms, samplers };
+}
+
+// docs/rendering.md "Scene scale": style distances (fog, edge and stroke fades)
+// are tuned for a scene of radius `reference` (passes.json scene_scale); a larger
+// tileset (root box half-diagonal `radius`) stretches them by radius / reference.
+// pass_graph.cpp scene_scale() is the same rule; both run tests/data/passes/scene_scale.json.
+export function sceneScale(radius, reference) {
+  return reference > 0 && radius > reference ? radius / reference : 1;
 }
 
 // "a.b.c" in a style; undefined if absent.
@@ -74,7 +89,9 @@ function values(u, frame, drawable) {
       let v = styleLookup(frame.style, u.key);
       if (v === undefined) v = u.fallback;
       if (v === undefined) throw new Error(`uniform ${u.name}: style has no '${u.key}'`);
-      return u.kind === 'style_length' ? [Array.isArray(v) ? v.length : 0] : flat(v);
+      if (u.kind === 'style_length') return [Array.isArray(v) ? v.length : 0];
+      const k = u.scale === 'scene' ? sceneScale(cam.sceneRadius ?? 0, frame.sceneReference) : 1;
+      return flat(v).map((x) => x * k);
     }
     case 'constant':
       return flat(u.key);

@@ -160,7 +160,7 @@ export class Viewer {
     this.dirty = false;
     const t0 = performance.now();
     const width = this.canvas.width, height = this.canvas.height;
-    const frame = cameraAt(this.rootCamera, width, height);
+    const frame = { ...cameraAt(this.rootCamera, width, height), sceneRadius: this.tileset.rootBounds().radius };
     const status = this.tileset.update({
       eye: frame.eye,
       clip: frame.clip,

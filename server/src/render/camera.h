@@ -24,6 +24,9 @@ struct FrameCamera {
   // the shading passes treat as "nothing here" (edge map, fog).
   double near = 1, far = 1e5, fov = 45;          // fov vertical, degrees
   int width = 1, height = 1;
+  // half-diagonal of the tileset's root box (m; 0: none): style distances
+  // scale with it (docs/rendering.md "Scene scale"); not part of the camera math
+  double scene_radius = 0;
 };
 
 // WGS84 geodetic (degrees, metres) → ECEF metres.

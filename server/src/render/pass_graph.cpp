@@ -73,6 +73,10 @@ std::string expand_includes(const std::string& shader_dir, const std::string& na
 
 }  // namespace
 
+double scene_scale(double radius, double reference) {
+  return reference > 0 && radius > reference ? radius / reference : 1.0;
+}
+
 const json* style_lookup(const json& style, const std::string& path) {
   const json* cur = &style;
   size_t start = 0;
@@ -100,6 +104,7 @@ Result<PassGraph> parse_pass_graph(const json& doc, const std::string& shader_di
   if (auto failure = schema_failure(schema, doc)) return R::failure("passes.json: " + *failure);
 
   PassGraph g;
+  g.reference_radius = doc.contains("scene_scale") ? doc["scene_scale"]["reference_radius"].get<double>() : 0;
   std::set<std::string> names;
   for (const auto& [name, t] : doc["targets"].items()) {
     g.targets.push_back({name, t["format"].get<std::string>()});
@@ -167,6 +172,10 @@ Result<PassGraph> parse_pass_graph(const json& doc, const std::string& shader_di
       ud.source = src.begin().key();
       ud.key = src.begin().value();
       ud.fallback = spec.value("default", json());
+      if (spec.value("scale", "") == "scene") {
+        if (g.reference_radius <= 0) return R::failure(where + "/uniforms/" + u + "/scale: no scene_scale to scale by");
+        ud.scene_reference = g.reference_radius;
+      }
       d.uniforms.push_back(std::move(ud));
     }
     for (const auto& t : d.textures) images.insert(t.second);

@@ -22,7 +22,15 @@ struct UniformDesc {
   std::string source;  // style, style_length, camera, drawable, constant
   nlohmann::json key;  // style path "a.b", camera/drawable field, or the constant value
   nlohmann::json fallback;  // "default": used when a style field is absent (null: required)
+  // "scale": "scene": the value times scene_scale(radius, this); 0 when unscaled
+  double scene_reference = 0;
 };
+
+// docs/rendering.md "Scene scale": style distances (fog, edge and stroke fades)
+// are tuned for a scene of radius `reference` (passes.json scene_scale); a larger
+// tileset (root box half-diagonal `radius`) stretches them by radius / reference.
+// client/src/gl/program.js has the same rule; both run tests/data/passes/scene_scale.json.
+double scene_scale(double radius, double reference);
 
 // Stencil state of a pass (passes.json state.stencil): test func against ref,
 // and the ops when the depth test fails for back / front faces (z-fail).
@@ -65,6 +73,7 @@ struct PassGraph {
   std::vector<PassDesc> passes;
   std::map<std::string, std::string> sources;  // file name → GLSL text
   std::map<std::string, Image> images;          // file name → pixels
+  double reference_radius = 0;                  // scene_scale.reference_radius (m)
 };
 
 // Parses and checks passes.json (every referenced target and shader exists).

@@ -314,6 +314,8 @@ Result<bool> PassRunner::set_uniform(const Uniform& u, const FrameCamera& cam, c
     if (!j) return Result<bool>::failure("uniform " + u.desc.name + ": style has no '" + path + "'");
     if (src == "style_length") v = {float(j->is_array() ? j->size() : 0)};
     else v = numbers(*j);
+    if (u.desc.scene_reference > 0)
+      for (float& x : v) x = float(x * scene_scale(cam.scene_radius, u.desc.scene_reference));
   } else if (src == "constant") {
     v = numbers(u.desc.key);
   } else if (src == "camera") {

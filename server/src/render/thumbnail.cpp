@@ -52,6 +52,7 @@ class OsmesaRenderer final : public Renderer {
     const Tileset& tiles = **ts.value;
     FrameCamera cam = req.use_bbox ? make_bbox_camera(req.bbox, req.camera.fov, tiles.root_transform, req.width, req.height)
                                    : make_camera(req.camera, tiles.root_transform, req.width, req.height);
+    cam.scene_radius = tiles.nodes.empty() ? 0 : box_radius(tiles.nodes[0]);
     // The style's max_sse when it has one (the viewer's rule), else the request's.
     const double max_sse = req.style.contains("max_sse") ? req.style["max_sse"].get<double>() : req.max_sse;
     const std::vector<int> selected = select_tiles(tiles, cam, max_sse).selected;

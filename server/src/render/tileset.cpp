@@ -113,6 +113,11 @@ Result<Tileset> load_tileset(const std::string& dir) {
   return R::success(std::move(ts));
 }
 
+double box_radius(const TileNode& node) {
+  return std::sqrt(glm::dot(node.half_axes[0], node.half_axes[0]) + glm::dot(node.half_axes[1], node.half_axes[1]) +
+                   glm::dot(node.half_axes[2], node.half_axes[2]));
+}
+
 double box_distance(const TileNode& n, const glm::dvec3& p) {
   const glm::dvec3 d = p - n.centre;
   double sum = 0;

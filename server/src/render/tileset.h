@@ -29,6 +29,8 @@ struct Tileset {
 
 Result<Tileset> load_tileset(const std::string& dir);
 
+// Half-diagonal of a node's box (client/src/core/bounds.js boxRadius).
+double box_radius(const TileNode& node);
 // Distance from a point to an oriented box (0 inside).
 double box_distance(const TileNode& node, const glm::dvec3& p);
 // False when the box is certainly outside the camera's frustum.
