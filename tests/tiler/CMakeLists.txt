@@ -35,7 +35,8 @@ merian_target(merian_tiler_test)
 gtest_discover_tests(merian_tiler_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 
 # Generalized levels on a 2 × 2 Helsinki: the city is tiled once, by the fixture
-# levels_city, for every Levels.* case (its own main takes --tile-city=DIR).
+# levels_city, for every Levels.* case (its own main takes --tile-city=DIR). Its
+# three runs took 377 s alone at load 10 and over 600 s beside the whole suite.
 add_executable(merian_levels_test stage_levels.test.cpp run_helpers.cpp metadata_conformance.cpp test_meshes.cpp)
 target_link_libraries(merian_levels_test PRIVATE merian_tiler_core GTest::gtest)
 target_compile_definitions(merian_levels_test PRIVATE
@@ -45,7 +46,7 @@ target_compile_definitions(merian_levels_test PRIVATE
 merian_target(merian_levels_test)
 set(MERIAN_LEVELS_CITY ${CMAKE_CURRENT_BINARY_DIR}/levels-city)
 add_test(NAME levels_city COMMAND merian_levels_test --tile-city=${MERIAN_LEVELS_CITY})
-set_tests_properties(levels_city PROPERTIES FIXTURES_SETUP levels_city TIMEOUT 600)
+set_tests_properties(levels_city PROPERTIES FIXTURES_SETUP levels_city TIMEOUT 1800)
 gtest_discover_tests(merian_levels_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300
   FIXTURES_REQUIRED levels_city ENVIRONMENT MERIAN_LEVELS_CITY=${MERIAN_LEVELS_CITY})
 
