@@ -1,6 +1,6 @@
 #version 300 es
-// Ground: where no building was drawn, the ground plane z = 0 of the root frame
-// (the surface terrain will replace) or the sky; ground features (surface tag >= 3,
+// Ground: where no building was drawn, the ground (the ellipsoid, common_ground.glsl)
+// or the sky; ground features (surface tag >= 3,
 // docs/rendering.md "Ground features") are the ground in their class colour. The ground carries the shadows:
 // the stencil shadow-volume mask and the ground shadows (hard, soft, hatched), a
 // tint of the shadow colour, never black. Writes the colour to `lit` and the
@@ -33,6 +33,8 @@ uniform vec3 u_shadow_color;
 uniform float u_softness;          // penumbra radius across the light per metre of caster height
 uniform float u_hatch_spacing;     // metres on the ground
 uniform float u_hatch_angle;       // degrees from east
+
+#include "common_ground.glsl"
 
 layout(location = 0) out vec4 o_lit;
 layout(location = 1) out float o_depth;
@@ -126,8 +128,8 @@ void main() {
   vec4 v = u_inv_projection * vec4(ndc, -1.0, 1.0);  // on the near plane (no far plane: docs/rendering.md)
   vec3 dirView = normalize(v.xyz / v.w);
   vec3 dir = transpose(mat3(u_view)) * dirView;  // view → root frame (rotation)
-  if (dir.z < -1e-4 && u_eye.z > 0.0) {
-    float t = -u_eye.z / dir.z;
+  float t = groundHit(u_eye, dir);
+  if (t > 0.0) {
     vec3 g = u_eye + dir * t;
     float s = groundShadow(p, g.xy, volume);
     o_lit = vec4(mix(ground, ground * u_shadow_color, u_shadow_intensity * s), 1.0);

@@ -111,6 +111,8 @@ struct Line {
 };
 
 // The root frame of a dataset (docs/tile-format.md "Frames").
+using Mat4 = std::array<double, 16>;  // column-major 4x4
+
 struct Frame {
   double lon0 = 0, lat0 = 0, h0 = 0;
   std::array<double, 16> enu_to_ecef{};  // column-major
@@ -241,6 +243,8 @@ struct TileNode {
   Box bounds;                 // root frame, filled when the content is built
   double max_height = 0;      // of buildings in the subtree
   Vec3 centre;                // tile frame origin in the root frame (tiles with content)
+  Mat4 frame{};               // tile frame → ECEF (tiles with content, tile_frame)
+  Box frame_bounds;           // the content in its own frame
   // generalized inner tiles (docs/tile-format.md "Levels"): content written,
   // the content's own bounds, the measured geometric error
   bool content = false;

@@ -81,6 +81,7 @@ struct EncodeOptions {
   // prediction schemes): geometry 194 -> 146 B per building on Helsinki, encoding
   // +50 % (+13 % of the run), decoding no slower (scripts/bench/tiler.sh sweeps it)
   int speed = 0;
+  double height_offset = 0;       // m added to every height above the ellipsoid (--height-offset)
 };
 struct CellOptions {
   double max_cell_area = 250000;  // m²: a larger face is no block (a park, the sea, the whole extract)
@@ -179,10 +180,27 @@ Result<ReplicateStats> replicate_osm(const std::string& in, const std::string& o
 Frame make_frame(const SourceData& data);
 // WGS84 → ECEF → ENU of the frame (GeographicLib LocalCartesian), x y only.
 void to_enu(const Frame& frame, const LonLatRing& in, Ring& out);
-// The inverse for one point of the frame's plane (z = 0): {lon, lat} in degrees.
+// Its exact inverse for one point of the frame's plane: {lon, lat} in degrees.
 LonLat to_lonlat(const Frame& frame, const Vec2& enu);
 // The input's linework (SourceData::lines) in the root frame, in input order.
 std::vector<Line> project_lines(const Frame& frame, const std::vector<SourceLine>& lines);
+// Tile frames (docs/tile-format.md "Frames"): the stages model in the root
+// frame's plane (x, y) with z the height; a tile's content is written in the
+// ENU frame of the ellipsoid point under its centre, every vertex through the
+// exact map (x, y, z) → the ellipsoid point whose root-frame x, y these are
+// (to_enu's inverse), raised z + height_offset along its normal. No flat frame
+// is kept, so the vertical error does not grow with the extent.
+// ENU → ECEF of the tile frame under root-frame point `centre`, its origin
+// `height` above the ellipsoid (the ground: --height-offset), so that the
+// tile's plane z = 0 is the ground there.
+Mat4 tile_frame(const Frame& frame, const Vec2& centre, double height = 0);
+// ECEF of root-frame point (x, y) at height h above the ellipsoid.
+Vec3 root_to_ecef(const Frame& frame, const Vec3& p);
+// Moves `mesh`, given in the glTF frame relative to root-frame point `centre`,
+// into the tile frame `tile` (glTF y-up again): positions exactly, normals by
+// the map's inverse-transpose Jacobian. Returns the positions' box in the
+// tile frame (z up).
+Box to_tile_frame(const Frame& frame, const Vec3& centre, double height_offset, const Mat4& tile, Mesh& mesh);
 
 // ---- 3 repair, 4 heights (src/model), per source object --------------------
 
@@ -428,6 +446,8 @@ struct TerrainNode {
   double geometric_error = 0;       // measured, never below a child's (set by the run)
   Box bounds;                       // root frame, its subtree's meshes (set by the run)
   Vec3 centre;                      // tile frame origin in the root frame
+  Mat4 frame{};                     // tile frame → ECEF (set by the run)
+  Box frame_bounds;                 // its mesh in its own frame (set by the run)
   std::vector<TerrainNode> children;
 };
 TerrainNode terrain_tree(const Ground& g, const TerrainOptions& opt);
@@ -548,11 +568,13 @@ struct GroundTileOut {
   std::string uri;
   Box bounds;   // root frame
   Vec3 centre;  // tile frame origin in the root frame
+  Mat4 frame{};       // tile frame → ECEF
+  Box frame_bounds;   // in the tile frame
 };
 // Appends the ground subtree to tileset.json's root (tileset_writer.cpp): one
 // node without content (refine ADD) over the ground tiles; a root without
 // children gets a geometric error so that clients refine into it.
-void add_ground(nlohmann::json& tileset, const std::vector<GroundTileOut>& tiles, const Box& bounds, const TileNode& root);
+void add_ground(nlohmann::json& tileset, const std::vector<GroundTileOut>& tiles, const TileNode& root);
 
 // ---- 12 report (src/pipeline/report.cpp) -----------------------------------
 

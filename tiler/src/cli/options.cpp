@@ -40,6 +40,10 @@ const std::vector<Opt>& table() {
        dflt(&O::partition, &PartitionOptions::max_depth)},
       {"Encoding", "position-error", 0, "M", "allowed position error in metres; sets Draco bits",
        num(1e-6, 100, &O::encode, &EncodeOptions::position_error), dflt(&O::encode, &EncodeOptions::position_error)},
+      {"Encoding", "height-offset", 0, "M",
+       "metres added to every height: the ground's height above the WGS84 ellipsoid (e.g. the geoid undulation, to sit on "
+       "another globe's terrain)",
+       num(-11000, 11000, &O::encode, &EncodeOptions::height_offset), dflt(&O::encode, &EncodeOptions::height_offset)},
       {"Encoding", "position-bits", 0, "N", "force Draco position bits 10..20 instead (benchmarks)",
        num(10, 20, &O::encode, &EncodeOptions::position_bits)},
       {"Encoding", "normal-bits", 0, "N", "Draco normal bits", num(4, 16, &O::encode, &EncodeOptions::normal_bits),

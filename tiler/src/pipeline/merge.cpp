@@ -128,8 +128,10 @@ Mat matrix(const json& m) {
   return out;
 }
 
-// The shards' roots share the rotation of the input's frame; their boxes,
-// taken to ECEF by their transforms, are enclosed in a box along its axes.
+// The shards' roots (each in its own frame when it has content, docs/tile-format.md
+// "Frames"); their boxes, taken to ECEF by their transforms, are enclosed in a box
+// along the first root's axes. The input's frame itself is compared by report.json
+// input.origin.
 json enclosing_box(const std::vector<const json*>& roots) {
   const Mat r0 = matrix((*roots[0])["transform"]);
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
@@ -267,10 +269,6 @@ Result<MergeOutcome> merge_shards(const std::string& out_dir, const std::vector<
     }
     if (s.report["input"] != shards.front().report["input"])
       return refuse(MergeError::mismatch, s.dir + " was made from another input than " + shards.front().dir + " (input files or origin differ)");
-    const Mat a = matrix(s.tileset["root"]["transform"]), b = matrix(shards.front().tileset["root"]["transform"]);
-    for (int k = 0; k < 12; ++k)
-      if (std::fabs(a[k] - b[k]) > 1e-12)
-        return refuse(MergeError::mismatch, s.dir + ": its tileset's frame differs from " + shards.front().dir + "'s");
   }
   if (static_cast<int>(shards.size()) != count) {
     std::string missing;

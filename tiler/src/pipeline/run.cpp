@@ -31,6 +31,8 @@ struct LeafOut {
   double encode_ms = 0;
   Box bounds;
   Vec3 centre;
+  Mat4 frame{};       // tile frame → ECEF
+  Box frame_bounds;   // the content in its own frame
   double max_height = 0;
   std::vector<std::pair<uint32_t, std::string>> extra_fallbacks;  // building, reason
   TileStats stats;
@@ -46,10 +48,19 @@ std::size_t size_of(const GroundTile& t) { return t.features.size(); }
 std::size_t buildings_of(const TileNode& n) { return n.leaf() ? n.buildings.size() : 0; }
 std::size_t buildings_of(const GroundTile&) { return 0; }
 
+// A tile's content into its own frame (docs/tile-format.md "Frames"); its box there.
+Box into_tile_frame(const Frame& frame, double height_offset, const Mat4& tile, const Vec3& centre, TileContent& c) {
+  Box b = to_tile_frame(frame, centre, height_offset, tile, c.mesh);
+  if (!c.shadow.positions.empty()) b.add(to_tile_frame(frame, centre, height_offset, tile, c.shadow));
+  return b;
+}
+
 template <class Node>
-LeafOut encode(const Node& leaf, BuiltTile t, const TilerOptions& opt) {
+LeafOut encode(const Node& leaf, BuiltTile t, const TilerOptions& opt, const Frame& frame) {
   LeafOut out;
   const auto t0 = Clock::now();
+  out.frame = tile_frame(frame, {t.centre.x, t.centre.y}, opt.encode.height_offset);
+  out.frame_bounds = into_tile_frame(frame, opt.encode.height_offset, out.frame, t.centre, t.content);
   // a ground square whose features all lie under others' has nothing to encode
   auto glb = t.content.features.empty() && t.bounds.empty() ? Result<std::vector<uint8_t>>::success({}) : write_glb(t.content, opt.encode);
   out.encode_ms = ms_since(t0);
@@ -82,7 +93,8 @@ struct StageClock {
 
 // Stages 9-10 for every tile of `leaves` (`build` makes one); threads pick tiles in turn.
 template <class Node, class Build>
-std::vector<LeafOut> build_leaves(const std::vector<Node*>& leaves, const TilerOptions& opt, const StageClock& clock, Build build) {
+std::vector<LeafOut> build_leaves(const std::vector<Node*>& leaves, const TilerOptions& opt, const Frame& frame, const StageClock& clock,
+                                  Build build) {
   std::vector<LeafOut> outs(leaves.size());
   std::atomic<std::size_t> next{0};
   std::size_t done = 0, buildings_done = 0;
@@ -99,7 +111,7 @@ std::vector<LeafOut> build_leaves(const std::vector<Node*>& leaves, const TilerO
   auto worker = [&] {
     for (std::size_t k; (k = next++) < leaves.size();) {
       const std::size_t i = order[k];
-      outs[i] = encode(*leaves[i], build(*leaves[i]), opt);
+      outs[i] = encode(*leaves[i], build(*leaves[i]), opt, frame);
       std::lock_guard lock(progress_mutex);
       buildings_done += buildings_of(*leaves[i]);
       clock.report(++done, buildings_done);
@@ -166,7 +178,7 @@ GroundRun build_ground(Prepared& P, const TilerOptions& opt, ClockFor clock_for)
                   g.tiles.end());
   std::vector<GroundTile*> ptrs;
   for (auto& t : g.tiles) ptrs.push_back(&t);
-  g.outs = build_leaves(ptrs, opt, clock_for(ptrs.size()),
+  g.outs = build_leaves(ptrs, opt, P.frame, clock_for(ptrs.size()),
                         [&](const GroundTile& t) { return build_ground_tile(t, features, rules, opt); });
   std::sort(g.incomplete.begin(), g.incomplete.end(), [](const Incomplete& a, const Incomplete& b) { return a.id < b.id; });
   return g;
@@ -200,7 +212,8 @@ struct TerrainCounts {
 };
 
 // Terrain tiles of a --dem ground, written to `dir` (docs/tile-format.md "Terrain tiles").
-Result<TerrainCounts> write_terrain(TerrainNode& root, const Ground& ground, const TilerOptions& opt, OutputDir& dir) {
+Result<TerrainCounts> write_terrain(TerrainNode& root, const Ground& ground, const Frame& frame, const TilerOptions& opt,
+                                    OutputDir& dir) {
   using R = Result<TerrainCounts>;
   TerrainCounts n;
   std::vector<TerrainNode*> nodes = terrain_nodes(root);
@@ -212,6 +225,8 @@ Result<TerrainCounts> write_terrain(TerrainNode& root, const Ground& ground, con
   n.skirt = 2 * worst + 1.0;
   for (TerrainNode* t : nodes) {
     BuiltTile b = build_terrain_tile(*t, ground, opt.terrain, n.skirt);
+    t->frame = tile_frame(frame, {b.centre.x, b.centre.y}, opt.encode.height_offset);
+    t->frame_bounds = into_tile_frame(frame, opt.encode.height_offset, t->frame, b.centre, b.content);
     auto glb = write_glb(b.content, opt.encode);
     if (!glb.ok()) return R::failure(terrain_uri(*t) + ": " + glb.errors.front());
     t->geometric_error = b.geometric_error, t->bounds = b.bounds, t->centre = b.centre;
@@ -286,7 +301,7 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   };
   stage("read", leaves.size()).report(0, 0);
   const auto t_leaves = Clock::now();
-  std::vector<LeafOut> outs = build_leaves(leaves, opt, stage("tiles", leaves.size()),
+  std::vector<LeafOut> outs = build_leaves(leaves, opt, P.frame, stage("tiles", leaves.size()),
                                            [&](const TileNode& n) { return build_tile(n, buildings, opt); });
   const double leaves_wall = ms_since(t_leaves);
 
@@ -301,7 +316,7 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
     cells_ms = ms_since(tc);
     inner_nodes(P.root, inner);
     const auto ti = Clock::now();
-    inner_outs = build_leaves(inner, opt, stage("levels", inner.size(), totals.buildings_total),
+    inner_outs = build_leaves(inner, opt, P.frame, stage("levels", inner.size(), totals.buildings_total),
                               [&](const TileNode& n) { return build_generalized_tile(n, buildings, cells, opt); });
     inner_wall = ms_since(ti);
   }
@@ -331,6 +346,7 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
     TileNode& leaf = *leaves[i];
     leaf.bounds = o.bounds;
     leaf.centre = o.centre;
+    leaf.frame = o.frame, leaf.frame_bounds = o.frame_bounds;
     leaf.max_height = o.max_height;
     model_ms += o.stats.model_ms, derive_ms += o.stats.derive_ms, encode_ms += o.encode_ms;
     for (auto& [b, why] : o.extra_fallbacks) extra[b].push_back(why);
@@ -377,6 +393,7 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
     n.content = true;
     n.content_bounds = o.bounds;
     n.centre = o.centre;
+    n.frame = o.frame, n.frame_bounds = o.frame_bounds;
     n.geometric_error = o.geometric_error;
     counts.generalized_tiles += 1;
     counts.generalized_solids += o.level.solid_count;
@@ -402,7 +419,7 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
     ground.glb_bytes += o.glb.size();
     ground.triangles += o.stats.triangles;
     ground_bounds.add(o.bounds);
-    ground_tiles.push_back({ground_tile_uri(ground.tiles[i]), o.bounds, o.centre});
+    ground_tiles.push_back({ground_tile_uri(ground.tiles[i]), o.bounds, o.centre, o.frame, o.frame_bounds});
     if (auto w = dir.value->write(ground_tile_uri(ground.tiles[i]), o.glb.data(), o.glb.size()); !w.ok())
       return fail(RunError::write, w.errors.front());
     std::vector<uint8_t>().swap(o.glb);
@@ -428,13 +445,13 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   finish_errors(P.root);
   P.root.bounds.add(ground_bounds);
   json tileset = make_tileset(P.root, P.frame, "merian-tiler " MERIAN_VERSION);
-  if (!ground_tiles.empty()) add_ground(tileset, ground_tiles, ground_bounds, P.root);
+  if (!ground_tiles.empty()) add_ground(tileset, ground_tiles, P.root);
   TerrainNode terrain = terrain_tree(P.ground, opt.terrain);
   TerrainCounts terrain_counts;
   double terrain_ms = 0;
   if (terrain.size > 0) {
     const auto tt = Clock::now();
-    auto tc = write_terrain(terrain, P.ground, opt, *dir.value);
+    auto tc = write_terrain(terrain, P.ground, P.frame, opt, *dir.value);
     if (!tc.ok()) return fail(RunError::write, tc.errors.front());
     terrain_counts = *tc.value;
     tileset = add_terrain(tileset, terrain, P.ground, P.frame);

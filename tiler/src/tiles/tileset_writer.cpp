@@ -1,10 +1,12 @@
 // tileset.json (3D Tiles 1.1, docs/tile-format.md "tileset.json"): root
-// transform ENU→ECEF; every tile with content has a translation to its
-// centre (relative to its parent's frame); boxes in each tile's own frame;
+// transform ENU→ECEF; every tile with content has its own ENU frame at the
+// ellipsoid under its centre (docs/tile-format.md "Frames"), its transform
+// relative to its parent's frame; boxes in each tile's own frame;
 // geometricError 0 for leaves, the measured error for generalized inner
 // tiles (else the subtree's tallest building); refine REPLACE with
 // generalized levels, else ADD.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -15,11 +17,22 @@ namespace {
 
 using json = nlohmann::json;
 
-json box(const Box& b, const Vec3& frame_origin) {
+// A box json (centre + half axes along the frame's axes) of a box in that frame.
+json box(const Box& b) {
+  if (b.empty()) return json::array({0.0, 0.0, 0.0, 0.01, 0.0, 0.0, 0.0, 0.01, 0.0, 0.0, 0.0, 0.01});
   auto half = [](double lo, double hi) { return std::max((hi - lo) / 2, 0.01); };
-  return json::array({(b.lo.x + b.hi.x) / 2 - frame_origin.x, (b.lo.y + b.hi.y) / 2 - frame_origin.y,
-                      (b.lo.z + b.hi.z) / 2 - frame_origin.z, half(b.lo.x, b.hi.x), 0.0, 0.0, 0.0,
+  return json::array({(b.lo.x + b.hi.x) / 2, (b.lo.y + b.hi.y) / 2, (b.lo.z + b.hi.z) / 2, half(b.lo.x, b.hi.x), 0.0, 0.0, 0.0,
                       half(b.lo.y, b.hi.y), 0.0, 0.0, 0.0, half(b.lo.z, b.hi.z)});
+}
+
+// An axis-aligned box json as a Box.
+Box box_of(const json& b) {
+  Box out;
+  const double cx = b[0].get<double>(), cy = b[1].get<double>(), cz = b[2].get<double>();
+  const double hx = b[3].get<double>(), hy = b[7].get<double>(), hz = b[11].get<double>();
+  out.add(Vec3{cx - hx, cy - hy, cz - hz});
+  out.add(Vec3{cx + hx, cy + hy, cz + hz});
+  return out;
 }
 
 bool any_content(const TileNode& n) {
@@ -29,19 +42,68 @@ bool any_content(const TileNode& n) {
   return false;
 }
 
-json translation(const Vec3& d) {
-  return json::array({1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, d.x, d.y, d.z, 1.0});
+// Rigid (rotation + translation) matrices, column-major.
+Mat4 mul(const Mat4& a, const Mat4& b) {
+  Mat4 m{};
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      for (int k = 0; k < 4; ++k) m[4 * c + r] += a[4 * k + r] * b[4 * c + k];
+  return m;
+}
+Mat4 inverse_rigid(const Mat4& a) {
+  Mat4 m{};
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) m[4 * c + r] = a[4 * r + c];
+  for (int r = 0; r < 3; ++r) m[12 + r] = -(m[r] * a[12] + m[4 + r] * a[13] + m[8 + r] * a[14]);
+  m[15] = 1;
+  return m;
+}
+// `to`'s frame from `from`'s (both → ECEF).
+Mat4 relative(const Mat4& to, const Mat4& from) { return mul(inverse_rigid(to), from); }
+
+// Box `b` (in the frame `m` maps from) enclosed along the axes of the frame `m` maps to.
+Box moved(const Box& b, const Mat4& m) {
+  Box out;
+  if (b.empty()) return out;
+  for (int corner = 0; corner < 8; ++corner) {
+    const double p[3] = {corner & 1 ? b.hi.x : b.lo.x, corner & 2 ? b.hi.y : b.lo.y, corner & 4 ? b.hi.z : b.lo.z};
+    out.add(Vec3{m[0] * p[0] + m[4] * p[1] + m[8] * p[2] + m[12], m[1] * p[0] + m[5] * p[1] + m[9] * p[2] + m[13],
+                 m[2] * p[0] + m[6] * p[1] + m[10] * p[2] + m[14]});
+  }
+  return out;
 }
 
-// `origin`: the frame the parent's transforms lead to (root frame
-// coordinates). A tile with content has its own frame at its centre; an
-// inner tile without content stays in its parent's.
-json tile(const TileNode& n, const Vec3& origin, bool replace) {
-  json t;
+json matrix(const Mat4& m) { return json(m); }
+Mat4 matrix_of(const json& j) {
+  Mat4 m{};
+  for (int i = 0; i < 16; ++i) m[i] = j[i].get<double>();
+  return m;
+}
+
+// A tile json with its box in its own frame and that frame (→ ECEF).
+struct Written {
+  json tile;
+  Box box;
+  Mat4 frame;
+};
+
+// `parent`: the frame (→ ECEF) the parent's transforms lead to. A tile with
+// content has its own frame (tile_frame); an inner tile without content
+// stays in its parent's. Its box holds its content and its children's boxes.
+Written tile(const TileNode& n, const Mat4& parent, bool replace) {
+  Written w;
+  json& t = w.tile;
   const bool own_frame = n.leaf() || n.content;
-  const Vec3 o = own_frame ? n.centre : origin;
-  if (own_frame) t["transform"] = translation({o.x - origin.x, o.y - origin.y, o.z - origin.z});
-  t["boundingVolume"] = {{"box", box(n.bounds, o)}};
+  w.frame = own_frame ? n.frame : parent;
+  if (own_frame) t["transform"] = matrix(relative(parent, w.frame));
+  if (own_frame) w.box = n.frame_bounds;
+  json kids = json::array();
+  for (const auto& k : n.children) {
+    Written kw = tile(k, w.frame, replace);
+    w.box.add(moved(kw.box, relative(w.frame, kw.frame)));
+    kids.push_back(std::move(kw.tile));
+  }
+  t["boundingVolume"] = {{"box", box(w.box)}};
   if (n.leaf()) {
     t["geometricError"] = 0.0;
     // a leaf whose tile could not be written (its buildings are reported
@@ -50,38 +112,31 @@ json tile(const TileNode& n, const Vec3& origin, bool replace) {
   } else {
     t["geometricError"] = n.content ? n.geometric_error : n.max_height;
     if (n.content) t["content"] = {{"uri", tile_uri(n)}};
-    json kids = json::array();
-    for (const auto& k : n.children) kids.push_back(tile(k, o, replace));
     t["children"] = std::move(kids);
   }
   // generalized levels depict everything below them: children replace them
   t["refine"] = replace ? "REPLACE" : "ADD";
-  return t;
+  return w;
 }
 
-json terrain_tile(const TerrainNode& n, const Vec3& origin) {
-  json t;
-  t["transform"] = translation({n.centre.x - origin.x, n.centre.y - origin.y, n.centre.z - origin.z});
-  t["boundingVolume"] = {{"box", box(n.bounds, n.centre)}};
+Written terrain_tile(const TerrainNode& n, const Mat4& parent) {
+  Written w;
+  json& t = w.tile;
+  w.frame = n.frame;
+  w.box = n.frame_bounds;
+  t["transform"] = matrix(relative(parent, n.frame));
   t["geometricError"] = n.children.empty() ? 0.0 : n.geometric_error;
   t["content"] = {{"uri", terrain_uri(n)}};
-  if (!n.children.empty()) {
-    json kids = json::array();
-    for (const auto& k : n.children) kids.push_back(terrain_tile(k, n.centre));
-    t["children"] = std::move(kids);
+  json kids = json::array();
+  for (const auto& k : n.children) {
+    Written kw = terrain_tile(k, n.frame);
+    w.box.add(moved(kw.box, relative(n.frame, kw.frame)));
+    kids.push_back(std::move(kw.tile));
   }
+  t["boundingVolume"] = {{"box", box(w.box)}};
+  if (!n.children.empty()) t["children"] = std::move(kids);
   t["refine"] = "REPLACE";
-  return t;
-}
-
-// An axis-aligned box json (centre + half axes) moved by `d`, as a Box.
-Box box_of(const json& b, const Vec3& d) {
-  Box out;
-  const double cx = b[0].get<double>() + d.x, cy = b[1].get<double>() + d.y, cz = b[2].get<double>() + d.z;
-  const double hx = b[3].get<double>(), hy = b[7].get<double>(), hz = b[11].get<double>();
-  out.add(Vec3{cx - hx, cy - hy, cz - hz});
-  out.add(Vec3{cx + hx, cy + hy, cz + hz});
-  return out;
+  return w;
 }
 
 }  // namespace
@@ -99,20 +154,18 @@ json ground_extras(const Ground& g) {
 
 json add_terrain(const json& tileset, const TerrainNode& terrain, const Ground& ground, const Frame& frame) {
   json buildings = tileset["root"];
-  // the buildings' root transform is ENU→ECEF, possibly with its centre folded
-  // in: recover that centre (R orthonormal: c = Rᵀ Δ) as its own translation
-  const auto& m = buildings["transform"];
-  double delta[3], c[3];
-  for (int r = 0; r < 3; ++r) delta[r] = m[12 + r].get<double>() - frame.enu_to_ecef[12 + r];
-  for (int k = 0; k < 3; ++k) c[k] = frame.enu_to_ecef[4 * k] * delta[0] + frame.enu_to_ecef[4 * k + 1] * delta[1] + frame.enu_to_ecef[4 * k + 2] * delta[2];
-  buildings["transform"] = translation({c[0], c[1], c[2]});
-  Box all = box_of(buildings["boundingVolume"]["box"], {c[0], c[1], c[2]});
-  all.add(terrain.bounds);
+  // the root becomes the root frame's; the buildings' root (possibly a tile
+  // with its own frame) is a child in it
+  const Mat4 b = matrix_of(buildings["transform"]);
+  buildings["transform"] = matrix(relative(frame.enu_to_ecef, b));
+  Box all = moved(box_of(buildings["boundingVolume"]["box"]), relative(frame.enu_to_ecef, b));
+  Written t = terrain_tile(terrain, frame.enu_to_ecef);
+  all.add(moved(t.box, relative(frame.enu_to_ecef, t.frame)));
   json root = {{"transform", frame.enu_to_ecef},
-               {"boundingVolume", {{"box", box(all, {})}}},
+               {"boundingVolume", {{"box", box(all)}}},
                {"geometricError", std::max(tileset["geometricError"].get<double>(), terrain.geometric_error)},
                {"refine", "ADD"},
-               {"children", json::array({buildings, terrain_tile(terrain, {})})}};
+               {"children", json::array({buildings, std::move(t.tile)})}};
   json out = tileset;
   out["root"] = root;
   out["geometricError"] = std::max(tileset["geometricError"].get<double>(), terrain.geometric_error);
@@ -143,18 +196,13 @@ json make_tileset(const TileNode& root, const Frame& frame, const std::string& g
     Box unit;
     unit.add(Vec3{-0.5, -0.5, 0});
     unit.add(Vec3{0.5, 0.5, 1});
-    r = {{"transform", frame.enu_to_ecef}, {"boundingVolume", {{"box", box(unit, {})}}}, {"geometricError", 0.0}, {"refine", "ADD"}};
+    r = {{"transform", frame.enu_to_ecef}, {"boundingVolume", {{"box", box(unit)}}}, {"geometricError", 0.0}, {"refine", "ADD"}};
   } else if (root.leaf() || root.content) {
-    r = tile(root, root.centre, root.content);
-    r.erase("transform");
-    // the root's own transform is the ENU→ECEF one; fold the leaf's
-    // translation into it
-    std::array<double, 16> m = frame.enu_to_ecef;
-    for (int row = 0; row < 3; ++row)
-      m[12 + row] += m[row] * root.centre.x + m[4 + row] * root.centre.y + m[8 + row] * root.centre.z;
-    r["transform"] = m;
+    // a root with content: its own frame is the root's transform
+    r = tile(root, root.frame, root.content).tile;
+    r["transform"] = matrix(root.frame);
   } else {
-    r = tile(root, {}, any_content(root));
+    r = tile(root, frame.enu_to_ecef, any_content(root)).tile;
     r["transform"] = frame.enu_to_ecef;
   }
   // The error of drawing nothing at all: the old rule's tallest building, and
@@ -168,22 +216,28 @@ json make_tileset(const TileNode& root, const Frame& frame, const std::string& g
           {"root", r}};
 }
 
-void add_ground(json& tileset, const std::vector<GroundTileOut>& tiles, const Box& bounds, const TileNode& root) {
+void add_ground(json& tileset, const std::vector<GroundTileOut>& tiles, const TileNode& root) {
   json& r = tileset["root"];
-  // the frame the root's transform leads to (make_tileset folds a leaf's centre into it)
-  const Vec3 origin = root.leaf() || root.content ? root.centre : Vec3{};
+  // the frame the root's transform leads to (a root with content has its own)
+  const Mat4 origin = matrix_of(r["transform"]);
   // the rule of an inner tile without content (the tallest building, at least 10 m),
   // whatever the root's own error: the ground is drawn where the buildings' leaves are,
   // not at a generalized overview
   const double error = std::max(root.max_height, 10.0);
   json kids = json::array();
-  for (const auto& t : tiles)
-    kids.push_back({{"transform", translation({t.centre.x - origin.x, t.centre.y - origin.y, t.centre.z - origin.z})},
-                    {"boundingVolume", {{"box", box(t.bounds, t.centre)}}},
+  Box all;
+  for (const auto& t : tiles) {
+    all.add(moved(t.frame_bounds, relative(origin, t.frame)));
+    kids.push_back({{"transform", matrix(relative(origin, t.frame))},
+                    {"boundingVolume", {{"box", box(t.frame_bounds)}}},
                     {"geometricError", 0.0},
                     {"content", {{"uri", t.uri}}},
                     {"refine", "ADD"}});
-  json node = {{"boundingVolume", {{"box", box(bounds, origin)}}}, {"geometricError", error}, {"refine", "ADD"}, {"children", kids}};
+  }
+  json node = {{"boundingVolume", {{"box", box(all)}}}, {"geometricError", error}, {"refine", "ADD"}, {"children", kids}};
+  // the root's box holds the ground too
+  all.add(box_of(r["boundingVolume"]["box"]));
+  r["boundingVolume"]["box"] = box(all);
   if (!r.contains("children")) r["children"] = json::array();
   r["children"].push_back(std::move(node));
   r["geometricError"] = std::max(r["geometricError"].get<double>(), error);
