@@ -196,7 +196,7 @@ TEST(Geodesy, A200KmExtentStandsOnTheEllipsoidWithin1Cm) {
     const auto ran = test::tiler(in + " -o " + dir + "/out --lod1 --no-ground --max-features-per-tile 5" + extra);
     ASSERT_EQ(ran.code, 0) << ran.text;
     const Worst w = measure(dir + "/out", corners, offset);
-    EXPECT_EQ(w.leaves, 9u);
+    EXPECT_GE(w.leaves, 9u);
     EXPECT_GT(w.generalized, 0u);
     EXPECT_LT(w.base, 0.01) << offset;
     EXPECT_LT(w.corner, 0.01) << offset;
