@@ -113,8 +113,9 @@ std::string write_extent(const std::string& dir, std::vector<Vec3>& corners_ecef
         const double x = lon0 + i * 100 * km_lon + k * 0.03 * km_lon, y = lat0 + j * 100 * km_lat;
         const double dx = 0.012 * km_lon, dy = 0.012 * km_lat;
         const double ring[5][2] = {{x, y}, {x + dx, y}, {x + dx, y + dy}, {x, y + dy}, {x, y}};
-        s += std::string(id ? "," : "") + R"({"type":"Feature","properties":{"id":"b)" + std::to_string(id++) +
+        s += std::string(id ? "," : "") + R"({"type":"Feature","properties":{"id":"b)" + std::to_string(id) +
              R"(","height":10},"geometry":{"type":"Polygon","coordinates":[[)";
+        ++id;
         for (int c = 0; c < 5; ++c) {
           char buf[96];
           std::snprintf(buf, sizeof buf, "%s[%.10f,%.10f]", c ? "," : "", ring[c][0], ring[c][1]);
@@ -132,8 +133,7 @@ std::string write_extent(const std::string& dir, std::vector<Vec3>& corners_ecef
 
 struct Worst {
   double base = 0, corner = 0;  // leaves: |h - 0 or 10|, distance to the nearest input corner
-  double general = 0;           // generalized tiles: |h - 0 or 10| less their quantisation step
-  std::size_t leaves = 0, generalized = 0, vertices = 0;
+  std::size_t leaves = 0, vertices = 0;
 };
 
 Worst measure(const std::string& out, const std::vector<Vec3>& corners, double offset) {
@@ -153,11 +153,9 @@ Worst measure(const std::string& out, const std::vector<Vec3>& corners, double o
     if (t.contains("content")) {
       auto tile = read_glb_file(out + "/" + t["content"]["uri"].get<std::string>());
       ASSERT_TRUE(tile.ok());
-      const bool leaf = !t.contains("children");
+      // the leaves (the buildings, 12 m wide, are below a pixel of every generalized level)
+      ASSERT_FALSE(t.contains("children"));
       for (const auto& p : tile.value->primitives) {
-        float lo[3] = {1e30f, 1e30f, 1e30f}, hi[3] = {-1e30f, -1e30f, -1e30f};
-        for (std::size_t i = 0; i < p.positions.size(); ++i) lo[i % 3] = std::min(lo[i % 3], p.positions[i]), hi[i % 3] = std::max(hi[i % 3], p.positions[i]);
-        const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
         for (std::size_t v = 0; 3 * v < p.positions.size(); ++v) {
           // glTF y-up → the tile's z-up frame → ECEF
           const double x = p.positions[3 * v], y = -p.positions[3 * v + 2], z = p.positions[3 * v + 1];
@@ -166,17 +164,13 @@ Worst measure(const std::string& out, const std::vector<Vec3>& corners, double o
           Geocentric::WGS84().Reverse(e.x, e.y, e.z, lat, lon, h);
           const double dh = std::min(std::fabs(h - offset), std::fabs(h - offset - 10));
           ++w.vertices;
-          if (!leaf) {
-            w.general = std::max(w.general, dh - extent / ((1 << 20) - 1));
-            continue;
-          }
           w.base = std::max(w.base, dh);
           double nearest = 1e300;
           for (const auto& c : corners) nearest = std::min(nearest, distance(c, e));
           w.corner = std::max(w.corner, nearest);
         }
       }
-      ++(leaf ? w.leaves : w.generalized);
+      ++w.leaves;
     }
     if (t.contains("children"))
       for (const auto& k : t["children"]) walk(k, m);
@@ -197,10 +191,9 @@ TEST(Geodesy, A200KmExtentStandsOnTheEllipsoidWithin1Cm) {
     ASSERT_EQ(ran.code, 0) << ran.text;
     const Worst w = measure(dir + "/out", corners, offset);
     EXPECT_GE(w.leaves, 9u);
-    EXPECT_GT(w.generalized, 0u);
     EXPECT_LT(w.base, 0.01) << offset;
     EXPECT_LT(w.corner, 0.01) << offset;
-    EXPECT_LT(w.general, 0.01) << offset;
+    EXPECT_GT(w.vertices, 45u * 8);
   }
 }
 
