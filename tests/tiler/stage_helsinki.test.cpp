@@ -206,7 +206,10 @@ TEST_F(Helsinki, BytesPerBuildingPerPartWithinBudget) {
   GlbParts parts;
   double total = 0;
   for (TileNode* leaf : tile_leaves(P.root)) {
-    TileContent c = build_tile(*leaf, P.buildings, opt).content;
+    BuiltTile b = build_tile(*leaf, P.buildings, opt);
+    TileContent& c = b.content;
+    // into the tile's own frame, as the run does (docs/tile-format.md "Frames")
+    to_tile_frame(P.frame, b.centre, opt.encode.height_offset, tile_frame(P.frame, {b.centre.x, b.centre.y}), c.mesh);
     ASSERT_EQ(c.mesh.surfaces.size(), c.mesh.vertex_count()) << "every building tags its surfaces";
     auto with = write_glb(c, opt.encode);
     c.mesh.surfaces.clear();
