@@ -29,7 +29,9 @@ using namespace merian;
 // 2026-12-17: the edge records and shadow volumes are derived by the readers (0 bytes),
 // string offsets take the smallest type, Draco encodes at speed 0 — total 382.2
 // (geometry and surfaces 146.2 together, outline 138.9, properties 54.6, container 42.5).
-constexpr double BUDGET_GEOMETRY = 142, BUDGET_OUTLINE = 146, BUDGET_PROPERTIES = 58, BUDGET_CONTAINER = 46,
+// Then each tile got its own frame on the ellipsoid: vertices follow the curved surface,
+// so fewer coordinates repeat exactly and geometry grew 134.6 -> 143.4 (total 391).
+constexpr double BUDGET_GEOMETRY = 148, BUDGET_OUTLINE = 146, BUDGET_PROPERTIES = 58, BUDGET_CONTAINER = 46,
                  BUDGET_SURFACES = 14, BUDGET_TOTAL = 400;
 
 namespace {
