@@ -13,6 +13,7 @@ import { chownSync, existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, 
 import os from 'node:os';
 import path from 'node:path';
 import { repoRoot, tilerBin } from '../support/paths.mjs';
+import { freePortSync } from '../support/ports.mjs';
 
 const pgBin = (() => {
   const root = '/usr/lib/postgresql';
@@ -42,17 +43,11 @@ function pg(cmd, args) {
 // one: another process may take it between the probe and the server's bind.
 // A server that will not start fails the test with its own log, the only place
 // that says why (port, shared memory, locale).
-function freePort() {
-  const r = spawnSync(process.execPath, ['-e',
-    "const s=require('net').createServer();s.listen(0,'127.0.0.1',()=>{process.stdout.write(String(s.address().port));s.close();})"],
-  { encoding: 'utf8' });
-  return Number(r.stdout);
-}
 function startServer(data) {
   const log = path.join(dir, 'log');
   let last;
   for (let attempt = 0; attempt < 3; ++attempt) {
-    port = freePort();
+    port = freePortSync();
     try {
       pg('pg_ctl', ['-D', data, '-l', log, '-w', '-t', '60', '-o',
         `-k ${dir} -p ${port} -c listen_addresses=127.0.0.1 -c fsync=off -c shared_buffers=16MB -c max_connections=20`, 'start']);

@@ -15,6 +15,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { repoRoot, tilerBin } from '../support/paths.mjs';
 import { leafBuildings, leafUris, report, tileOk } from './shards.mjs';
+import { freePortSync } from '../support/ports.mjs';
 
 const exe = (p) => existsSync(p) ? p : null;
 const bins = { munged: exe('/usr/sbin/munged'), slurmctld: exe('/usr/sbin/slurmctld'), slurmd: exe('/usr/sbin/slurmd'), sbatch: exe('/usr/bin/sbatch') };
@@ -31,12 +32,6 @@ function run(cmd, args, env = {}) {
   const r = spawnSync(cmd, args, { encoding: 'utf8', env: { ...process.env, ...env } });
   if (r.status !== 0) throw new Error(`${cmd} ${args.join(' ')}: ${r.stderr || r.stdout}`);
   return r.stdout;
-}
-function freePort() {
-  const r = spawnSync(process.execPath, ['-e',
-    "const s=require('net').createServer();s.listen(0,'127.0.0.1',()=>{process.stdout.write(String(s.address().port));s.close();})"],
-  { encoding: 'utf8' });
-  return Number(r.stdout);
 }
 const tail = (f) => (existsSync(f) ? readFileSync(f, 'utf8').slice(-3000) : '(no log)');
 function logs() {
@@ -61,7 +56,7 @@ function startCluster() {
   const host = os.hostname().split('.')[0];
   const conf = path.join(dir, 'slurm.conf');
   writeFileSync(conf, [
-    'ClusterName=merian-test', `SlurmctldHost=${host}(127.0.0.1)`, `SlurmctldPort=${freePort()}`, `SlurmdPort=${freePort()}`,
+    'ClusterName=merian-test', `SlurmctldHost=${host}(127.0.0.1)`, `SlurmctldPort=${freePortSync()}`, `SlurmdPort=${freePortSync()}`,
     'AuthType=auth/munge', `AuthInfo=socket=${sock}`, 'CredType=cred/munge', 'SlurmUser=root', 'SlurmdUser=root',
     `StateSaveLocation=${dir}/state`, `SlurmdSpoolDir=${dir}/spool`, `SlurmctldPidFile=${dir}/slurmctld.pid`,
     `SlurmdPidFile=${dir}/slurmd.pid`, `SlurmctldLogFile=${dir}/slurmctld.log`, `SlurmdLogFile=${dir}/slurmd.log`,
