@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "merian/pipeline.h"
+#include "nearest_leaf.h"
 
 namespace merian {
 namespace {
@@ -38,16 +39,7 @@ void split(TileNode& node, const std::vector<Building>& bs, const PartitionOptio
 
 // The leaf whose square holds p, or failing that the nearest child at each level.
 TileNode& locate(TileNode& node, const Vec2& p) {
-  if (node.leaf()) return node;
-  TileNode* best = &node.children[0];
-  double best_d = 1e300;
-  for (auto& k : node.children) {
-    const double cx = k.x0 + k.size / 2, cy = k.y0 + k.size / 2;
-    const double dx = std::max(std::fabs(p.x - cx) - k.size / 2, 0.0), dy = std::max(std::fabs(p.y - cy) - k.size / 2, 0.0);
-    const double d = dx * dx + dy * dy;
-    if (d < best_d) best_d = d, best = &k;
-  }
-  return locate(*best, p);
+  return nearest_leaf(node, p, [](const TileNode& k) { return Square{k.x0, k.y0, k.size}; });
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <map>
 
+#include "nearest_leaf.h"
 #include "merian/pipeline.h"
 
 namespace merian {
@@ -81,16 +82,10 @@ struct Anchored {
   // The leaf of the subtree nearest to p (unit coordinates), like partition()'s
   // locate: the child whose tile holds p, else the nearest one at each level.
   TileNode& locate(TileNode& node, const Vec2& p) {
-    if (node.leaf()) return node;
-    TileNode* best = &node.children[0];
-    double best_d = 1e300;
-    for (auto& k : node.children) {
-      const double s = std::ldexp(1.0, -k.level), cx = (k.x + 0.5) * s, cy = (south(k) + 0.5) * s;
-      const double dx = std::max(std::fabs(p.x - cx) - s / 2, 0.0), dy = std::max(std::fabs(p.y - cy) - s / 2, 0.0);
-      const double d = dx * dx + dy * dy;
-      if (d < best_d) best_d = d, best = &k;
-    }
-    return locate(*best, p);
+    return nearest_leaf(node, p, [](const TileNode& k) {
+      const double s = std::ldexp(1.0, -k.level);
+      return Square{k.x * s, south(k) * s, s};
+    });
   }
 };
 
