@@ -15,8 +15,8 @@ say() { printf 'setup: %s\n' "$*"; }
 
 # --- Debian packages ------------------------------------------------------------
 DEBS=(
-  # toolchain
-  cmake ninja-build g++ pkg-config git
+  # toolchain (ccache makes a rebuild in a fresh clone of the same sources quick)
+  cmake ninja-build g++ pkg-config git ccache
   # tiler: geometry, formats, projections
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libglm-dev
   libdraco-dev libtinygltf-dev libstb-dev nlohmann-json3-dev
@@ -69,9 +69,16 @@ fi
 echo "$lock_sum" > "$stamp"
 
 # --- build ----------------------------------------------------------------------------
+# Compiles go through ccache, with paths taken relative to the clone, so that a second
+# clone of the same sources (a CI checkout) reuses the objects of the first.
+launcher=()
+if command -v ccache >/dev/null 2>&1; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+  export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$ROOT}
+fi
 if [ ! -f "$BUILD_DIR/build.ninja" ]; then
   say "configuring $BUILD_DIR"
-  cmake -S "$ROOT" -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake -S "$ROOT" -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" >/dev/null
 fi
 say "building ($JOBS jobs)"
 cmake --build "$BUILD_DIR" -j "$JOBS"
