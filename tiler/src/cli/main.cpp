@@ -38,6 +38,29 @@ int inspect(const std::string& path) {
   return kExitOk;
 }
 
+// The exit code of each failure class (exit_codes.h); `none` never reaches these.
+int exit_code(RunError e) {
+  switch (e) {
+    case RunError::read: return kExitRead;
+    case RunError::encode: return kExitEncode;
+    case RunError::shrink: return kExitShrink;
+    case RunError::none:
+    case RunError::write: break;
+  }
+  return kExitWrite;
+}
+
+int exit_code(MergeError e) {
+  switch (e) {
+    case MergeError::mismatch: return kExitShardMismatch;
+    case MergeError::corrupt: return kExitShardCorrupt;
+    case MergeError::shrink: return kExitShrink;
+    case MergeError::none:
+    case MergeError::write: break;
+  }
+  return kExitWrite;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -73,12 +96,7 @@ int main(int argc, char** argv) {
     for (const auto& w : m.warnings) std::cerr << "merian-tiler: warning: " << w << "\n";
     if (!m.errors.empty()) {
       std::cerr << "merian-tiler: merge: " << m.errors.front() << "\n";
-      switch (m.value ? m.value->error : MergeError::write) {
-        case MergeError::mismatch: return kExitShardMismatch;
-        case MergeError::corrupt: return kExitShardCorrupt;
-        case MergeError::shrink: return kExitShrink;
-        default: return kExitWrite;
-      }
+      return exit_code(m.value ? m.value->error : MergeError::write);
     }
     const auto& c = m.value->report["counts"];
     if (!a.quiet)
@@ -93,12 +111,8 @@ int main(int argc, char** argv) {
   for (const auto& w : r.warnings) std::cerr << "merian-tiler: warning: " << w << "\n";
   if (!r.errors.empty()) {
     std::cerr << "merian-tiler: " << r.errors.front() << "\n";
-    switch (r.value->error) {
-      case RunError::read: return kExitRead;
-      case RunError::encode: return kExitEncode;
-      case RunError::shrink: return kExitShrink;
-      default: return kExitWrite;
-    }
+    // A failed run without an outcome failed before it could classify: a write error.
+    return exit_code(r.value ? r.value->error : RunError::write);
   }
   const auto& c = r.value->report["counts"];
   if (!a.quiet)
