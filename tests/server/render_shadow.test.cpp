@@ -217,8 +217,24 @@ nlohmann::json ground_shadow_style(const glm::dvec3& sun, int mode) {
 // Measured (256², 30°, softness 0.05): over the 1,558 band pixels MAE soft 0.048
 // (0.073 with the earlier screen-space disc of the same radius), hard 0.239; over
 // all ground pixels 0.002 vs 0.006.
+// The scene as a tile holds it: glTF y-up coordinates under the y-up → z-up model
+// matrix, since ground shadows fall on the plane z = 0 of the drawable's own frame
+// (ground_shadow.vert; docs/tile-format.md "Frames").
+MeshData as_tile_mesh(MeshData m) {
+  auto to_y_up = [](std::vector<float>& v) {
+    for (size_t i = 0; i + 2 < v.size(); i += 3) {
+      const float y = v[i + 1], z = v[i + 2];
+      v[i + 1] = z, v[i + 2] = -y;  // the inverse of (x, y, z) -> (x, -z, y)
+    }
+  };
+  to_y_up(m.positions);
+  to_y_up(m.normals);
+  return m;
+}
+
 TEST_F(ShadowScene, SoftPenumbraMatchesADiscLight) {
   const MeshData scene = city();
+  const MeshData tile_mesh = as_tile_mesh(scene);
   const FrameCamera cam = oblique();
   const double el = 30, softness = 0.05;
   const glm::dvec3 sun = sun_dir(60, el);
@@ -226,8 +242,8 @@ TEST_F(ShadowScene, SoftPenumbraMatchesADiscLight) {
     nlohmann::json style = ground_shadow_style(sun, mode);
     style["shadows"]["softness"] = softness;
     EXPECT_TRUE(gl_->bind(cam.width, cam.height).ok());
-    auto mesh = gl_->mesh("soft/mesh", [&] { return Result<MeshData>::success(scene); });
-    auto img = gl_->render({{*mesh.value, glm::dmat4(1.0), nullptr}}, cam, style);
+    auto mesh = gl_->mesh("soft/mesh", [&] { return Result<MeshData>::success(tile_mesh); });
+    auto img = gl_->render({{*mesh.value, y_up_to_z_up(), nullptr}}, cam, style);
     EXPECT_TRUE(img.ok());
     const auto col = gl_->runner().read_float("gb_color", 4);
     std::vector<double> a(col.size() / 4, 0.0);
