@@ -415,37 +415,59 @@ TEST(HostileRun, SignalAfterTheSwapSaysTheOutputIsComplete) {
 // untouched byte for byte, and the next run removes the staging dir the
 // killed one left.
 TEST(HostileRun, KillNineMidRunLeavesThePreviousOutput) {
-  const std::string out = previous_output("kill9");
-  const auto before = merian::test::files_of(out);
   std::vector<nlohmann::json> rings;
   for (int k = 0; k < 12; ++k)
     rings.push_back(building("ring" + std::to_string(k), fringed_circle(9000, 24.94 + 0.01 * (k % 4), 60.17 + 0.005 * (k / 4), 200),
                              {{"height", 10}}));
   const std::string input = write_geojson(merian::test::fresh_dir("kill9-in"), "rings.geojson", rings);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::freopen("/dev/null", "w", stderr);
-    // LoD1: the prisms' walls make the large output; roofs would only lengthen the stages before it
-    execl(MERIAN_TILER_BIN, MERIAN_TILER_BIN, input.c_str(), "-q", "--lod1", "--allow-shrink", "-o", out.c_str(), nullptr);
-    _exit(97);
+  // what the run writes when nothing stops it
+  const std::string whole = merian::test::fresh_dir("kill9-whole") + "/out";
+  ASSERT_EQ(tiler(input + " -q --lod1 -o " + whole).code, 0);
+  const auto complete = merian::test::files_of(whole);
+  // The staging dir lives only while the tiles are written, a short window on a busy
+  // machine: a run that ends before the kill lands in it, or whose kill lands after the
+  // swap (the staging path then holds the previous output until it is removed), is tried
+  // again (up to 5 times), each against a fresh previous output.
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    const std::string out = previous_output("kill9");
+    const auto before = merian::test::files_of(out);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      std::freopen("/dev/null", "w", stderr);
+      // LoD1: the prisms' walls make the large output; roofs would only lengthen the stages before it
+      execl(MERIAN_TILER_BIN, MERIAN_TILER_BIN, input.c_str(), "-q", "--lod1", "--allow-shrink", "-o", out.c_str(), nullptr);
+      _exit(97);
+    }
+    ASSERT_GT(pid, 0);
+    // kill it once its staging dir exists (the run is past reading and repair)
+    bool staged = false, exited = false;
+    int st = 0;
+    for (int i = 0; i < 90000 && !staged && !exited; ++i) {  // 90 s: the suite runs it beside other tests
+      staged = !leftovers(out).empty();
+      if (!staged) {
+        exited = waitpid(pid, &st, WNOHANG) == pid;
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    }
+    if (!exited) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &st, 0);
+    }
+    if (exited || !(WIFSIGNALED(st) && WTERMSIG(st) == SIGKILL)) continue;  // ended before the kill: again
+    ASSERT_TRUE(staged) << "the run never began its output";
+    const auto after = merian::test::files_of(out);
+    if (after != before) {
+      // never a partial output: the kill came after the swap, and the output is whole
+      ASSERT_EQ(after, complete) << "the output is neither the previous one nor the whole new one";
+      continue;
+    }
+    const auto left = leftovers(out);
+    ASSERT_EQ(left.size(), 1u);  // what kill -9 leaves
+    const Ran next = tiler(data("holes_touching_shell.geojson") + " -o " + out);
+    EXPECT_EQ(next.code, 0) << next.text;
+    EXPECT_NE(next.text.find("removed the stale staging dir " + left.front()), std::string::npos) << next.text;
+    EXPECT_TRUE(leftovers(out).empty());
+    return;
   }
-  ASSERT_GT(pid, 0);
-  // kill it once its staging dir exists (the run is past reading and repair)
-  bool staged = false;
-  for (int i = 0; i < 1800 && !staged; ++i) {  // 90 s: the suite runs it beside other tests
-    staged = !leftovers(out).empty();
-    if (!staged) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  kill(pid, SIGKILL);
-  int st = 0;
-  waitpid(pid, &st, 0);
-  ASSERT_TRUE(staged) << "the run never began its output";
-  ASSERT_TRUE(WIFSIGNALED(st) && WTERMSIG(st) == SIGKILL) << "it finished before the kill";
-  EXPECT_EQ(merian::test::files_of(out), before);
-  const auto left = leftovers(out);
-  ASSERT_EQ(left.size(), 1u);  // what kill -9 leaves
-  const Ran next = tiler(data("holes_touching_shell.geojson") + " -o " + out);
-  EXPECT_EQ(next.code, 0) << next.text;
-  EXPECT_NE(next.text.find("removed the stale staging dir " + left.front()), std::string::npos) << next.text;
-  EXPECT_TRUE(leftovers(out).empty());
+  FAIL() << "in 5 runs the kill never landed while the staging dir existed";
 }
