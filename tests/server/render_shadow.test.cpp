@@ -306,8 +306,8 @@ TEST_F(ShadowScene, HatchingIsStableInMotionFarAway) {
     style["shadows"]["hatch_spacing"] = 3;
     style["shadows"]["hatch_angle"] = 45;
     EXPECT_TRUE(gl_->bind(cam.width, cam.height).ok());
-    auto mesh = gl_->mesh("hatch/mesh", [&] { return Result<MeshData>::success(scene); });
-    auto img = gl_->render({{*mesh.value, glm::dmat4(1.0), nullptr}}, cam, style);
+    auto mesh = gl_->mesh("hatch/mesh", [&] { return Result<MeshData>::success(as_tile_mesh(scene)); });
+    auto img = gl_->render({{*mesh.value, y_up_to_z_up(), nullptr}}, cam, style);
     EXPECT_TRUE(img.ok());
     const auto cov = gl_->runner().read_float("ground_shadow", 4);
     const auto col = gl_->runner().read_float("gb_color", 4);
@@ -354,9 +354,9 @@ TEST_F(ShadowScene, Benchmark) {
     nlohmann::json style = test::style();
     style["light"]["direction"] = {sun.x, sun.y, sun.z};
     ASSERT_TRUE(gl_->bind(cam.width, cam.height).ok());
-    auto mesh = gl_->mesh("bench/mesh", [&] { return Result<MeshData>::success(scene); });
-    auto sv = gl_->mesh("bench/shadow", [&] { return Result<MeshData>::success(volume); });
-    const nlohmann::json r = test::shadow_method_rows(*gl_, {{*mesh.value, glm::dmat4(1.0), *sv.value}}, cam, style, gt, el, 5);
+    auto mesh = gl_->mesh("bench/mesh", [&] { return Result<MeshData>::success(as_tile_mesh(scene)); });
+    auto sv = gl_->mesh("bench/shadow", [&] { return Result<MeshData>::success(as_tile_mesh(volume)); });
+    const nlohmann::json r = test::shadow_method_rows(*gl_, {{*mesh.value, y_up_to_z_up(), *sv.value}}, cam, style, gt, el, 5);
     ASSERT_FALSE(r.is_null());
     rows.insert(rows.end(), r.begin(), r.end());
   }
