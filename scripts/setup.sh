@@ -22,6 +22,8 @@ DEBS=(
   libdraco-dev libtinygltf-dev libstb-dev nlohmann-json3-dev
   libgeographiclib-dev libgdal-dev
   libosmium2-dev libprotozero-dev zlib1g-dev libbz2-dev libexpat1-dev liblz4-dev
+  # manifest.json: SHA-256 of inputs and outputs (OpenSSL's libcrypto)
+  libssl-dev
   # server and thumbnails; glslangValidator checks every shader at build time
   libosmesa6-dev glslang-tools libvalijson-dev
   # tests and benchmarks; PostgreSQL + PostGIS for the PostGIS input test

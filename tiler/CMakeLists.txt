@@ -32,6 +32,7 @@ find_package(GDAL REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(BZip2 REQUIRED)
 find_package(EXPAT REQUIRED)
+find_package(OpenSSL REQUIRED)  # SHA-256 of manifest.json (libssl-dev)
 
 # CGAL lives in its own TU and library: it is slow to compile.
 add_library(merian_triangulate STATIC src/model/triangulate.cpp)
@@ -105,6 +106,7 @@ add_library(merian_tiler_core STATIC
   src/pipeline/report.cpp
   src/pipeline/output_dir.cpp
   src/pipeline/output_guard.cpp
+  src/pipeline/manifest.cpp
   src/pipeline/interrupt.cpp
   src/pipeline/run.cpp
   src/pipeline/merge.cpp)
@@ -112,7 +114,7 @@ target_include_directories(merian_tiler_core PUBLIC include)
 target_include_directories(merian_tiler_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_compile_definitions(merian_tiler_core PUBLIC MERIAN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(merian_tiler_core PUBLIC merian_tiles_io merian_triangulate merian_skeleton merian_cells merian_sun
-  ${GeographicLib_LIBRARIES} GDAL::GDAL ZLIB::ZLIB BZip2::BZip2 EXPAT::EXPAT Threads::Threads)
+  ${GeographicLib_LIBRARIES} GDAL::GDAL ZLIB::ZLIB BZip2::BZip2 EXPAT::EXPAT OpenSSL::Crypto Threads::Threads)
 merian_target(merian_tiler_core)
 
 # merian_cli: the option table and exit codes every merian program shares

@@ -25,7 +25,7 @@ spec:
               value: /data/input/region.osm.pbf
           command: ["/bin/sh", "-c"]
           args:
-            - exec merian-tiler "$INPUT" --shard "$JOB_COMPLETION_INDEX/$SHARDS" --progress json -o "/data/work/shard-$JOB_COMPLETION_INDEX"
+            - exec merian-tiler "$INPUT" --shard "$JOB_COMPLETION_INDEX/$SHARDS" --resume --progress json -o "/data/work/shard-$JOB_COMPLETION_INDEX"
           resources:
             requests: {cpu: "2", memory: 2Gi}
           volumeMounts:

@@ -116,6 +116,12 @@ test('PostGIS tables tile like the GeoJSON files they were loaded from', { skip:
     assert.deepEqual(fromTable.incomplete, fromFile.incomplete, name);
     const a = filesOf(path.join(dir, `${name}-file`)), b = filesOf(path.join(dir, `${name}-pg`));
     delete a['report.json'], delete b['report.json'];
+    // manifest.json names each source (a file with its hash, the table without its password)
+    const [ma, mb] = [a, b].map((f) => JSON.parse(Buffer.from(f['manifest.json'], 'base64').toString('utf8')));
+    delete a['manifest.json'], delete b['manifest.json'];
+    delete ma.files['report.json'], delete mb.files['report.json'];  // the reports name their sources
+    assert.deepEqual(mb.files, ma.files, `${name}: manifest files`);
+    assert.deepEqual(mb.inputs, [{ path: conn.replace('password=secret', 'password=***'), bytes: null, sha256: null }]);
     assert.deepEqual(Object.keys(b).sort(), Object.keys(a).sort(), name);
     for (const k of Object.keys(a)) assert.equal(b[k], a[k], `${name}: ${k} differs`);
     // the report names the source without its password

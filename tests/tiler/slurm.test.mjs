@@ -3,7 +3,9 @@
 // loopback ports the OS handed out, every state and log file in a temp dir),
 // submits a 4-shard run of Helsinki (the shards as a job array, the merge as
 // a job that depends on them), waits for the merge job and checks that the
-// merged tileset has one run's buildings (ids and count) and leaf tiles. It
+// merged tileset has one run's buildings (ids and count) and leaf tiles; then
+// submits the same run again after one shard's output was lost, which keeps
+// the finished shards (--resume) and gives the same merge. It
 // skips only where slurm-wlm is not installed and MERIAN_REQUIRE_SLURM is
 // unset (.ci/run sets it; scripts/setup.sh installs slurm-wlm and munge).
 import { test, after } from 'node:test';
@@ -88,16 +90,20 @@ test('a 4-shard job array and its dependent merge give one run\'s buildings', { 
   const env = startCluster();
   const out = path.join(dir, 'merged');
   const t0 = Date.now();
-  const ids = run(path.join(repoRoot, 'scripts/slurm/submit.sh'), ['--shards', '4', '--output', out, '--work', path.join(dir, 'work'),
-    '--tiler', tilerBin, helsinki, '--', '--no-ground'], env).trim().split('\n');
+  const submit = () => run(path.join(repoRoot, 'scripts/slurm/submit.sh'), ['--shards', '4', '--output', out, '--work',
+    path.join(dir, 'work'), '--tiler', tilerBin, helsinki, '--', '--no-ground'], env).trim().split('\n');
+  const finish = (jobs) => {
+    let state = 'PENDING';
+    for (let i = 0; i < 1500 && !['COMPLETED', 'FAILED', 'CANCELLED', 'TIMEOUT', 'NODE_FAIL', 'OUT_OF_MEMORY'].includes(state); ++i) {
+      sleep(400);
+      state = jobState(env, jobs[1]);
+    }
+    assert.equal(state, 'COMPLETED', `merge job ${jobs[1]}: ${state}\n${logs()}`);
+  };
+  const ids = submit();
   assert.equal(ids.length, 2, ids.join(' '));
-  let state = 'PENDING';
-  for (let i = 0; i < 1500 && !['COMPLETED', 'FAILED', 'CANCELLED', 'TIMEOUT', 'NODE_FAIL', 'OUT_OF_MEMORY'].includes(state); ++i) {
-    sleep(400);
-    state = jobState(env, ids[1]);
-  }
+  finish(ids);
   const slurmMs = Date.now() - t0;
-  assert.equal(state, 'COMPLETED', `merge job ${ids[1]}: ${state}\n${logs()}`);
   const one = path.join(dir, 'one');
   const t1 = Date.now();
   tileOk([helsinki, '--no-ground', '--shard', '0/1', '-q', '-o', one]);
@@ -108,6 +114,14 @@ test('a 4-shard job array and its dependent merge give one run\'s buildings', { 
   assert.equal(m.counts.buildings_in, a.counts.buildings_in);
   assert.deepEqual(leafBuildings(out), leafBuildings(one));
   const leaves = leafUris(one);
+  assert.deepEqual(leafUris(out), leaves);
+  for (const uri of leaves) assert.ok(readFileSync(path.join(out, uri)).equals(readFileSync(path.join(one, uri))), uri);
+  // the same run submitted again after shard 2's output was lost: the finished
+  // shards are kept (--resume), shard 2 is tiled anew, the merge is the same
+  rmSync(path.join(dir, 'work', 'shard-2'), { recursive: true, force: true });
+  finish(submit());
+  const shardLog = (i) => readFileSync(path.join(dir, 'work', 'logs', `shard-${i}.log`), 'utf8');
+  assert.deepEqual([0, 1, 2, 3].map((i) => /is up to date \(.*\): kept/.test(shardLog(i))), [true, true, false, true], logs());
   assert.deepEqual(leafUris(out), leaves);
   for (const uri of leaves) assert.ok(readFileSync(path.join(out, uri)).equals(readFileSync(path.join(one, uri))), uri);
   console.log(`slurm: 4 shards + merge ${(slurmMs / 1000).toFixed(1)} s wall (submit to merged), one run ${(oneMs / 1000).toFixed(1)} s; ` +

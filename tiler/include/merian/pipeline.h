@@ -7,7 +7,11 @@
 //   → partition                           quadtree of leaves (--shard: the share, on the grid-anchored tree)
 //   → build_tile                          per leaf: model (roofs / prisms / landmarks),
 //                                         edges, edge records, shadow volumes
-//   → encode (write_glb) → tileset → report
+//   → encode (write_glb) → tileset → report → manifest
+//
+// --resume looks at the output's manifest.json twice (src/pipeline/manifest.h):
+// before read (the same input files and options: kept unread) and, with
+// --shard, after partition (the share's input objects unchanged: kept).
 //
 // Each takes plain data (model.h) and returns plain data; failures of a stage
 // are values (result.h), bad input data is counted, never thrown. No stage
@@ -126,6 +130,7 @@ struct TilerOptions {
   TerrainOptions terrain;  // terrain tiles of a --dem ground
   std::string output;  // directory; replaced atomically at the end
   bool allow_shrink = false;  // replace it even with an empty or shrunken result (output_guard.h)
+  bool resume = false;        // keep the output when its manifest.json says it is up to date (src/pipeline/manifest.h)
   RepairOptions repair;
   HeightOptions heights;
   RoofOptions roofs;
@@ -149,6 +154,9 @@ Result<SourceData> read_osm(const std::string& path);
 // GeoJSON (or any OGR vector source): every Polygon/MultiPolygon feature is a
 // building; attributes become tags.
 Result<SourceData> read_ogr(const std::string& path);
+// A source as messages, report.json and manifest.json show it: a connection
+// string's password=VALUE becomes password=***.
+std::string shown_source(const std::string& path);
 // CityJSON 1.1/2.0 (src/io/read_cityjson.cpp, merian/cityjson.h): every
 // Building and BuildingPart with a footprint; roofType and eaves/ridge
 // heights become roof:shape, height, roof:height tags.

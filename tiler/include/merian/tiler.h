@@ -23,7 +23,9 @@ enum class RunError { none, read, encode, write, shrink };
 
 struct RunOutcome {
   RunError error = RunError::none;
-  nlohmann::json report;  // report.json as written
+  nlohmann::json report;  // report.json as written (or as kept)
+  // --resume found the output up to date and left it as it was: why (else "")
+  std::string kept;
 };
 
 // The run up to the tiles: stages 1-8 of pipeline.h (read ... party walls,
@@ -50,6 +52,7 @@ struct Prepared {
   // --shard: buildings without geometry whose cell holds no building with geometry (no leaf to join)
   std::vector<uint32_t> orphans;
   std::size_t shard_cells = 0;  // --shard: the grid cells of this share that hold buildings
+  std::string share_digest;     // --shard: what the share's tiles are made from (manifest.h share_digest)
 };
 Result<Prepared> prepare(const TilerOptions& opt);
 

@@ -114,6 +114,10 @@ int main(int argc, char** argv) {
     // A failed run without an outcome failed before it could classify: a write error.
     return exit_code(r.value ? r.value->error : RunError::write);
   }
+  if (!r.value->kept.empty()) {
+    if (!a.quiet) std::cerr << "merian-tiler: " << a.tiler.output << " is up to date (" << r.value->kept << "): kept\n";
+    return kExitOk;
+  }
   const auto& c = r.value->report["counts"];
   if (!a.quiet)
     std::cerr << "merian-tiler: " << c["buildings_out"] << " buildings in " << c["tiles"] << " tiles, "

@@ -33,6 +33,10 @@ const std::vector<Opt>& table() {
       {"Output", "allow-shrink", 0, nullptr,
        "replace a previous output even with an empty result or fewer than 90 % of its buildings with geometry",
        [](CliArgs& a, const std::string&, const fs::path&) { a.tiler.allow_shrink = true; return std::string(); }},
+      {"Output", "resume", 0, nullptr,
+       "keep the output if its manifest.json shows it up to date: the same input files and options, or with --shard the "
+       "same input objects in the share; its files are checked against their SHA-256 first",
+       [](CliArgs& a, const std::string&, const fs::path&) { a.tiler.resume = true; return std::string(); }},
       {"Tiling", "max-features-per-tile", 0, "N", "split a quadtree node holding more buildings",
        num(1, 65535, &O::partition, &PartitionOptions::max_features_per_tile),
        dflt(&O::partition, &PartitionOptions::max_features_per_tile)},

@@ -33,9 +33,9 @@ void add_polygon(const OGRPolygon* p, SourceBuilding& b) {
   for (int i = 0; i < p->getNumInteriorRings(); ++i) b.inners.push_back(ring_of(p->getInteriorRing(i)));
 }
 
-// The source as messages and report.json show it: a connection string's
-// password=VALUE becomes password=***.
-std::string shown(const std::string& path) {
+}  // namespace
+
+std::string shown_source(const std::string& path) {
   std::string out = path;
   for (std::size_t at = out.find("password="); at != std::string::npos; at = out.find("password=", at + 1)) {
     const std::size_t v = at + 9;
@@ -51,6 +51,8 @@ std::string shown(const std::string& path) {
   return out;
 }
 
+namespace {
+
 // GDAL's first error since the last reset (later ones follow from it: a
 // missing PG table's "relation does not exist", then "cursor does not
 // exist"), as one line of a message: its first line, trimmed, the password
@@ -63,7 +65,7 @@ void CPL_STDCALL keep_first_error(CPLErr cls, CPLErrorNum, const char* msg) {
   if (cls >= CE_Failure && first_gdal_error().empty() && msg) first_gdal_error() = msg;
 }
 std::string gdal_reason() {
-  std::string s = shown(first_gdal_error().empty() ? CPLGetLastErrorMsg() : first_gdal_error());
+  std::string s = shown_source(first_gdal_error().empty() ? CPLGetLastErrorMsg() : first_gdal_error());
   s = s.substr(0, s.find('\n'));
   const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t\r");
   return a == std::string::npos ? "" : s.substr(a, b - a + 1);
@@ -76,7 +78,7 @@ void reset_gdal_errors() {
 }  // namespace
 
 Result<SourceData> read_ogr(const std::string& source) {
-  const std::string path = shown(source);
+  const std::string path = shown_source(source);
   GDALAllRegister();
   // GDAL's own warnings (e.g. "Non closed ring detected") are not errors of
   // the run: repair names what it fixed, per building, in the report.

@@ -5,8 +5,9 @@
 // go side by side into OUT, hard-linked where the file system allows; the
 // root of tileset.json holds the shards' roots as children. Checked first:
 // every shard's output is whole (tileset.json and report.json parse, every
-// content exists and every .glb is as long as its header says) and all were
-// made by the same options from the same input.
+// content exists, every .glb is as long as its header says, and every file
+// has the SHA-256 its manifest.json lists) and all were made by the same
+// options from the same input.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -16,6 +17,7 @@
 #include <map>
 #include <set>
 
+#include "manifest.h"
 #include "merian/tiler.h"
 #include "output_dir.h"
 #include "output_guard.h"
@@ -30,6 +32,7 @@ using R = Result<MergeOutcome>;
 struct Shard {
   std::string dir;
   json report, tileset;
+  Manifest manifest;
   std::vector<std::string> files;  // every content URI, in tree order
 };
 
@@ -90,6 +93,15 @@ Result<Shard> read_shard(const std::string& dir) {
     const std::string why = p.extension() == ".glb" ? check_glb(p) : (fs::is_regular_file(p) ? "" : "missing");
     if (!why.empty()) return RS::failure(p.string() + ": " + why);
   }
+  // the bytes as the run wrote them: every file its manifest lists, and every content listed
+  auto m = read_manifest(dir);
+  if (!m.ok()) return RS::failure(m.errors.front() + " (not the output of a finished run)");
+  s.manifest = std::move(*m.value);
+  for (const char* f : {"tileset.json", "report.json"})
+    if (!s.manifest.files.count(f)) return RS::failure(dir + "/manifest.json: does not list " + f);
+  for (const auto& uri : s.files)
+    if (!s.manifest.files.count(uri)) return RS::failure(dir + "/manifest.json: does not list " + uri);
+  if (const std::string bad = verify_files(dir, s.manifest); !bad.empty()) return RS::failure(bad);
   return RS::success(std::move(s));
 }
 
@@ -198,7 +210,7 @@ json merged_report(const std::vector<Shard>& shards, double merge_ms) {
           if (!out.contains(key)) out[key] = json::object();
           add_numbers(out[key], r[key]);
         }
-      // the ground's features are the whole input's in every share; its squares are split among them
+      // share 0 reports the ground's features (the whole input's); its squares are split among the shares
       if (r.contains("ground"))
         for (const char* key : {"tiles", "glb_bytes", "triangles"}) out["ground"][key] = out["ground"][key].get<uint64_t>() + r["ground"][key].get<uint64_t>();
     }
@@ -269,6 +281,9 @@ Result<MergeOutcome> merge_shards(const std::string& out_dir, const std::vector<
     }
     if (s.report["input"] != shards.front().report["input"])
       return refuse(MergeError::mismatch, s.dir + " was made from another input than " + shards.front().dir + " (input files or origin differ)");
+    if (s.manifest.inputs != shards.front().manifest.inputs)
+      return refuse(MergeError::mismatch, s.dir + " was made from other input bytes than " + shards.front().dir +
+                                              " (manifest.json: the inputs' SHA-256 differ)");
   }
   if (static_cast<int>(shards.size()) != count) {
     std::string missing;
@@ -292,12 +307,22 @@ Result<MergeOutcome> merge_shards(const std::string& out_dir, const std::vector<
         return refuse(MergeError::corrupt, uri + " is in two shards: " + it->second + " and " + s.dir);
       if (auto p = place_file(fs::path(s.dir) / uri, fs::path(dir.value->staging()) / uri); !p.ok())
         return refuse(MergeError::write, p.errors.front());
+      dir.value->note(uri, s.manifest.files.at(uri));
     }
   if (auto w = dir.value->write("tileset.json", canonical_json(merged_tileset(shards))); !w.ok())
     return refuse(MergeError::write, w.errors.front());
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   json report = merged_report(shards, ms);
-  if (auto w = dir.value->write("report.json", canonical_json(report)); !w.ok()) return refuse(MergeError::write, w.errors.front());
+  const std::string report_text = canonical_json(report);
+  if (auto w = dir.value->write("report.json", report_text); !w.ok()) return refuse(MergeError::write, w.errors.front());
+  dir.value->note("report.json", report_sha256(report_text));
+  // the merge's own manifest: the shards' inputs (one input for all), their
+  // options without the share, and every file here
+  Manifest merged{shards.front().manifest.tiler, shards.front().manifest.inputs, shards.front().manifest.options, "",
+                  dir.value->hashes()};
+  merged.options.erase("share");
+  if (auto w = dir.value->write("manifest.json", canonical_json(manifest_json(merged))); !w.ok())
+    return refuse(MergeError::write, w.errors.front());
   ReplacementCounts n;  // the shares' counts summed (merged_report)
   n.buildings_out = report["counts"]["buildings_out"].get<std::size_t>();
   n.with_geometry = report["counts"].value("buildings_with_geometry", n.buildings_out);

@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "interrupt.h"
+#include "manifest.h"
 
 namespace fs = std::filesystem;
 
@@ -113,7 +114,7 @@ Result<OutputDir> OutputDir::begin(const std::string& target) {
 }
 
 OutputDir::OutputDir(OutputDir&& o) noexcept
-    : target_(std::move(o.target_)), staging_(std::move(o.staging_)), committed_(o.committed_) {
+    : target_(std::move(o.target_)), staging_(std::move(o.staging_)), committed_(o.committed_), hashes_(std::move(o.hashes_)) {
   o.committed_ = true;
 }
 
@@ -121,6 +122,7 @@ OutputDir& OutputDir::operator=(OutputDir&& o) noexcept {
   if (this != &o) {
     if (!committed_) discard(staging_);
     target_ = std::move(o.target_), staging_ = std::move(o.staging_), committed_ = o.committed_;
+    hashes_ = std::move(o.hashes_);
     o.committed_ = true;
   }
   return *this;
@@ -130,7 +132,7 @@ OutputDir::~OutputDir() {
   if (!committed_) discard(staging_);
 }
 
-Result<bool> OutputDir::write(const std::string& rel, const void* data, std::size_t n) const {
+Result<bool> OutputDir::write(const std::string& rel, const void* data, std::size_t n) {
   const fs::path p = fs::path(staging_) / rel;
   const std::string path = p.string();
   std::error_code ec;
@@ -157,6 +159,7 @@ Result<bool> OutputDir::write(const std::string& rel, const void* data, std::siz
     return Result<bool>::failure(err);
   }
   if (::close(fd) != 0) return Result<bool>::failure(sys_error(path, "close"));
+  hashes_[rel] = sha256_hex(data, n);
   return Result<bool>::success(true);
 }
 

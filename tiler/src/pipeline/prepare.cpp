@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "manifest.h"
 #include "merian/tiler.h"
 
 namespace merian {
@@ -89,6 +90,8 @@ Result<Prepared> prepare(const TilerOptions& opt) {
   std::stable_sort(src.buildings.begin(), src.buildings.end(),
                    [](const SourceBuilding& a, const SourceBuilding& b) { return a.source_id < b.source_id; });
   p.read_ms = ms_since(t_start);
+  // the share's objects are hashed before the model stages consume them
+  const std::string share_objects = opt.shard.enabled() ? share_objects_digest(src, opt) : "";
 
   auto t = Clock::now();
   p.frame = make_frame(src);
@@ -166,7 +169,10 @@ Result<Prepared> prepare(const TilerOptions& opt) {
   for (const auto& b : p.buildings)
     for (const auto& poly : b.footprint)
       for (const auto& v : poly.outer) p.extent.add(Vec3{v.x, v.y, 0});
-  if (opt.shard.enabled()) keep_share(p, opt.shard, tags_of);
+  if (opt.shard.enabled()) {
+    keep_share(p, opt.shard, tags_of);
+    p.share_digest = share_digest(share_objects, opt, p);
+  }
   p.repair_ms += ms_since(t);
 
   t = Clock::now();

@@ -68,7 +68,9 @@ nlohmann::json options_record(const TilerOptions& o) {
   // nor how many threads or processes make them (the output does not depend on it)
   const auto& r = o.roofs;
   const auto& g = o.generalize;
-  return {{"inputs", o.inputs},
+  std::vector<std::string> inputs;
+  for (const auto& i : o.inputs) inputs.push_back(shown_source(i));  // never a password
+  return {{"inputs", inputs},
           {"landmarks", o.landmarks},
           {"dem", {{"files", o.dem.files}, {"spacing", o.dem.spacing}, {"margin", o.dem.margin}}},
           {"terrain", {{"error", o.terrain.error}, {"cells", o.terrain.cells}}},

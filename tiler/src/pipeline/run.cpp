@@ -5,10 +5,14 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <map>
+#include <optional>
 #include <mutex>
 #include <thread>
 
+#include "manifest.h"
 #include "merian/tiler.h"
 #include "output_dir.h"
 #include "output_guard.h"
@@ -184,7 +188,10 @@ GroundRun build_ground(Prepared& P, const TilerOptions& opt, ClockFor clock_for)
   return g;
 }
 
-json ground_report(const GroundRun& g, std::size_t tiles) {
+// `whole_input`: the features' counts too (with --shard only share 0 reports
+// them, as they are the whole input's; every share reports its squares).
+json ground_report(const GroundRun& g, std::size_t tiles, bool whole_input) {
+  if (!whole_input) return {{"tiles", tiles}, {"glb_bytes", g.glb_bytes}, {"triangles", g.triangles}};
   json incomplete = json::array();
   for (const auto& i : g.incomplete) incomplete.push_back({{"id", i.id}, {"reason", i.reason}});
   json classes = json::object(), invalid = json::object();
@@ -278,10 +285,41 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   const auto t_start = Clock::now();
   json timings;
 
+  // ---- 0: --resume (manifest.h): an output already up to date is kept as it is
+  auto inputs = hash_inputs(opt);
+  if (!inputs.ok()) return fail(RunError::read, inputs.errors.front());
+  std::optional<Manifest> before;
+  if (opt.resume) {
+    if (auto m = read_manifest(opt.output); m.ok()) before = std::move(*m.value);
+    else if (std::filesystem::exists(std::filesystem::path(opt.output) / "manifest.json"))
+      res.warnings.push_back("--resume: " + m.errors.front() + "; tiling anew");
+  }
+  // the files still as written, else tiled anew (with the reason as a warning)
+  auto whole = [&](const Manifest& m) {
+    const std::string bad = verify_files(opt.output, m);
+    if (!bad.empty()) res.warnings.push_back("--resume: " + bad + "; tiling anew");
+    return bad.empty();
+  };
+  auto keep = [&](std::string why) {
+    std::ifstream in(std::filesystem::path(opt.output) / "report.json", std::ios::binary);
+    res.value->report = json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (res.value->report.is_discarded()) res.value->report = json::object();
+    res.value->kept = std::move(why);
+    return res;
+  };
+  if (before && same_run(*before, opt) && same_inputs(before->inputs, *inputs.value) && whole(*before))
+    return keep("the same input files and options as the run that wrote it");
+
   // ---- 1-8: read ... partition
   auto prep = prepare(opt);
   if (!prep.ok()) return fail(RunError::read, prep.errors.front());
   Prepared& P = *prep.value;
+  if (before && opt.shard.enabled() && same_run(*before, opt) && before->share_sha256 == P.share_digest && whole(*before)) {
+    Manifest m = *before;
+    m.inputs = *inputs.value;  // so that the next --resume needs no reading
+    if (auto w = rewrite_manifest(opt.output, m); !w.ok()) return fail(RunError::write, w.errors.front());
+    return keep("the input changed, but not in this share");
+  }
   const std::vector<Building>& buildings = P.buildings;
   timings["read"] = P.read_ms;
   timings["repair"] = P.repair_ms;
@@ -489,7 +527,8 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   for (uint32_t b = 0; b < buildings.size(); ++b)
     if (!placed[b]) without_geometry.push_back(b);
   report["counts"]["buildings_with_geometry"] = with_geometry;
-  if (opt.ground.enabled) report["ground"] = ground_report(ground, ground_tiles.size());
+  if (opt.ground.enabled)
+    report["ground"] = ground_report(ground, ground_tiles.size(), !opt.shard.enabled() || opt.shard.index == 0);
   if (opt.shard.enabled()) report["shard"] = shard_report(opt, P.shard_cells, leaves.empty());
   // the work bounds (roof_skeleton_bounded) give the same roofs on any
   // machine; only the wall-clock guard against a hang does not
@@ -513,7 +552,12 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
                         {"terrain_max_error", terrain_counts.max_error_leaves},
                         {"terrain_skirt", terrain_counts.skirt}};
   }
-  if (auto w = dir.value->write("report.json", canonical_json(report)); !w.ok()) return fail(RunError::write, w.errors.front());
+  const std::string report_text = canonical_json(report);
+  if (auto w = dir.value->write("report.json", report_text); !w.ok()) return fail(RunError::write, w.errors.front());
+  dir.value->note("report.json", report_sha256(report_text));
+  const Manifest manifest{"merian-tiler " MERIAN_VERSION, *inputs.value, manifest_options(opt), P.share_digest, dir.value->hashes()};
+  if (auto w = dir.value->write("manifest.json", canonical_json(manifest_json(manifest))); !w.ok())
+    return fail(RunError::write, w.errors.front());
   if (auto g = check_replacement(
           opt.output, replacement_counts(with_geometry, counts, buildings, without_geometry, extra, incomplete),
           opt.allow_shrink);
