@@ -28,6 +28,7 @@ const count = (s) => (s.minItems === undefined && s.maxItems === undefined ? '' 
 function rule(schema, raw) {
   if (raw.$ref === '#/definitions/colour') return 'colour';
   const s = resolve(schema, raw);
+  if (s.enum) return `one of ${s.enum.map((e) => `\`${e}\``).join(', ')}`;
   if (s.type === 'string') return 'string';
   if (s.type === 'number' || s.type === 'integer') return bound(s);
   if (s.type === 'array') {
@@ -54,7 +55,8 @@ export function table(schema) {
       const optional = !(required ?? []).includes(k);
       const leaf = sub.type !== 'object' || !sub.properties;
       if (leaf || sub.description) {
-        const r = `${rule(schema, raw)}${optional ? ' (optional)' : ''}`;
+        const def = sub.default !== undefined ? `, default ${JSON.stringify(sub.default)}` : '';
+        const r = `${rule(schema, raw)}${optional ? ` (optional${def})` : ''}`;
         rows.push(`| \`${field}\` | ${r} | ${(raw.description ?? sub.description ?? '').replace(/\|/g, '\\|')} |`);
       }
       if (!leaf) walk(sub, field, sub.required);

@@ -8,7 +8,8 @@ add_library(merian_tiles_io STATIC
   src/tiles/tile_reader.cpp
   src/tiles/gltf_writer.cpp
   src/derive/edge_records.cpp
-  src/derive/shadow_volumes.cpp)
+  src/derive/shadow_volumes.cpp
+  src/derive/facades.cpp)
 target_include_directories(merian_tiles_io PUBLIC include)
 target_include_directories(merian_tiles_io SYSTEM PRIVATE /usr/include/stb)
 target_link_libraries(merian_tiles_io PUBLIC draco::draco nlohmann_json::nlohmann_json)

@@ -52,6 +52,7 @@ window.merianViewer = {
   roofPoints: (n) => (viewer ? viewer.roofPoints(n) : []),
   project: (p) => (viewer ? viewer.projectToScreen(p) : null),
   measureFrames: (n) => (viewer ? viewer.measureFrames(n) : NaN),
+  facadeLevelCounts: () => (viewer ? viewer.facadeLevelCounts() : [0, 0, 0]),
   measurePasses: (n) => (viewer ? viewer.measurePasses(n) : []),
   tileStats: () => (viewer ? { ...viewer.tileset.stats, cacheBytes: viewer.tileset.cacheBytes } : null),
   loadTimings: () => (viewer ? viewer.loadTimings.map((t) => ({ ...t })) : []),

@@ -12,12 +12,13 @@ const fromFolder = async (file) => readFileSync(path.join(shaders, file), 'utf8'
 
 test('every shader that includes the screen-door snippet gets its text in place of the line', async () => {
   const snippet = readFileSync(path.join(shaders, 'common_screen_door.glsl'), 'utf8');
+  const facade = readFileSync(path.join(shaders, 'common_facade.glsl'), 'utf8');
   for (const f of ['gbuffer.frag', 'strokes.frag', 'shadow_volume.frag', 'ground_shadow.frag']) {
     const text = readFileSync(path.join(shaders, f), 'utf8');
     const out = await expandIncludes(f, text, fromFolder);
     assert.ok(!out.includes('#include'), f);
     assert.ok(out.startsWith('#version 300 es\n'), f);
-    assert.equal(out, text.replace('#include "common_screen_door.glsl"\n', snippet), f);
+    assert.equal(out, text.replace('#include "common_screen_door.glsl"\n', snippet).replace('#include "common_facade.glsl"\n', facade), f);
     assert.equal(out.split('bool faded_out()').length, 2, `${f}: faded_out defined once`);
   }
 });

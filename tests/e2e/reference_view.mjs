@@ -3,6 +3,10 @@
 // north-north-east over the blocks. The last looks back south, steeper, two tones.
 export const REFERENCE_CAMERA = { lon: 24.9443, lat: 60.1626, height: 600, heading: 10, pitch: -35, fov: 45 };
 export const REFERENCE_SIZE = { width: 512, height: 512 };
+// Street level, 14 m up, looking north-north-east along the rail yard's west side: the
+// façades of the nearest blocks at their finest level (windows, doors), farther ones as
+// floor bands and plain walls (docs/rendering.md "Façades"); scripts/bench/facades.mjs's view.
+export const FACADE_CAMERA = { lon: 24.9436, lat: 60.1640, height: 14, heading: 10, pitch: -4, fov: 55 };
 export const REFERENCE_VIEWS = [
   { name: 'default-north', style: 'default', camera: REFERENCE_CAMERA, ...REFERENCE_SIZE },
   { name: 'strokes-north', style: 'strokes', camera: REFERENCE_CAMERA, ...REFERENCE_SIZE },
@@ -18,5 +22,8 @@ export const REFERENCE_VIEWS = [
   // ground features (docs/rendering.md "Ground features"): the rail yard, parks, the bay and
   // the streets with shadow volumes and soft ground shadows on them
   { name: 'ground-rails-shadows', style: 'shadows', camera: { lon: 24.937, lat: 60.1695, height: 380, heading: 25, pitch: -40, fov: 50 }, width: 480, height: 360 },
+  // façade close-ups: the architectural look, and the default style's sketch
+  { name: 'facades-architectural-street', style: 'architectural', camera: FACADE_CAMERA, width: 480, height: 360 },
+  { name: 'facades-sketch-street', style: 'default', camera: FACADE_CAMERA, width: 480, height: 360 },
   { name: 'two-tone-south', style: 'two-tone', camera: { lon: 24.9455, lat: 60.1775, height: 600, heading: 185, pitch: -50, fov: 50 }, width: 480, height: 360 },
 ];

@@ -1,5 +1,6 @@
-add_executable(merian_tiles_io_test tiles_io.test.cpp test_meshes.cpp)
+add_executable(merian_tiles_io_test tiles_io.test.cpp facades.test.cpp test_meshes.cpp)
 target_link_libraries(merian_tiles_io_test PRIVATE merian_tiles_io merian_tiler_core GTest::gtest_main)
+target_compile_definitions(merian_tiles_io_test PRIVATE MERIAN_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../data")
 merian_target(merian_tiles_io_test)
 gtest_discover_tests(merian_tiles_io_test)
 

@@ -10,6 +10,7 @@ import { decodePropertyTable } from './metadata.js';
 import { bufferViewBytes, readAccessor } from './buffers.js';
 import { deriveNprEdges } from './npr_edges.js';
 import { deriveShadowVolume } from './shadow_volume.js';
+import { deriveFacades } from './facades.js';
 
 export { bufferViewBytes };
 
@@ -272,6 +273,13 @@ function parseGlbUnsafe(buffer, options, name) {
   const shadow = readShadowVolume(prim, data, indices, what);
   if (!shadow.ok) return shadow;
 
+  // façade parameters (docs/tile-format.md "Façades"), derived from the primitive and
+  // the rows' levels and source ids
+  const facades = data.NORMAL && data._FEATURE_ID_0 && vertexCount
+    ? deriveFacades({ positions: data.POSITION, normals: data.NORMAL, featureIds: data._FEATURE_ID_0, surfaces, indices,
+      levels: Array.from(propertyTable?.properties?.levels ?? []), sourceIds: propertyTable?.properties?.source_id ?? [] })
+    : null;
+
   return ok({
     json,
     shadowVolume: shadow.value,
@@ -283,6 +291,7 @@ function parseGlbUnsafe(buffer, options, name) {
     indices,
     outlineIndices,
     nprEdges,
+    facades,
     featureCount,
     propertyTable,
     bounds: computeBounds(data.POSITION),

@@ -40,6 +40,8 @@ class NprRenderer {
     // (the GL default, (0, 0, 0, 1), would paint it black) and shown
     gl.vertexAttrib4f(3, 0, 0, 0, 0);
     gl.vertexAttrib4f(4, 1, 0, 0, 0);
+    gl.vertexAttrib4f(6, 0, 0, 0, 0);  // no façade parameters: no floors
+    gl.vertexAttrib4f(7, 0, 0, 0, 0);
     this.graph = passGraph;
     this.setStyle(style);
     this.targets = new Targets(gl, passGraph.targets);

@@ -1,6 +1,8 @@
 // Programs of the pass graph and uniform values from their declared sources
 // (style field / camera / drawable / constant) — the twin of pass_runner.cpp.
 import { multiply } from '../core/mat4.js';
+import { FACADE_LOD_VEC4, eyeInMesh, facadeLevels, packFacadeLevels } from '../core/facade_lod.js';
+import { facadeSettings } from './style.js';
 
 function compile(gl, stage, name, source) {
   const s = gl.createShader(stage);
@@ -24,6 +26,7 @@ export function uniformOf(name, spec, location, size = 1) {
     source: spec.source,
     fallback: spec.default, // used when the style has no such field
     scale: spec.scale, // "scene": times sceneScale(camera.sceneRadius, passes.json scene_scale)
+    names: spec.names, // a style string's index in this list is the value
     location,
     size,
   };
@@ -79,7 +82,19 @@ export function styleLookup(style, path) {
 }
 
 const flat = (v) => (Array.isArray(v) ? v.flatMap(flat) : typeof v === 'number' ? [v] : []);
-const COMPONENTS = { vec2: 2, vec3: 3, 'vec3[]': 3, vec4: 4, mat4: 16 };
+const COMPONENTS = { vec2: 2, vec3: 3, 'vec3[]': 3, vec4: 4, 'vec4[]': 4, mat4: 16 };
+
+// The façade levels of a drawable's buildings for this frame (core/facade_lod.js),
+// with the levels it last drew as the hysteresis' state; plain without parameters.
+function facadeLod(drawable, frame) {
+  const features = drawable.facadeFeatures;
+  if (!features || !features.length) return new Float32Array(4 * FACADE_LOD_VEC4);
+  const cam = frame.camera;
+  const eye = eyeInMesh(drawable.modelMatrix, cam.eye);
+  const levels = facadeLevels(features, eye, (cam.projection[5] * cam.height) / 2, facadeSettings(frame.style), drawable.facadeLevels);
+  drawable.facadeLevels = levels;
+  return packFacadeLevels(levels);
+}
 
 function values(u, frame, drawable) {
   const cam = frame.camera;
@@ -90,6 +105,11 @@ function values(u, frame, drawable) {
       if (v === undefined) v = u.fallback;
       if (v === undefined) throw new Error(`uniform ${u.name}: style has no '${u.key}'`);
       if (u.kind === 'style_length') return [Array.isArray(v) ? v.length : 0];
+      if (typeof v === 'string' && u.names) {
+        const i = u.names.indexOf(v);
+        if (i < 0) throw new Error(`uniform ${u.name}: '${v}' is none of its names`);
+        return [i];
+      }
       const k = u.scale === 'scene' ? sceneScale(cam.sceneRadius ?? 0, frame.sceneReference) : 1;
       return flat(v).map((x) => x * k);
     }
@@ -111,6 +131,7 @@ function values(u, frame, drawable) {
         case 'model_view': return multiply(cam.view, drawable.modelMatrix);
         case 'id': return [(drawable.id ?? drawable.index) + 1];
         case 'fade': return [drawable.fade ?? 1];
+        case 'facade_lod': return facadeLod(drawable, frame);
         default: throw new Error(`uniform ${u.name}: unknown drawable field ${u.key}`);
       }
     default:
@@ -134,7 +155,7 @@ export function setUniform(gl, u, frame, drawable) {
     case 'float': case 'float[]': gl.uniform1fv(u.location, data); break;
     case 'vec2': gl.uniform2fv(u.location, data); break;
     case 'vec3': case 'vec3[]': gl.uniform3fv(u.location, data); break;
-    case 'vec4': gl.uniform4fv(u.location, data); break;
+    case 'vec4': case 'vec4[]': gl.uniform4fv(u.location, data); break;
     case 'mat4': gl.uniformMatrix4fv(u.location, false, data); break;
     default: throw new Error(`uniform ${u.name}: unknown type ${u.type}`);
   }

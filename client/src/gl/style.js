@@ -25,7 +25,18 @@ function relations(s) {
   }
   const d = s.light.direction;
   if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < 1e-12) return ['style.light.direction: must not be the zero vector'];
+  const f = facadeSettings(s);
+  if (f.bandPx >= f.windowPx) return ['style.facades.band_px: must be less than facades.window_px'];
   return [];
+}
+
+// The façade level-of-detail settings of a style (docs/styling.md "Façades"): its
+// facades fields over the schema's defaults, the one source server/src/render/style.cpp.in reads too.
+export function facadeSettings(s) {
+  const f = (s && s.facades) || {};
+  const d = STYLE_SCHEMA.properties.facades.properties;
+  const get = (k) => f[k] ?? d[k].default;
+  return { windowPx: get('window_px'), bandPx: get('band_px'), hysteresis: get('hysteresis') };
 }
 
 export function validateStyle(s) {

@@ -2,7 +2,8 @@
 // drawable format of README.md: attribute locations 0 position, 1 normal, 2 feature id,
 // 3 style colour and 4 style flags (RGBA8 normalized; style/feature_attributes.js; the
 // constants (0, 0, 0, 0) and (1, 0, 0, 0) — palette, shown — without a feature style),
-// 5 surface tag (float; zeros without tags).
+// 5 surface tag (float; zeros without tags), 6 and 7 the façade parameters (core/facades.js:
+// 8 floats per vertex, one buffer; the GL default (0, 0, 0, 1) — no floors — without them).
 import { featureAttributes } from '../style/feature_attributes.js';
 
 export function uploadPrimitive(gl, prim, { id = 0, matrix = null } = {}) {
@@ -28,6 +29,18 @@ export function uploadPrimitive(gl, prim, { id = 0, matrix = null } = {}) {
   attrib(2, fids, 1);
   // location 5: the surface tag (docs/rendering.md "Ground features"), zeros without tags
   attrib(5, prim.surfaces && prim.surfaces.length === n ? Float32Array.from(prim.surfaces) : new Float32Array(n), 1);
+  // locations 6, 7: the façade parameters (docs/tile-format.md "Façades")
+  const facade = prim.facades && prim.facades.vertex.length === 8 * n ? prim.facades.vertex : null;
+  if (facade) {
+    const b = gl.createBuffer();
+    gl.bindBuffer(gl.ARRAY_BUFFER, b);
+    gl.bufferData(gl.ARRAY_BUFFER, facade, gl.STATIC_DRAW);
+    for (const k of [0, 1]) {
+      gl.enableVertexAttribArray(6 + k);
+      gl.vertexAttribPointer(6 + k, 4, gl.FLOAT, false, 32, 16 * k);
+    }
+    buffers.push(b);
+  }
   const ibo = gl.createBuffer();
   gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, ibo);
   gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, prim.indices instanceof Uint32Array ? prim.indices : Uint32Array.from(prim.indices), gl.STATIC_DRAW);
@@ -54,7 +67,10 @@ export function uploadPrimitive(gl, prim, { id = 0, matrix = null } = {}) {
     buffers,
     edgeTexture: edges ? edges.texture : null,
     edgeCount: edges ? edges.count : 0,
-    byteLength: n * 36 + prim.indices.length * 4 + (edges ? edges.byteLength : 0) + (shadow ? shadow.byteLength : 0),
+    // per building: box and floor height (core/facades.js) for the façade level of detail
+    facadeFeatures: prim.facades ? prim.facades.features : null,
+    facadeLevels: null,   // the levels last drawn (core/facade_lod.js), the hysteresis' state
+    byteLength: n * (facade ? 68 : 36) + prim.indices.length * 4 + (edges ? edges.byteLength : 0) + (shadow ? shadow.byteLength : 0),
   };
 }
 

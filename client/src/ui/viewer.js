@@ -184,6 +184,7 @@ export class Viewer {
       return;
     }
     this.frames += 1;
+    this.lastDrawn = drawables;
     this.lastFrameMs = performance.now() - t0;
     const fading = this.fader.active;
     this.lastStatus = { ...status, idle: status.idle && !fading, fading, selected: status.selected.length, requested: status.requested.length, drawn: drawables.length };
@@ -194,6 +195,14 @@ export class Viewer {
       this.idleWaiters = [];
       for (const w of waiters) w.resolve(this.summary());
     }
+  }
+
+  // Buildings per façade level (core/facade_lod.js: plain, bands, windows) in the
+  // drawables of the last frame, for tests and the façade benchmark.
+  facadeLevelCounts() {
+    const counts = [0, 0, 0];
+    for (const d of this.lastDrawn ?? []) for (const l of d.facadeLevels ?? []) counts[l] += 1;
+    return counts;
   }
 
   // Mean wall time of n synchronous frames (readPixels waits for the GPU), in ms.

@@ -20,6 +20,7 @@ add_library(merian_render STATIC
   style_expr_eval.cpp
   style_expr_parse.cpp
   camera.cpp
+  facade_lod.cpp
   offscreen.cpp
   pass_graph.cpp
   pass_runner.cpp

@@ -172,6 +172,7 @@ Result<PassGraph> parse_pass_graph(const json& doc, const std::string& shader_di
       ud.source = src.begin().key();
       ud.key = src.begin().value();
       ud.fallback = spec.value("default", json());
+      for (const auto& n : spec.value("names", json::array())) ud.names.push_back(n.get<std::string>());
       if (spec.value("scale", "") == "scene") {
         if (g.reference_radius <= 0) return R::failure(where + "/uniforms/" + u + "/scale: no scene_scale to scale by");
         ud.scene_reference = g.reference_radius;

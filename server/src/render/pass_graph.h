@@ -24,6 +24,8 @@ struct UniformDesc {
   nlohmann::json fallback;  // "default": used when a style field is absent (null: required)
   // "scale": "scene": the value times scene_scale(radius, this); 0 when unscaled
   double scene_reference = 0;
+  // "names": a style string's index in this list is the value (facades.style → 0, 1, 2)
+  std::vector<std::string> names;
 };
 
 // docs/rendering.md "Scene scale": style distances (fog, edge and stroke fades)

@@ -7,6 +7,8 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "facade_lod.h"
+
 namespace merian::render {
 namespace {
 
@@ -71,7 +73,7 @@ std::vector<float> numbers(const json& v) {
 int components(const std::string& type) {
   if (type == "vec2") return 2;
   if (type == "vec3" || type == "vec3[]") return 3;
-  if (type == "vec4") return 4;
+  if (type == "vec4" || type == "vec4[]") return 4;
   if (type == "mat4") return 16;
   return 1;
 }
@@ -85,7 +87,7 @@ std::vector<float> to_floats(const glm::dmat4& m) {
 
 void GpuMesh::release() {
   if (vao) glDeleteVertexArrays(1, &vao);
-  glDeleteBuffers(7, buffers);
+  glDeleteBuffers(8, buffers);
   if (edge_texture) glDeleteTextures(1, &edge_texture);
   vao = edge_texture = 0;
   edge_count = 0;
@@ -96,7 +98,7 @@ GpuMesh upload_mesh(const MeshData& m) {
   GpuMesh g;
   glGenVertexArrays(1, &g.vao);
   glBindVertexArray(g.vao);
-  glGenBuffers(7, g.buffers);
+  glGenBuffers(8, g.buffers);
   const std::vector<float>* attrs[3] = {&m.positions, &m.normals, &m.feature_ids};
   const int sizes[3] = {3, 3, 1};
   for (int i = 0; i < 3; ++i) {
@@ -128,6 +130,17 @@ GpuMesh upload_mesh(const MeshData& m) {
     glVertexAttribPointer(5, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
     g.bytes += s.size() * sizeof(float);
   }
+  if (m.facade.size() == 8 * n) {
+    // locations 6, 7: the façade parameters, one buffer (client/src/gl/upload.js)
+    glBindBuffer(GL_ARRAY_BUFFER, g.buffers[7]);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(m.facade.size() * sizeof(float)), m.facade.data(), GL_STATIC_DRAW);
+    for (int k = 0; k < 2; ++k) {
+      glEnableVertexAttribArray(GLuint(6 + k));
+      glVertexAttribPointer(GLuint(6 + k), 4, GL_FLOAT, GL_FALSE, 32, reinterpret_cast<const void*>(uintptr_t(16 * k)));
+    }
+    g.bytes += m.facade.size() * sizeof(float);
+  }
+  g.facade_features = m.facade_features;
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.buffers[3]);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(m.indices.size() * 4), m.indices.data(), GL_STATIC_DRAW);
   g.bytes += m.indices.size() * 4;
@@ -229,6 +242,9 @@ Result<std::unique_ptr<PassRunner>> PassRunner::create(const PassGraph& graph) {
   // default, (0, 0, 0, 1), would paint it black) and shown.
   glVertexAttrib4f(3, 0.f, 0.f, 0.f, 0.f);
   glVertexAttrib4f(4, 1.f, 0.f, 0.f, 0.f);
+  // no façade parameters: no floors (locations 6, 7)
+  glVertexAttrib4f(6, 0.f, 0.f, 0.f, 0.f);
+  glVertexAttrib4f(7, 0.f, 0.f, 0.f, 0.f);
   glGenFramebuffers(1, &r->read_fbo_);
   return R::success(std::move(r));
 }
@@ -313,7 +329,11 @@ Result<bool> PassRunner::set_uniform(const Uniform& u, const FrameCamera& cam, c
     if (!j && !u.desc.fallback.is_null()) j = &u.desc.fallback;
     if (!j) return Result<bool>::failure("uniform " + u.desc.name + ": style has no '" + path + "'");
     if (src == "style_length") v = {float(j->is_array() ? j->size() : 0)};
-    else v = numbers(*j);
+    else if (j->is_string() && !u.desc.names.empty()) {
+      const auto it = std::find(u.desc.names.begin(), u.desc.names.end(), j->get<std::string>());
+      if (it == u.desc.names.end()) return Result<bool>::failure("uniform " + u.desc.name + ": '" + j->get<std::string>() + "' is none of its names");
+      v = {float(it - u.desc.names.begin())};
+    } else v = numbers(*j);
     if (u.desc.scene_reference > 0)
       for (float& x : v) x = float(x * scene_scale(cam.scene_radius, u.desc.scene_reference));
   } else if (src == "constant") {
@@ -332,6 +352,14 @@ Result<bool> PassRunner::set_uniform(const Uniform& u, const FrameCamera& cam, c
     if (k == "model_view") v = to_floats(cam.view * (drawable ? drawable->model : glm::dmat4(1.0)));
     else if (k == "id") v = {float(drawable_id)};
     else if (k == "fade") v = {drawable ? drawable->fade : 1.0f};
+    else if (k == "facade_lod") {
+      // single frames: no previous level, the thresholds decide (facade_lod.h)
+      const glm::dmat4 model = drawable ? drawable->model : glm::dmat4(1.0);
+      const glm::dvec3 eye = glm::dvec3(glm::inverse(model) * glm::dvec4(cam.eye, 1.0));
+      const std::vector<float> none;
+      v = facade_lod_uniform(drawable && drawable->mesh ? drawable->mesh->facade_features : none, eye,
+                             cam.projection[1][1] * cam.height / 2.0, facade_lod_settings(style));
+    }
   }
   const std::string& t = u.desc.type;
   const int n = components(t);
@@ -345,7 +373,7 @@ Result<bool> PassRunner::set_uniform(const Uniform& u, const FrameCamera& cam, c
   else if (t == "float" || t == "float[]") glUniform1fv(u.location, count, v.data());
   else if (t == "vec2") glUniform2fv(u.location, 1, v.data());
   else if (t == "vec3" || t == "vec3[]") glUniform3fv(u.location, count, v.data());
-  else if (t == "vec4") glUniform4fv(u.location, 1, v.data());
+  else if (t == "vec4" || t == "vec4[]") glUniform4fv(u.location, count, v.data());
   else if (t == "mat4") glUniformMatrix4fv(u.location, 1, GL_FALSE, v.data());
   return Result<bool>::success(true);
 }

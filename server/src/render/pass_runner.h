@@ -32,15 +32,20 @@ struct MeshData {
   // MERIAN_npr_edges for "edges" passes: 13 floats per edge, p0 xyz, p1 xyz,
   // face A normal, face B normal, info (class | smooth << 3 | seed << 4).
   std::vector<float> edges;
+  // Façade parameters (docs/tile-format.md "Façades"): 8 floats per vertex, locations 6
+  // and 7 (empty: none, no floors), and 7 per feature (box, floor height) for the level
+  // of detail (facade_lod.h).
+  std::vector<float> facade, facade_features;
 };
 
 // GL buffers of one mesh; release() needs the owning context current.
 struct GpuMesh {
-  GLuint vao = 0, buffers[7] = {0, 0, 0, 0, 0, 0, 0};  // position, normal, feature id, indices, style colour, flags, surface
+  GLuint vao = 0, buffers[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // position, normal, feature id, indices, style colour, flags, surface, façade
   GLsizei count = 0;
   GLuint edge_texture = 0;  // edge records, RGBA32F (edge_records(); shaders/strokes.vert)
   GLsizei edge_count = 0;
   size_t bytes = 0;
+  std::vector<float> facade_features;  // MeshData::facade_features, for the façade level of detail
   void release();
 };
 GpuMesh upload_mesh(const MeshData& mesh);

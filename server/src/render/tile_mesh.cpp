@@ -44,6 +44,10 @@ Result<MeshData> merge(const std::string& path, const std::vector<DecodedPrimiti
       m.indices.push_back(base + i);
     }
     append_edges(p, m.edges);
+    // façade parameters: per vertex when every primitive so far had them; the feature
+    // records of the first (a tile has one primitive, docs/tile-format.md)
+    if (p.facade.size() == 8 * n && m.facade.size() == 8 * size_t(base)) m.facade.insert(m.facade.end(), p.facade.begin(), p.facade.end());
+    if (m.facade_features.empty()) m.facade_features = p.facade_features;
     // surface tags: one per vertex when every primitive so far had them
     if (p.surfaces.size() == n && m.surfaces.size() == base) m.surfaces.insert(m.surfaces.end(), p.surfaces.begin(), p.surfaces.end());
     if (features) {

@@ -25,6 +25,11 @@ struct DecodedPrimitive {
   std::vector<uint32_t> edge_lines;   // pairs into the decoded vertices
   std::vector<float> edge_normals;    // 6 per edge: face A (= the first vertex's normal), face B
   std::vector<uint16_t> edge_info;    // class (bits 0-2) | smooth (bit 3) | seed (bits 4-15)
+  // Façade parameters (docs/tile-format.md "Façades", merian/facade.h), derived from
+  // this primitive and the rows: 8 floats per vertex (zeros off walls) and 7 per
+  // feature (its box, its floor height); empty without feature ids or normals.
+  std::vector<float> facade;
+  std::vector<float> facade_features;
 };
 
 struct DecodedTile {

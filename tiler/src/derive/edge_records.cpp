@@ -10,6 +10,7 @@
 #include <cstring>
 #include <string>
 
+#include "merian/facade.h"
 #include "merian/pipeline.h"
 
 namespace merian {
@@ -24,6 +25,8 @@ const float* normal_of(const Mesh& m, uint32_t tri) { return &m.normals[3 * m.in
 
 float dot3(const float* a, const float* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
+}  // namespace
+
 // FNV-1a 32 over the source id, then mixed with the edge index (murmur3 fmix).
 uint32_t seed_of(const std::string& source_id, uint32_t k) {
   uint32_t h = 2166136261u;
@@ -36,6 +39,8 @@ uint32_t seed_of(const std::string& source_id, uint32_t k) {
   h ^= h >> 16;
   return h;
 }
+
+namespace {
 
 NprEdgeClass classify(const Mesh& m, uint32_t a, uint32_t b, const float* na, const float* nb, bool border,
                       const float* third_b) {

@@ -10,6 +10,7 @@
 
 #include <tiny_gltf.h>
 
+#include "merian/facade.h"
 #include "merian/model.h"
 #include "merian/pipeline.h"
 
@@ -172,6 +173,22 @@ std::string derive_npr_edges(const tinygltf::Value& ext, const json& properties,
   return {};
 }
 
+// Façade parameters (docs/tile-format.md "Façades"): derived from the decoded
+// primitive, the rows' levels and source ids, as merian/facade.h says.
+void derive_facade(const json& properties, DecodedPrimitive& out) {
+  const std::size_t nv = out.positions.size() / 3;
+  if (out.normals.size() != 3 * nv || out.feature_ids.size() != nv || nv == 0) return;
+  const json props = properties.value("properties", json::object());
+  FacadeInput in;
+  in.positions = &out.positions, in.normals = &out.normals, in.feature_ids = &out.feature_ids;
+  in.surfaces = &out.surfaces, in.indices = &out.indices;
+  for (const auto& l : props.value("levels", json::array())) in.levels.push_back(l.is_number() ? l.get<int>() : -1);
+  for (const auto& id : props.value("source_id", json::array())) in.source_ids.push_back(id.is_string() ? id.get<std::string>() : "");
+  Facades f = derive_facades(in);
+  out.facade = std::move(f.vertex);
+  out.facade_features = std::move(f.features);
+}
+
 // The attribute of the EXT_mesh_features feature id set labelled "surface"
 // ("_FEATURE_ID_<n>"), empty if there is none; error set if it is malformed.
 std::string surface_attribute(const json& prim, int& count, std::string& err) {
@@ -276,6 +293,7 @@ Result<DecodedTile> read_glb_bytes(const std::vector<uint8_t>& bytes) {
       if (auto npr = prim.extensions.find("MERIAN_npr_edges"); npr != prim.extensions.end()) {
         if (auto r = derive_npr_edges(npr->second, tile.properties, out); !r.empty()) return R::failure("MERIAN_npr_edges: " + r);
       }
+      derive_facade(tile.properties, out);
       if (auto sv = prim.extensions.find("MERIAN_shadow_volume"); sv != prim.extensions.end()) {
         // docs/tile-format.md "Shadow volumes": derived from this primitive as decoded
         if (!sv->second.Has("version") || sv->second.Get("version").GetNumberAsInt() != 2)
