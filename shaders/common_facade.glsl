@@ -60,7 +60,10 @@ vec3 facade_colour(vec3 base, uint f, float mpp) {
   float bay = v_facade.z, fh = v_facade.w, door = v_facade_wall.y, len = v_facade_wall.z;
   uint seed = uint(v_facade_wall.w * 65536.0);
   bool sketch = u_facade_style == 1;
-  float n = 0.65 * facade_noise(p / 2.7, seed) + 0.35 * facade_noise(p / 0.9, seed + 7u);
+  // each octave fades to its mean where its cells shrink below a few pixels, so a far
+  // wall takes an even blend instead of aliased (shimmering) noise
+  float d1 = 1.0 - smoothstep(0.25, 0.6, mpp), d2 = 1.0 - smoothstep(0.08, 0.2, mpp);
+  float n = 0.5 + 0.65 * d1 * (facade_noise(p / 2.7, seed) - 0.5) + 0.35 * d2 * (facade_noise(p / 0.9, seed + 7u) - 0.5);
   float blend = u_facade_blend * smoothstep(0.25, 0.75, n);
   vec3 wall;
   if (sketch) {

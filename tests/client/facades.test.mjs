@@ -88,3 +88,39 @@ test('Helsinki: façades derived from the tiles as they are, floors from levels'
   assert.ok(low / buildings < 0.05, `${low} of ${buildings} buildings with walls below 2 m (no floor)`);
   assert.ok(windows > buildings, `${windows} windows on ${buildings} buildings`);
 });
+
+// The one façade column the tiles store: entrances (docs/tile-format.md "Façades").
+// tests/data/tiler/entrances.osm: way 101 has an entrance in the middle of its south
+// wall and one tagged entrance=no; way 102 none; a loose entrance node belongs to no one.
+test('entrances: the tiler writes the outline\'s entrance nodes, the reader puts a door on the nearest wall', async (t) => {
+  const { spawnSync } = await import('node:child_process');
+  const { mkdtempSync, readdirSync, rmSync } = await import('node:fs');
+  const os = (await import('node:os')).default;
+  const path = (await import('node:path')).default;
+  const { tilerBin } = await import('../support/paths.mjs');
+  const { parseGlb } = await import('../../client/src/core/glb.js');
+  const { dracoDecoder } = await import('./helpers/glb_builder.mjs');
+  const { parseEntrances } = await import('../../client/src/core/facades.js');
+  const out = mkdtempSync(path.join(os.tmpdir(), 'merian-entrances-'));
+  t.after(() => rmSync(out, { recursive: true, force: true }));
+  const input = new URL('../data/tiler/entrances.osm', import.meta.url).pathname;
+  const r = spawnSync(tilerBin, [input, '-o', path.join(out, 'ts'), '--no-ground'], { encoding: 'utf8' });
+  assert.equal(r.status, 0, r.stderr);
+  const leaves = readdirSync(path.join(out, 'ts', 'tiles'), { recursive: true }).filter((f) => f.endsWith('.glb'));
+  const draco = await dracoDecoder();
+  const rows = new Map();
+  for (const f of leaves) {
+    const g = parseGlb(readFileSync(path.join(out, 'ts', 'tiles', f)), { draco, name: f, requireDraco: true });
+    assert.ok(g.ok, g.error);
+    const P = g.value.propertyTable.properties;
+    P.source_id.forEach((id, k) => rows.set(id, { entrances: P.entrances?.[k] ?? '', walls: g.value.facades.walls.filter((w) => w.feature === k), levels: P.levels[k] }));
+  }
+  const a = rows.get('way/101'), b = rows.get('way/102');
+  assert.ok(a && b, 'both buildings written');
+  assert.equal(parseEntrances(a.entrances).length, 2, `one entrance on way/101 (entrance=no is none): "${a.entrances}"`);
+  assert.equal(b.entrances, '', 'way/102 has none');
+  assert.equal(a.walls.filter((w) => w.door).length, 1, 'one door');
+  const doorWall = a.walls.find((w) => w.door);
+  assert.ok(Math.abs(doorWall.length - 20) < 0.2, `the door is on the 20 m south wall (${doorWall.length.toFixed(2)} m)`);
+  assert.equal(a.walls.reduce((s, w) => s + wallWindows(w), 0), 3 * a.walls.reduce((s, w) => s + w.bays, 0) - 1, 'the door takes one window');
+});

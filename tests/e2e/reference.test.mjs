@@ -72,6 +72,9 @@ for (const view of REFERENCE_VIEWS) {
         return n;
       });
 
+      // the façade levels the viewer holds per drawable (docs/rendering.md "Façades")
+      const levels = await page.evaluate(() => window.merianViewer.facadeLevelCounts());
+
       const diff = new PNG({ width: W, height: H });
       const differing = pixelmatch(webgl.data, osmesa.data, diff.data, W, H, { threshold: 0.1, includeAA: true });
       const fraction = differing / (W * H);
@@ -80,7 +83,7 @@ for (const view of REFERENCE_VIEWS) {
       writeFileSync(path.join(outDir, 'webgl.png'), PNG.sync.write(webgl));
       writeFileSync(path.join(outDir, 'osmesa.png'), PNG.sync.write(osmesa));
       writeFileSync(path.join(outDir, 'diff.png'), PNG.sync.write(diff));
-      const summary = { ...view, differing, fraction, pickHits: hits, darkOsmesa: darkFraction(osmesa), darkWebgl: darkFraction(webgl) };
+      const summary = { ...view, differing, fraction, pickHits: hits, facadeLevels: levels, darkOsmesa: darkFraction(osmesa), darkWebgl: darkFraction(webgl) };
       writeFileSync(path.join(outDir, 'result.json'), `${JSON.stringify(summary, null, 2)}\n`);
       console.log(`reference ${view.name}: ${differing} of ${W * H} pixels differ (${(fraction * 100).toFixed(3)} %), ${hits}/256 picks hit buildings; pictures in ${outDir}`);
 
@@ -89,6 +92,8 @@ for (const view of REFERENCE_VIEWS) {
       assert.ok(summary.darkWebgl > 0.02, `WebGL picture nearly blank: ${(summary.darkWebgl * 100).toFixed(2)} % edge pixels`);
       assert.ok(hits >= 40, `only ${hits} of 256 grid picks hit a building`);
       assert.ok(fraction <= MAX_DIFF, `${(fraction * 100).toFixed(3)} % pixels differ (max ${MAX_DIFF * 100} %)`);
+      // a façade close-up draws its nearest buildings' windows, its farthest as plain walls
+      if (view.name.startsWith('facades-')) assert.ok(levels[2] > 0 && levels[0] > 0, `façade levels (plain, bands, windows): ${levels}`);
     } finally {
       await page.close();
     }

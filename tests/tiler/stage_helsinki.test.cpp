@@ -4,6 +4,7 @@
 // feature or listed incomplete; reruns are byte-identical.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -33,6 +34,9 @@ using namespace merian;
 // so fewer coordinates repeat exactly and geometry grew 134.6 -> 143.4 (total 391).
 constexpr double BUDGET_GEOMETRY = 148, BUDGET_OUTLINE = 146, BUDGET_PROPERTIES = 58, BUDGET_CONTAINER = 46,
                  BUDGET_SURFACES = 14, BUDGET_TOTAL = 400;
+// The façades' one stored column, entrances (docs/tile-format.md "Façades"), beside the
+// total: the rest of their parameters is derived by the readers.
+constexpr double BUDGET_FACADES = 40;
 
 namespace {
 
@@ -206,20 +210,33 @@ TEST_F(Helsinki, BytesPerBuildingPerPartWithinBudget) {
   ASSERT_TRUE(prepared.ok()) << prepared.errors.front();
   Prepared& P = *prepared.value;
   GlbParts parts;
-  double total = 0;
+  double total = 0, without_facades = 0, facades = 0;
+  long doors = 0;
   for (TileNode* leaf : tile_leaves(P.root)) {
     BuiltTile b = build_tile(*leaf, P.buildings, opt);
     TileContent& c = b.content;
     // into the tile's own frame, as the run does (docs/tile-format.md "Frames")
-    to_tile_frame(P.frame, b.centre, opt.encode.height_offset, tile_frame(P.frame, {b.centre.x, b.centre.y}), c.mesh);
+    const Mat4 tile = tile_frame(P.frame, {b.centre.x, b.centre.y});
+    to_tile_frame(P.frame, b.centre, opt.encode.height_offset, tile, c.mesh);
+    entrances_to_rows(P.frame, b.centre, opt.encode.height_offset, tile, c);
     ASSERT_EQ(c.mesh.surfaces.size(), c.mesh.vertex_count()) << "every building tags its surfaces";
+    // the façades' doors, the one façade column (docs/tile-format.md "Façades"): their own
+    // budget; the other parts are measured without them
+    auto with_doors = write_glb(c, opt.encode);
+    ASSERT_TRUE(with_doors.ok());
+    total += static_cast<double>(with_doors.value->size());
+    for (auto& r : c.features) {
+      doors += r.entrances.empty() ? 0 : 1 + std::count(r.entrances.begin(), r.entrances.end(), ';');
+      r.entrances.clear();
+    }
     auto with = write_glb(c, opt.encode);
+    facades += static_cast<double>(with_doors.value->size()) - static_cast<double>(with.value->size());
     c.mesh.surfaces.clear();
     auto without = write_glb(c, opt.encode);
     ASSERT_TRUE(with.ok() && without.ok());
     add_parts(*without.value, parts);
     parts.surfaces += static_cast<double>(with.value->size()) - static_cast<double>(without.value->size());
-    total += static_cast<double>(with.value->size());
+    without_facades += static_cast<double>(with.value->size());
   }
   const double n = back_->report["counts"]["buildings_out"].get<double>();
   EXPECT_EQ(total, back_->report["counts"]["glb_bytes"].get<double>()) << "the measurement encodes what the run wrote";
@@ -235,7 +252,10 @@ TEST_F(Helsinki, BytesPerBuildingPerPartWithinBudget) {
   EXPECT_LE(per.properties, BUDGET_PROPERTIES);
   EXPECT_LE(per.container, BUDGET_CONTAINER);
   EXPECT_LE(per.surfaces, BUDGET_SURFACES);
-  EXPECT_LE(total / n, BUDGET_TOTAL);
+  EXPECT_LE(without_facades / n, BUDGET_TOTAL);
+  std::printf("façades: %ld doors, %.2f bytes per building (budget %.0f)\n", doors, facades / n, BUDGET_FACADES);
+  EXPECT_GT(doors, 0) << "Helsinki's entrance nodes reach the tiles";
+  EXPECT_LE(facades / n, BUDGET_FACADES);
 }
 
 // Surface tags (_FEATURE_ID_1) agree with the geometry: a triangle's three vertices

@@ -4,7 +4,7 @@
 // 1 floor bands, 0 a plain wall. A building changes level only when its floor's
 // size crosses a threshold by the hysteresis band (× 1 ± h), so a camera moving
 // about a threshold does not make it shimmer; the level last drawn is the state
-// (the drawable's facadeLevels). Without one (the OSMesa runner's single frames,
+// (the drawable's facadeState.levels). Without one (the OSMesa runner's single frames,
 // a tile's first frame) the thresholds themselves decide.
 // server/src/render/facade_lod.cpp is the twin; docs/rendering.md "Façades".
 

@@ -25,6 +25,17 @@ export function facadeBays(length, rule = FACADE_RULE) {
   return Math.max(1, lround(length / rule.bay));
 }
 
+// The property table's `entrances` of one row ("x,z;x,z") as [x, z, ...]; what does
+// not read as two numbers is left out (parse_entrances in tiler/src/derive/facades.cpp).
+export function parseEntrances(s) {
+  const out = [];
+  for (const pair of String(s ?? '').split(';')) {
+    const m = /^(-?\d+(?:\.\d+)?),(-?\d+(?:\.\d+)?)$/.exec(pair);
+    if (m) out.push(Math.fround(Number(m[1])), Math.fround(Number(m[2])));
+  }
+  return out;
+}
+
 export const wallWindows = (w) => w.floors * w.bays - (w.door && w.floors > 0 && w.bays > 0 ? 1 : 0);
 
 // positions, normals (Float32Array xyz, glTF y up), featureIds, surfaces (null: walls

@@ -10,7 +10,7 @@ import { decodePropertyTable } from './metadata.js';
 import { bufferViewBytes, readAccessor } from './buffers.js';
 import { deriveNprEdges } from './npr_edges.js';
 import { deriveShadowVolume } from './shadow_volume.js';
-import { deriveFacades } from './facades.js';
+import { deriveFacades, parseEntrances } from './facades.js';
 
 export { bufferViewBytes };
 
@@ -277,7 +277,8 @@ function parseGlbUnsafe(buffer, options, name) {
   // the rows' levels and source ids
   const facades = data.NORMAL && data._FEATURE_ID_0 && vertexCount
     ? deriveFacades({ positions: data.POSITION, normals: data.NORMAL, featureIds: data._FEATURE_ID_0, surfaces, indices,
-      levels: Array.from(propertyTable?.properties?.levels ?? []), sourceIds: propertyTable?.properties?.source_id ?? [] })
+      levels: Array.from(propertyTable?.properties?.levels ?? []), sourceIds: propertyTable?.properties?.source_id ?? [],
+      doors: Array.from(propertyTable?.properties?.entrances ?? [], parseEntrances) })
     : null;
 
   return ok({

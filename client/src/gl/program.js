@@ -91,8 +91,9 @@ function facadeLod(drawable, frame) {
   if (!features || !features.length) return new Float32Array(4 * FACADE_LOD_VEC4);
   const cam = frame.camera;
   const eye = eyeInMesh(drawable.modelMatrix, cam.eye);
-  const levels = facadeLevels(features, eye, (cam.projection[5] * cam.height) / 2, facadeSettings(frame.style), drawable.facadeLevels);
-  drawable.facadeLevels = levels;
+  const state = drawable.facadeState ?? { levels: null };
+  const levels = facadeLevels(features, eye, (cam.projection[5] * cam.height) / 2, facadeSettings(frame.style), state.levels);
+  state.levels = levels;
   return packFacadeLevels(levels);
 }
 

@@ -69,7 +69,9 @@ export function uploadPrimitive(gl, prim, { id = 0, matrix = null } = {}) {
     edgeCount: edges ? edges.count : 0,
     // per building: box and floor height (core/facades.js) for the façade level of detail
     facadeFeatures: prim.facades ? prim.facades.features : null,
-    facadeLevels: null,   // the levels last drawn (core/facade_lod.js), the hysteresis' state
+    // the façade levels last drawn (core/facade_lod.js), the hysteresis' state: an object
+    // of its own, so that the per-pass copies of the drawable ({...d, index}) share it
+    facadeState: { levels: null },
     byteLength: n * (facade ? 68 : 36) + prim.indices.length * 4 + (edges ? edges.byteLength : 0) + (shadow ? shadow.byteLength : 0),
   };
 }

@@ -201,7 +201,7 @@ export class Viewer {
   // drawables of the last frame, for tests and the façade benchmark.
   facadeLevelCounts() {
     const counts = [0, 0, 0];
-    for (const d of this.lastDrawn ?? []) for (const l of d.facadeLevels ?? []) counts[l] += 1;
+    for (const d of this.lastDrawn ?? []) for (const l of d.facadeState?.levels ?? []) counts[l] += 1;
     return counts;
   }
 

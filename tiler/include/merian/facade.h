@@ -68,6 +68,10 @@ struct Facades {
 
 Facades derive_facades(const FacadeInput& in, const FacadeRule& rule = {});
 
+// The property table's `entrances` of one row ("x,z;x,z", docs/tile-format.md
+// "Façades") as x, z pairs; what does not read as two numbers is left out.
+std::vector<float> parse_entrances(const std::string& s);
+
 // The per-building seed (tiler/src/derive/edge_records.cpp): FNV-1a 32 over the source
 // id, mixed with k (murmur3 fmix); the edge seeds (k the edge's index within the
 // building) and the façade noise (k 0) both draw from it.

@@ -39,6 +39,9 @@ struct SourceBuilding {
   std::vector<LonLatRing> outers;
   std::vector<LonLatRing> inners;  // holes; assigned to their outer by repair
   Tags tags;
+  // OSM entrance=* nodes (not "no") of its outline: the doors of its façades
+  // (docs/tile-format.md "Façades"); other inputs have none
+  LonLatRing entrances;
 };
 
 // An input object that cannot leave as a feature (report.json `incomplete`).
@@ -149,6 +152,7 @@ struct Building {
   // built from base + min_height to base + height.
   double base = 0;
   int levels = -1;         // building:levels, -1 unknown
+  std::vector<Vec2> entrances;  // SourceBuilding::entrances in the root plane (m)
   Roof roof;
   Vec2 centroid;           // footprint centroid, for partitioning
   double area = 0;         // footprint area, m²
@@ -266,6 +270,9 @@ struct FeatureRow {
   std::string members;
   uint32_t member_count = 0;
   std::string landmark;  // why it is in the landmark tier (Building::landmark_tier), "" if not
+  // the building's entrances in the tile frame (glTF x, z, m to the decimetre):
+  // "x,z;x,z", "" if none (docs/tile-format.md "Façades"); written by into_tile_frame
+  std::string entrances;
 };
 
 // What write_glb encodes: everything derived, nothing left to compute.
@@ -274,6 +281,9 @@ struct TileContent {
   EdgeSet edges;                     // outline (CESIUM_primitive_outline)
   std::vector<FeatureRow> features;  // feature id i = row i
   Mesh shadow;  // light-independent shadow volumes (shadow_volume.h); empty: none
+  // the rows' entrances as points (glTF frame like `mesh`, feature id = row), moved
+  // into the tile frame with the mesh and then written into FeatureRow::entrances
+  Mesh doors;
 };
 
 }  // namespace merian

@@ -209,6 +209,9 @@ Vec3 root_to_ecef(const Frame& frame, const Vec3& p);
 // the map's inverse-transpose Jacobian. Returns the positions' box in the
 // tile frame (z up).
 Box to_tile_frame(const Frame& frame, const Vec3& centre, double height_offset, const Mat4& tile, Mesh& mesh);
+// The rows' entrances (TileContent::doors) into the tile frame, then written into
+// FeatureRow::entrances as glTF "x,z" to the decimetre (docs/tile-format.md "Façades").
+void entrances_to_rows(const Frame& frame, const Vec3& centre, double height_offset, const Mat4& tile, TileContent& c);
 
 // ---- 3 repair, 4 heights (src/model), per source object --------------------
 

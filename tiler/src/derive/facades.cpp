@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <map>
@@ -22,6 +23,25 @@ int facade_floors(int levels, double wall_height, const FacadeRule& rule) {
 int facade_bays(double length, const FacadeRule& rule) {
   if (!(length >= rule.min_bay)) return 0;
   return std::max(1, int(std::lround(length / rule.bay)));
+}
+
+std::vector<float> parse_entrances(const std::string& s) {
+  std::vector<float> out;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    std::size_t j = s.find(';', i);
+    if (j == std::string::npos) j = s.size();
+    const std::string pair = s.substr(i, j - i);
+    char* end = nullptr;
+    const float x = std::strtof(pair.c_str(), &end);
+    if (end && *end == ',') {
+      char* end2 = nullptr;
+      const float z = std::strtof(end + 1, &end2);
+      if (end2 != end + 1 && *end2 == '\0' && std::isfinite(x) && std::isfinite(z)) out.push_back(x), out.push_back(z);
+    }
+    i = j + 1;
+  }
+  return out;
 }
 
 namespace {

@@ -135,7 +135,12 @@ class Pass : public osmium::handler::Handler {
   std::unordered_map<osmium::object_id_type, std::pair<uint32_t, uint32_t>> ways;
   std::vector<osmium::object_id_type> refs;
 
+  // entrance=* nodes (not "no"): the doors of the buildings whose outline holds them
+  std::unordered_map<osmium::object_id_type, LonLat> entrances;
+
   void node(const osmium::Node& n) {
+    if (const char* e = n.tags().get_value_by_key("entrance"); e && std::strcmp(e, "no") != 0 && n.location().valid())
+      entrances.emplace(n.id(), LonLat{n.location().lon(), n.location().lat()});
     const char* natural = n.tags().get_value_by_key("natural");
     if (!natural || std::strcmp(natural, "tree") != 0 || !n.location().valid()) return;
     const char* h = n.tags().get_value_by_key("height");
@@ -165,6 +170,11 @@ class Pass : public osmium::handler::Handler {
     b.source_id = id;
     b.is_part = part;
     b.tags = copy_tags(w.tags());
+    // a closed way repeats its first node: each entrance once
+    const std::size_t nn = w.nodes().size();
+    const std::size_t last = nn > 1 && w.nodes()[0].ref() == w.nodes()[nn - 1].ref() ? nn - 1 : nn;
+    for (std::size_t k = 0; k < last; ++k)
+      if (auto it = entrances.find(w.nodes()[k].ref()); it != entrances.end()) b.entrances.push_back(it->second);
     // As given: an unclosed way is passed on as is; repair closes it (and says so).
     b.outers.push_back(std::move(ring));
     out_.buildings.push_back(std::move(b));

@@ -27,6 +27,9 @@ Building build_building(const SourceBuilding& src, const Frame& frame, const Rep
   std::vector<Ring> outers(src.outers.size()), inners(src.inners.size());
   for (std::size_t i = 0; i < outers.size(); ++i) to_enu(frame, src.outers[i], outers[i]);
   for (std::size_t i = 0; i < inners.size(); ++i) to_enu(frame, src.inners[i], inners[i]);
+  if (!src.entrances.empty()) {
+    to_enu(frame, src.entrances, b.entrances);
+  }
   b.footprint = repair_footprint(outers, inners, ropt, b.fallbacks);
   if (footprint_vertices(b.footprint) > kMaxFootprintVertices) {
     b.fallbacks.emplace_back("footprint_vertex_cap");

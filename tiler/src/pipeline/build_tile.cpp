@@ -4,6 +4,7 @@
 // before any mesh is made.
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 
 #include "../model/geometry2d.h"
 #include "merian/pipeline.h"
@@ -90,10 +91,28 @@ BuiltTile build_tile(const TileNode& leaf, const std::vector<Building>& bs, cons
     derive_edges(c.mesh, first, opt.edges, c.edges);
     out.stats.derive_ms += ms_between(t1, Clock::now());
     c.features.push_back(feature_row(b, roof, extra));
+    // its entrances, on its ground, for the façades' doors (docs/tile-format.md "Façades")
+    if (!b.footprint.empty())
+      for (const Vec2& e : b.entrances) {
+        c.doors.positions.insert(c.doors.positions.end(), {float(e.x - out.centre.x), float(b.base - out.centre.z), float(out.centre.y - e.y)});
+        c.doors.feature_ids.push_back(fid);
+      }
   }
 
   finish_tile(c, opt, out.stats);
   return out;
+}
+
+void entrances_to_rows(const Frame& frame, const Vec3& centre, double height_offset, const Mat4& tile, TileContent& c) {
+  if (c.doors.positions.empty()) return;
+  to_tile_frame(frame, centre, height_offset, tile, c.doors);
+  for (std::size_t k = 0; k < c.doors.feature_ids.size(); ++k) {
+    char s[48];
+    std::snprintf(s, sizeof s, "%.1f,%.1f", double(c.doors.positions[3 * k]), double(c.doors.positions[3 * k + 2]));
+    std::string& e = c.features[c.doors.feature_ids[k]].entrances;
+    e += (e.empty() ? "" : ";") + std::string(s);
+  }
+  c.doors = {};
 }
 
 void finish_tile(TileContent& c, const TilerOptions& opt, TileStats& stats) {

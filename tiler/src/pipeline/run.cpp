@@ -56,6 +56,7 @@ std::size_t buildings_of(const GroundTile&) { return 0; }
 Box into_tile_frame(const Frame& frame, double height_offset, const Mat4& tile, const Vec3& centre, TileContent& c) {
   Box b = to_tile_frame(frame, centre, height_offset, tile, c.mesh);
   if (!c.shadow.positions.empty()) b.add(to_tile_frame(frame, centre, height_offset, tile, c.shadow));
+  entrances_to_rows(frame, centre, height_offset, tile, c);
   return b;
 }
 

@@ -242,7 +242,7 @@ bool generalized(const std::vector<FeatureRow>& rows) {
 // properties are optional with a noData and a default, so that every client
 // reads a missing value alike: "" for strings (also for a column left out),
 // -1 for unknown levels.
-json schema(bool with_members) {
+json schema(bool with_members, bool with_entrances) {
   auto required_str = json{{"type", "STRING"}, {"required", true}};
   auto str = json{{"type", "STRING"}, {"noData", ""}, {"default", ""}};
   auto f32 = json{{"type", "SCALAR"}, {"componentType", "FLOAT32"}, {"required", true}};
@@ -259,6 +259,8 @@ json schema(bool with_members) {
                 {"roof_shape", str},
                 {"roof_colour", str},
                 {"fallbacks", str}}}}}}}};
+  // only in tiles with a door: the schema of every other tile stays as it was
+  if (with_entrances) j["classes"]["building"]["properties"]["entrances"] = str;
   if (with_members) {
     auto& props = j["classes"]["building"]["properties"];
     props["members"] = str;
@@ -406,7 +408,8 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   json props = json::object();
   const std::pair<const char*, std::string FeatureRow::*> strings[] = {
       {"source_id", &FeatureRow::source_id}, {"name", &FeatureRow::name}, {"building", &FeatureRow::building},
-      {"roof_shape", &FeatureRow::roof_shape}, {"roof_colour", &FeatureRow::roof_colour}, {"fallbacks", &FeatureRow::fallbacks}};
+      {"roof_shape", &FeatureRow::roof_shape}, {"roof_colour", &FeatureRow::roof_colour}, {"fallbacks", &FeatureRow::fallbacks},
+      {"entrances", &FeatureRow::entrances}};
   for (const auto& [key, field] : strings)
     if (json p = string_property(views, bin, c.features, field); !p.is_null()) props[key] = std::move(p);
   props["height"] = scalar_property<float>(views, bin, c.features, [](const FeatureRow& r) { return r.height; });
@@ -488,7 +491,7 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
       {"extensionsRequired", json::array({"KHR_draco_mesh_compression"})},
       {"extensions",
        {{"EXT_structural_metadata",
-         {{"schema", schema(generalized(c.features))},
+         {{"schema", schema(generalized(c.features), std::any_of(c.features.begin(), c.features.end(), [](const FeatureRow& r) { return !r.entrances.empty(); }))},
           {"propertyTables", json::array({{{"class", "building"}, {"count", c.features.size()}, {"properties", props}}})}}}}},
   };
   std::string text = gltf.dump();

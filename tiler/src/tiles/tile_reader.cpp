@@ -184,6 +184,7 @@ void derive_facade(const json& properties, DecodedPrimitive& out) {
   in.surfaces = &out.surfaces, in.indices = &out.indices;
   for (const auto& l : props.value("levels", json::array())) in.levels.push_back(l.is_number() ? l.get<int>() : -1);
   for (const auto& id : props.value("source_id", json::array())) in.source_ids.push_back(id.is_string() ? id.get<std::string>() : "");
+  for (const auto& e : props.value("entrances", json::array())) in.doors.push_back(parse_entrances(e.is_string() ? e.get<std::string>() : ""));
   Facades f = derive_facades(in);
   out.facade = std::move(f.vertex);
   out.facade_features = std::move(f.features);
