@@ -95,3 +95,17 @@ test('levels pack 8 to a float, 2 bits each, and the eye goes into the mesh fram
   const e = eyeInMesh(model, [11, 22, 33]);
   assert.deepEqual(e.map((x) => Math.round(x * 1e9) / 1e9), [1, 3, -2]);
 });
+
+// The cases server/src/render/facade_lod.cpp runs too (tests/server/render_facade_lod.test.cpp).
+test('shared level-of-detail cases (tests/data/facades/lod_cases.json)', async () => {
+  const { readFileSync } = await import('node:fs');
+  const c = JSON.parse(readFileSync(new URL('../data/facades/lod_cases.json', import.meta.url)));
+  const s = { windowPx: c.settings.window_px, bandPx: c.settings.band_px, hysteresis: c.settings.hysteresis };
+  for (const k of c.levels) assert.equal(facadeLevel(k.px, s, k.previous), k.level, JSON.stringify(k));
+  const b = c.buildings;
+  const levels = facadeLevels(Float32Array.from(b.features.flat()), b.eye, b.focal_px, s, null);
+  assert.deepEqual(Array.from(levels), b.levels);
+  const packed = packFacadeLevels(levels);
+  assert.equal(packed[0], b.packed);
+  assert.ok(packed.subarray(1).every((x) => x === 0));
+});

@@ -14,7 +14,7 @@ merian_target(merian_server_tests)
 gtest_discover_tests(merian_server_tests)
 
 # The thumbnail renderer (merian_render).
-add_executable(render_tests render_scene.test.cpp render_style.test.cpp render_camera.test.cpp render_pass_graph.test.cpp
+add_executable(render_tests render_scene.test.cpp render_facade_lod.test.cpp render_style.test.cpp render_camera.test.cpp render_pass_graph.test.cpp
                             render_selection_cases.test.cpp render_concurrency.test.cpp
                             style_cases.test.cpp)
 target_link_libraries(render_tests PRIVATE merian_render GTest::gtest_main)
