@@ -1,7 +1,8 @@
 // Entry point of the browser viewer (client/index.html). Reads the URL parameters,
 // checks WebGL2, loads style, Draco decoder and tileset, and exposes
 // window.merianViewer = {whenIdle(), pick(x, y), camera, setCamera(c), style,
-// setStyle(s), status(), loadTimings(), measureFrames(n), measurePasses(n), ready} for tests and embedding.
+// setStyle(s), status(), loadTimings(), measureFrames(n), measurePasses(n), facadeLevelCounts(),
+// facadeLevelsByTile(), ready} for tests and embedding.
 import { parseViewerParams } from './core/params.js';
 import { Viewer } from './ui/viewer.js';
 import { createPanel, instantOf, sunLightAt } from './ui/panel.js';
@@ -53,6 +54,7 @@ window.merianViewer = {
   project: (p) => (viewer ? viewer.projectToScreen(p) : null),
   measureFrames: (n) => (viewer ? viewer.measureFrames(n) : NaN),
   facadeLevelCounts: () => (viewer ? viewer.facadeLevelCounts() : [0, 0, 0]),
+  facadeLevelsByTile: () => (viewer ? viewer.facadeLevelsByTile() : {}),
   measurePasses: (n) => (viewer ? viewer.measurePasses(n) : []),
   tileStats: () => (viewer ? { ...viewer.tileset.stats, cacheBytes: viewer.tileset.cacheBytes } : null),
   loadTimings: () => (viewer ? viewer.loadTimings.map((t) => ({ ...t })) : []),

@@ -205,6 +205,13 @@ export class Viewer {
     return counts;
   }
 
+  // The façade levels of the last frame per drawn tile: {tile id: [level per feature]}.
+  facadeLevelsByTile() {
+    const out = {};
+    for (const d of this.lastDrawn ?? []) if (d.facadeState?.levels) out[d.id] = Array.from(d.facadeState.levels);
+    return out;
+  }
+
   // Mean wall time of n synchronous frames (readPixels waits for the GPU), in ms.
   measureFrames(n = 10) {
     const gl = this.gl;
