@@ -78,6 +78,7 @@ add_library(merian_tiler_core STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/landmark_rule_default.cpp
   src/model/ground.cpp
   src/model/terrain.cpp
+  src/model/terrain_surface.cpp
   src/model/footprint_repair.cpp
   src/model/footprint_cap.cpp
   src/model/heights.cpp

@@ -18,6 +18,7 @@
 // mutates the output of an earlier one except where it says so (the model
 // stages refine the building list in place, in order).
 #pragma once
+#include <array>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -355,6 +356,11 @@ void emit_landmark(const Building& b, const Vec3& origin, uint32_t feature_id, M
 // numbered outer first, then each hole in order; appends CCW triangles.
 // Returns false if CGAL had to add vertices (input not simple).
 bool triangulate_polygon(const Polygon& poly, std::vector<uint32_t>& triangles);
+// The polygon triangulated with `cuts` (segments) as constraints too, so that
+// no triangle crosses a cut: `points` are its vertices (crossings included),
+// `triangles` CCW indices into them. False if nothing is left inside.
+bool triangulate_polygon_cut(const Polygon& poly, const std::vector<std::array<Vec2, 2>>& cuts, std::vector<Vec2>& points,
+                             std::vector<uint32_t>& triangles);
 
 // LoD1 prism: walls, top cap and bottom cap, closed and watertight, appended
 // to `mesh` in the glTF frame relative to `origin` (root ENU) with the given
@@ -470,6 +476,36 @@ std::string terrain_uri(const TerrainNode& n);                // terrain/<level>
 // its surface triangles.
 BuiltTile build_terrain_tile(const TerrainNode& n, const Ground& g, const TerrainOptions& opt, double skirt);
 
+// The surface the terrain leaves draw (src/model/terrain_surface.cpp): every
+// leaf's RTIN mesh at the leaves' bound, on the ground's grid, so that the ground
+// features are draped on what a viewer sees at the finest level, not on the
+// bilinear ground it approximates (docs/tile-format.md "Ground features").
+struct TerrainSurface {
+  struct Leaf {
+    int ix = 0, iy = 0;                      // its square in leaves: nodes from (ix, iy) × cells
+    std::vector<std::array<int, 6>> tris;    // surface triangles as grid nodes (i, j) × 3, counter-clockwise
+    std::vector<std::array<double, 3>> z;    // their corners' heights
+    std::vector<std::vector<uint32_t>> cells;  // per grid cell of the leaf (cells²): the triangles touching it
+  };
+  const Ground* ground = nullptr;  // beyond every leaf the ground itself (ground_height)
+  double x0 = 0, y0 = 0, spacing = 0;  // the ground's grid: node (i, j) at (x0 + i spacing, y0 + j spacing)
+  int cells = 0;                   // grid cells per leaf side
+  std::vector<Leaf> leaves;        // sorted by (iy, ix)
+  bool empty() const { return leaves.empty(); }
+};
+// Empty without terrain (a flat ground).
+TerrainSurface terrain_surface(const Ground& g, const TerrainNode& root, const TerrainOptions& opt);
+struct SurfacePoint {
+  double z = 0;
+  Vec3 normal{0, 0, 1};
+  bool on_leaf = false;  // false: beyond every leaf, the ground's height
+};
+// The leaves' surface at (x, y): where leaves meet (their borders need not
+// share vertices, "No cracks"), the highest of them.
+SurfacePoint surface_at(const TerrainSurface& s, double x, double y);
+// Every edge of the leaves' triangles that meets `box` (xy), once per leaf, in the root frame.
+std::vector<std::array<Vec2, 2>> surface_edges(const TerrainSurface& s, const Box& box);
+
 // ---- 10 encode (src/tiles/gltf_writer.cpp) ---------------------------------
 
 // Position quantisation rule of docs/tile-format.md.
@@ -568,8 +604,10 @@ struct GroundTile {
   double x0 = 0, y0 = 0, size = 0;  // the square in the root frame
   std::vector<uint32_t> features;   // indices into the feature list whose bounds touch the square
 };
+// With a terrain `drape` (non-empty) each feature is cut along the leaves'
+// triangles and laid `lift` above their surface; else flat at `lift`.
 BuiltTile build_ground_tile(const GroundTile& tile, const std::vector<GroundFeature>& features,
-                            const GroundRules& rules, const TilerOptions& opt);
+                            const GroundRules& rules, const TilerOptions& opt, const TerrainSurface* drape = nullptr);
 // The grid over `extent` (tile_size squares) with the features touching each
 // square; squares without features are left out.
 std::vector<GroundTile> ground_grid(const std::vector<GroundFeature>& features, const Box& extent, double tile_size);

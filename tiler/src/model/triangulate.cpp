@@ -1,9 +1,11 @@
 // Cap triangulation: CGAL 5.5 constrained Delaunay triangulation of a polygon
 // with holes, inside faces found by nesting level (flood fill from the
 // infinite face, crossing a constraint raises the level; odd = inside), as in
-// the CGAL 2D triangulation manual's "polygon with holes" example. Kept in its
-// own TU: CGAL is heavy to compile.
+// the CGAL 2D triangulation manual's "polygon with holes" example; the same
+// with cut segments as constraints for draping ground features on the
+// terrain's triangles. Kept in its own TU: CGAL is heavy to compile.
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Spatial_sort_traits_adapter_2.h>
 #include <CGAL/property_map.h>
@@ -12,6 +14,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
+#include <array>
 #include <deque>
 
 #include "merian/pipeline.h"
@@ -128,6 +131,79 @@ bool triangulate_polygon(const Polygon& poly, std::vector<uint32_t>& out) {
     for (int k = 0; k < 3; ++k) out.push_back(f->vertex(k)->info().id);
   }
   return clean;
+}
+
+}  // namespace merian
+
+namespace merian {
+namespace {
+
+// Even-odd point in polygon over the outer ring and the holes.
+bool inside_polygon(const Polygon& poly, double x, double y) {
+  bool in = false;
+  auto ring = [&](const Ring& r) {
+    for (std::size_t i = 0, j = r.size() - 1; i < r.size(); j = i++)
+      if ((r[i].y > y) != (r[j].y > y) && x < (r[j].x - r[i].x) * (y - r[i].y) / (r[j].y - r[i].y) + r[i].x) in = !in;
+  };
+  if (poly.outer.size() >= 3) ring(poly.outer);
+  for (const auto& h : poly.holes)
+    if (h.size() >= 3) ring(h);
+  return in;
+}
+
+// Cuts cross the rings and run through the rings' vertices and along their
+// edges (a street edge on a grid line): exact constructions, so that a
+// crossing lies exactly on both segments (with inexact ones a crossing next
+// to a vertex can leave a triangle across a cut).
+using EK = CGAL::Exact_predicates_exact_constructions_kernel;
+using EVb = CGAL::Triangulation_vertex_base_with_info_2<VInfo, EK>;
+using EFb = CGAL::Constrained_triangulation_face_base_2<EK, CGAL::Triangulation_face_base_2<EK>>;
+using ETds = CGAL::Triangulation_data_structure_2<EVb, EFb>;
+using ECDT = CGAL::Constrained_Delaunay_triangulation_2<EK, ETds, CGAL::Exact_intersections_tag>;
+
+}  // namespace
+
+// The polygon's rings and the cuts are all constraints, so no triangle crosses
+// a cut; CGAL's Exact_predicates_tag inserts the crossing points of
+// intersecting constraints. The cuts break the nesting flood fill, so a face
+// is inside when its centroid is (a face never crosses a ring edge).
+bool triangulate_polygon_cut(const Polygon& poly, const std::vector<std::array<Vec2, 2>>& cuts, std::vector<Vec2>& points,
+                             std::vector<uint32_t>& triangles) {
+  points.clear();
+  triangles.clear();
+  ECDT cdt;
+  std::vector<const Ring*> rings{&poly.outer};
+  for (const auto& h : poly.holes) rings.push_back(&h);
+  for (const Ring* r : rings) {
+    if (r->size() < 3) continue;
+    ECDT::Vertex_handle first, prev;
+    for (std::size_t i = 0; i < r->size(); ++i) {
+      ECDT::Vertex_handle v = cdt.insert(EK::Point_2((*r)[i].x, (*r)[i].y));
+      if (i == 0) first = v;
+      else if (prev != v) cdt.insert_constraint(prev, v);
+      prev = v;
+    }
+    if (prev != first) cdt.insert_constraint(prev, first);
+  }
+  if (cdt.number_of_vertices() < 3) return false;
+  for (const auto& c : cuts) {
+    const EK::Point_2 a(c[0].x, c[0].y), b(c[1].x, c[1].y);
+    if (a != b) cdt.insert_constraint(a, b);
+  }
+  uint32_t next = 0;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    const EK::Point_2 c = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
+    if (!inside_polygon(poly, CGAL::to_double(c.x()), CGAL::to_double(c.y()))) continue;
+    for (int k = 0; k < 3; ++k) {
+      auto v = f->vertex(k);
+      if (v->info().id == UINT32_MAX) {
+        v->info().id = next++;
+        points.push_back({CGAL::to_double(v->point().x()), CGAL::to_double(v->point().y())});
+      }
+      triangles.push_back(v->info().id);
+    }
+  }
+  return !triangles.empty();
 }
 
 }  // namespace merian

@@ -2,7 +2,8 @@
 // extent; per square the ground features are clipped to it, overlaps are
 // resolved by the class priority of config/ground.json (then by source id,
 // so the result does not depend on input order), and what each feature keeps
-// is triangulated flat at `lift` above the ground plane. Every feature is one
+// is triangulated flat at `lift` above the ground plane, or with a DEM draped
+// `lift` above the terrain leaves' surface. Every feature is one
 // row with its OSM id; the surface tag of its vertices is its class. Border
 // edges are the features' outlines, drawn as edges; the ones along the
 // square's border are the clip's, not the feature's, and are left out.
@@ -27,6 +28,19 @@ int rank_of(const GroundRules& rules, Surface s) {
   return static_cast<int>(it - rules.priority.begin());
 }
 
+// m²: pieces (and, draped, their polygons) smaller than this are seams of the overlay
+constexpr double kMinArea = 1e-4;
+
+double signed_area(const Polygon& p) {
+  double a = 0;
+  auto ring = [&](const Ring& r) {
+    for (std::size_t i = 0; i < r.size(); ++i) a += r[i].x * r[(i + 1) % r.size()].y - r[(i + 1) % r.size()].x * r[i].y;
+  };
+  ring(p.outer);
+  for (const auto& h : p.holes) ring(h);
+  return a / 2;
+}
+
 bool overlaps(const Box& b, double x0, double y0, double size) {
   return !b.empty() && b.hi.x >= x0 && b.lo.x <= x0 + size && b.hi.y >= y0 && b.lo.y <= y0 + size;
 }
@@ -48,6 +62,40 @@ bool emit_flat(const Polygon& poly, const Vec3& o, double z, uint32_t fid, Surfa
   };
   put(poly.outer);
   for (const auto& h : poly.holes) put(h);
+  for (uint32_t t : tris) m.indices.push_back(base + t);
+  return true;
+}
+
+// The same polygon draped on the terrain leaves' surface: cut along their
+// triangles (triangulate_polygon_cut), so that each triangle lies within one
+// of them and, `z` above its corners, follows it exactly; normals the faces'.
+bool emit_draped(const Polygon& poly, const Vec3& o, double z, uint32_t fid, Surface cls, const TerrainSurface& drape, Mesh& m,
+                 std::vector<uint32_t>& tris) {
+  // the overlay's vertices snapped to 1/1024 m (below the tiles' 1 mm
+  // quantisation): one that should lie on a grid line or on a diagonal through
+  // grid nodes (a square's clip, a feature along the grid) then lies on it, so
+  // the cut does not leave a sliver there whose float vertices fall together
+  auto snap = [](double v) { return std::round(v * 1024) / 1024; };
+  Polygon snapped = poly;
+  Box box;
+  for (Ring* r : [&] {
+         std::vector<Ring*> rs{&snapped.outer};
+         for (auto& h : snapped.holes) rs.push_back(&h);
+         return rs;
+       }())
+    for (auto& v : *r) v = {snap(v.x), snap(v.y)}, box.add(Vec3{v.x, v.y, 0});
+  // a sliver the snap leaves without area (the overlay's seams) draws nothing
+  if (std::fabs(signed_area(snapped)) < kMinArea) return true;
+  std::vector<Vec2> pts;
+  if (!triangulate_polygon_cut(snapped, surface_edges(drape, box), pts, tris)) return false;
+  const auto base = static_cast<uint32_t>(m.vertex_count());
+  for (const auto& v : pts) {
+    const SurfacePoint s = surface_at(drape, v.x, v.y);
+    m.positions.insert(m.positions.end(), {static_cast<float>(v.x - o.x), static_cast<float>(s.z + z - o.z), static_cast<float>(-(v.y - o.y))});
+    m.normals.insert(m.normals.end(), {static_cast<float>(s.normal.x), static_cast<float>(s.normal.z), static_cast<float>(-s.normal.y)});
+    m.feature_ids.push_back(fid);
+    m.surfaces.push_back(static_cast<uint8_t>(cls));
+  }
   for (uint32_t t : tris) m.indices.push_back(base + t);
   return true;
 }
@@ -95,7 +143,12 @@ std::string ground_tile_uri(const GroundTile& t) {
 }
 
 BuiltTile build_ground_tile(const GroundTile& tile, const std::vector<GroundFeature>& features, const GroundRules& rules,
-                            const TilerOptions& opt) {
+                            const TilerOptions& opt, const TerrainSurface* drape) {
+  const bool draped = drape && !drape->empty();
+  // draped: the outlines alone (borders); the seams between terrain triangles
+  // inside a feature are creases of the terrain, not of the feature
+  EdgeOptions edge_opt = opt.edges;
+  if (draped) edge_opt.crease_degrees = edge_opt.roof_crease_degrees = 180;
   BuiltTile out;
   TileContent& c = out.content;
   const auto t0 = Clock::now();
@@ -131,16 +184,18 @@ BuiltTile build_ground_tile(const GroundTile& tile, const std::vector<GroundFeat
       out.extra_fallbacks.emplace_back(i, "ground_overlay_failed");
       continue;
     }
-    if (bg::area(piece) < 1e-4) continue;  // wholly under higher-priority features
+    if (bg::area(piece) < kMinArea) continue;  // wholly under higher-priority features
     const auto fid = static_cast<uint32_t>(c.features.size());
     const std::size_t first_index = c.mesh.indices.size(), first_edge = c.edges.lines.size();
     bool any = false;
     for (const Polygon& p : bgx::from_bg(piece)) {
-      if (emit_flat(p, out.centre, opt.ground.lift, fid, f.cls, c.mesh, scratch)) any = true;
+      const bool ok = draped ? emit_draped(p, out.centre, opt.ground.lift, fid, f.cls, *drape, c.mesh, scratch)
+                             : emit_flat(p, out.centre, opt.ground.lift, fid, f.cls, c.mesh, scratch);
+      if (ok) any = true;
       else out.extra_fallbacks.emplace_back(i, "ground_triangulation_failed");
     }
-    if (!any) continue;
-    derive_edges(c.mesh, first_index, opt.edges, c.edges);
+    if (!any || c.mesh.indices.size() == first_index) continue;
+    derive_edges(c.mesh, first_index, edge_opt, c.edges);
     drop_clip_edges(c.mesh, first_edge, tile.size / 2, c.edges);
     FeatureRow row;
     row.source_id = f.source_id;
@@ -151,7 +206,7 @@ BuiltTile build_ground_tile(const GroundTile& tile, const std::vector<GroundFeat
   if (c.features.empty()) return out;
   for (std::size_t v = 0; v < c.mesh.vertex_count(); ++v)
     out.bounds.add(Vec3{c.mesh.positions[3 * v] + out.centre.x, -c.mesh.positions[3 * v + 2] + out.centre.y, c.mesh.positions[3 * v + 1]});
-  out.bounds.lo.z = 0;
+  if (!draped) out.bounds.lo.z = 0;
   // no shadow volumes: flat ground casts no shadow; the edge records are derived
   // by the readers from the decoded tile (docs/tile-format.md "MERIAN_npr_edges")
   out.stats.vertices = c.mesh.vertex_count();

@@ -183,8 +183,11 @@ GroundRun build_ground(Prepared& P, const TilerOptions& opt, ClockFor clock_for)
                   g.tiles.end());
   std::vector<GroundTile*> ptrs;
   for (auto& t : g.tiles) ptrs.push_back(&t);
+  // with a DEM the features are draped on the terrain leaves (empty: flat)
+  const TerrainNode terrain = terrain_tree(P.ground, opt.terrain);
+  const TerrainSurface drape = terrain_surface(P.ground, terrain, opt.terrain);
   g.outs = build_leaves(ptrs, opt, P.frame, clock_for(ptrs.size()),
-                        [&](const GroundTile& t) { return build_ground_tile(t, features, rules, opt); });
+                        [&](const GroundTile& t) { return build_ground_tile(t, features, rules, opt, &drape); });
   std::sort(g.incomplete.begin(), g.incomplete.end(), [](const Incomplete& a, const Incomplete& b) { return a.id < b.id; });
   return g;
 }
