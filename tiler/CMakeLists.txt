@@ -61,6 +61,12 @@ file(READ ${PROJECT_SOURCE_DIR}/config/ground.json MERIAN_GROUND_RULES)
 configure_file(src/model/ground_rules_default.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/ground_rules_default.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/config/ground.json)
 
+# merian_ground: the one ground (merian/ground.h) and its queries, for the tiler and
+# for the server's cameras, which read the ground tileset.json carries.
+add_library(merian_ground STATIC src/model/ground.cpp)
+target_include_directories(merian_ground PUBLIC include)
+merian_target(merian_ground)
+
 # merian_tiler_core: every stage of pipeline.h plus the run; the CLI and the
 # tests link it.
 add_library(merian_tiler_core STATIC
@@ -76,7 +82,6 @@ add_library(merian_tiler_core STATIC
   src/generalize/geometric_error.cpp
   src/generalize/landmark_rule.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/landmark_rule_default.cpp
-  src/model/ground.cpp
   src/model/terrain.cpp
   src/model/terrain_surface.cpp
   src/model/footprint_repair.cpp
@@ -115,7 +120,7 @@ add_library(merian_tiler_core STATIC
 target_include_directories(merian_tiler_core PUBLIC include)
 target_include_directories(merian_tiler_core SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_compile_definitions(merian_tiler_core PUBLIC MERIAN_VERSION="${PROJECT_VERSION}")
-target_link_libraries(merian_tiler_core PUBLIC merian_tiles_io merian_triangulate merian_skeleton merian_cells merian_sun
+target_link_libraries(merian_tiler_core PUBLIC merian_ground merian_tiles_io merian_triangulate merian_skeleton merian_cells merian_sun
   ${GeographicLib_LIBRARIES} GDAL::GDAL ZLIB::ZLIB BZip2::BZip2 EXPAT::EXPAT OpenSSL::Crypto Threads::Threads)
 merian_target(merian_tiler_core)
 

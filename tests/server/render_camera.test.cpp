@@ -63,6 +63,33 @@ TEST(RenderCamera, BboxCameraSeesTheBox) {
   EXPECT_NEAR(centre.y / centre.w, 0, 0.02);
 }
 
+TEST(RenderCamera, BboxCameraAimsAtTheTerrain) {
+  // the same root frame and bbox over a ground 150 m high under the centre (sloping
+  // 10 m per 100 m east, so the aim comes from the height at the centre, not a mean)
+  const double lon = glm::radians(25.0), lat = glm::radians(60.0);
+  const glm::dvec3 o = geodetic_to_ecef(25, 60, 0);
+  const glm::dvec3 east(-std::sin(lon), std::cos(lon), 0);
+  const glm::dvec3 north(-std::sin(lat) * std::cos(lon), -std::sin(lat) * std::sin(lon), std::cos(lat));
+  const glm::dvec3 up = glm::cross(east, north);
+  glm::dmat4 root(glm::dvec4(east, 0), glm::dvec4(north, 0), glm::dvec4(up, 0), glm::dvec4(o, 1));
+  merian::Ground g;
+  g.x0 = -1000, g.y0 = -1000, g.spacing = 100, g.nx = 21, g.ny = 21;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) g.heights.push_back(float(150 + 10 * (i - 10)));
+  g.measured.assign(g.heights.size(), 1);
+  const double bbox[4] = {24.99, 59.995, 25.01, 60.005};
+  const FrameCamera flat = make_bbox_camera(bbox, 45, root, 512, 512);
+  const FrameCamera c = make_bbox_camera(bbox, 45, root, 512, 512, &g);
+  EXPECT_NEAR(c.eye.z - flat.eye.z, 150, 0.01);
+  EXPECT_NEAR(c.eye.y, flat.eye.y, 0.01);
+  // the view's centre is the ground under the bbox centre, not height 0
+  glm::dvec4 aim = c.projection * c.view * glm::dvec4(0, 0, 150, 1);
+  EXPECT_NEAR(aim.x / aim.w, 0, 0.02);
+  EXPECT_NEAR(aim.y / aim.w, 0, 0.02);
+  glm::dvec4 zero = c.projection * c.view * glm::dvec4(0, 0, 0, 1);
+  EXPECT_LT(zero.y / zero.w, -0.1);  // height 0 lies well below the middle of the picture
+}
+
 class RenderTileset : public ::testing::Test {
  protected:
   std::filesystem::path dir = std::filesystem::temp_directory_path() / ("merian_render_ts_" + std::to_string(::getpid()));
@@ -106,6 +133,29 @@ TEST_F(RenderTileset, RefinesBySseAndCullsByFrustum) {
   // Straight down from above the middle: both.
   FrameCamera above = camera_at({0, 0, 800}, 0, -90, 45, 512, 512);
   EXPECT_EQ(select_tiles(*ts.value, above, 16).selected, (std::vector<int>{1, 2}));
+}
+
+TEST(RenderTilesetGround, ReadsMerianGroundAndNamesWhatIsWrong) {
+  auto dir = std::filesystem::temp_directory_path() / ("merian_render_ground_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string root = R"("root": {"geometricError": 1, "boundingVolume": {"box": [0,0,0,1,0,0,0,1,0,0,0,1]}})";
+  std::ofstream(dir / "tileset.json") << "{" << root << R"(, "extras": {"merian_ground": {"x0": -10, "y0": -10, "spacing": 10,
+                                           "nx": 3, "ny": 2, "heights": [1, 2, 3, 4, 5, 6]}}})";
+  auto ts = load_tileset(dir.string());
+  ASSERT_TRUE(ts.ok()) << ts.errors[0];
+  EXPECT_FALSE(ts.value->ground.flat());
+  EXPECT_DOUBLE_EQ(merian::ground_height(ts.value->ground, 5, 0), 5.5);  // bilinear, as the tiler's
+  std::ofstream(dir / "tileset.json") << "{" << root << "}";
+  EXPECT_TRUE(load_tileset(dir.string()).value->ground.flat());
+  for (const char* bad : {R"({"x0": 0, "y0": 0, "spacing": 0, "nx": 1, "ny": 1, "heights": [0]})",
+                          R"({"x0": 0, "y0": 0, "spacing": 1, "nx": 2, "ny": 2, "heights": [0, 1, 2]})",
+                          R"({"x0": "a", "y0": 0, "spacing": 1, "nx": 1, "ny": 1, "heights": [0]})"}) {
+    std::ofstream(dir / "tileset.json") << "{" << root << R"(, "extras": {"merian_ground": )" << bad << "}}";
+    auto r = load_tileset(dir.string());
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_NE(r.errors.at(0).find("merian_ground"), std::string::npos) << r.errors[0];
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(RenderTilesetErrors, MissingAndBroken) {

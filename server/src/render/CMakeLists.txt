@@ -44,6 +44,8 @@ target_link_libraries(merian_render
   PRIVATE ${GeographicLib_LIBRARIES} ZLIB::ZLIB)
 # Tiles are decoded with the tile contract's own reader.
 target_link_libraries(merian_render PRIVATE merian_tiles_io)
+# The ground of a terrain tileset (extras.merian_ground) through the tiler's one ground_height.
+target_link_libraries(merian_render PUBLIC merian_ground)
 
 # Benchmark and picture dump (scripts/bench/render.mjs runs it).
 add_executable(merian-render-bench bench_main.cpp bench_scenes.cpp)

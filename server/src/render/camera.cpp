@@ -68,11 +68,15 @@ FrameCamera make_camera(const Camera& camera, const glm::dmat4& root_transform, 
 }
 
 FrameCamera make_bbox_camera(const double bbox[4], double fov, const glm::dmat4& root_transform, int width,
-                             int height) {
+                             int height, const merian::Ground* ground) {
   const glm::dmat4 inv = invert_rigid(root_transform);
   const double west = bbox[0], south = bbox[1], east = bbox[2], north = bbox[3];
   const double lon = 0.5 * (west + east), lat = 0.5 * (south + north);
-  const glm::dvec3 centre = to_root(lon, lat, 0, inv);
+  // the terrain's height under the centre (its grid is in the root plane, which the
+  // ENU point at height 0 meets within millimetres over a tileset's extent)
+  const glm::dvec3 foot = to_root(lon, lat, 0, inv);
+  const double h = ground && !ground->flat() ? merian::ground_height(*ground, foot.x, foot.y) : 0.0;
+  const glm::dvec3 centre = to_root(lon, lat, h, inv);
   const double dx = glm::length(to_root(east, lat, 0, inv) - to_root(west, lat, 0, inv));
   const double dy = glm::length(to_root(lon, north, 0, inv) - to_root(lon, south, 0, inv));
   const double side = std::max({dx, dy, 1.0});

@@ -3,6 +3,8 @@
 #pragma once
 #include <glm/glm.hpp>
 
+#include "merian/ground.h"
+
 namespace merian::render {
 
 // A view as the URL gives it (docs/server.md "Parameters").
@@ -42,9 +44,11 @@ FrameCamera camera_at(const glm::dvec3& eye, double heading, double pitch, doubl
 // root_transform: tileset.json root.transform (root frame → ECEF).
 FrameCamera make_camera(const Camera& camera, const glm::dmat4& root_transform, int width, int height);
 
-// The bbox camera (server only): heading 0, pitch -45, the larger side fills the view.
+// The bbox camera (server only): heading 0, pitch -45, the larger side fills the view,
+// aimed at the ground under the bbox centre (`ground`: tileset.json extras.merian_ground;
+// null or flat, height 0).
 FrameCamera make_bbox_camera(const double bbox[4], double fov, const glm::dmat4& root_transform, int width,
-                             int height);
+                             int height, const merian::Ground* ground = nullptr);
 
 // glTF y-up → 3D Tiles z-up: (x, y, z) → (x, -z, y).
 glm::dmat4 y_up_to_z_up();

@@ -50,7 +50,7 @@ class OsmesaRenderer final : public Renderer {
     auto ts = tileset(req.tileset_dir);
     if (!ts.ok()) { R r; r.errors = ts.errors; return r; }
     const Tileset& tiles = **ts.value;
-    FrameCamera cam = req.use_bbox ? make_bbox_camera(req.bbox, req.camera.fov, tiles.root_transform, req.width, req.height)
+    FrameCamera cam = req.use_bbox ? make_bbox_camera(req.bbox, req.camera.fov, tiles.root_transform, req.width, req.height, &tiles.ground)
                                    : make_camera(req.camera, tiles.root_transform, req.width, req.height);
     cam.scene_radius = tiles.nodes.empty() ? 0 : box_radius(tiles.nodes[0]);
     // The style's max_sse when it has one (the viewer's rule), else the request's.

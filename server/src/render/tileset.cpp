@@ -19,6 +19,29 @@ glm::dmat4 matrix_of(const json& t) {
   return m;
 }
 
+// extras.merian_ground as the tiler wrote it; "" or what is wrong with it
+// (the viewer's client/src/core/ground.js groundOf checks the same).
+std::string read_ground(const json& g, merian::Ground& out) {
+  const std::string what = "extras.merian_ground: ";
+  if (!g.is_object()) return what + "not an object";
+  for (const char* k : {"x0", "y0", "spacing"})
+    if (!g.contains(k) || !g[k].is_number()) return what + k + " is not a number";
+  if (!(g["spacing"].get<double>() > 0)) return what + "spacing must be positive";
+  for (const char* k : {"nx", "ny"})
+    if (!g.contains(k) || !g[k].is_number_integer() || g[k].get<long>() < 1) return what + "nx and ny must be positive integers";
+  const long nx = g["nx"].get<long>(), ny = g["ny"].get<long>();
+  if (!g.contains("heights") || !g["heights"].is_array() || long(g["heights"].size()) != nx * ny)
+    return what + "heights must hold nx × ny = " + std::to_string(nx * ny) + " numbers";
+  out.x0 = g["x0"].get<double>(), out.y0 = g["y0"].get<double>(), out.spacing = g["spacing"].get<double>();
+  out.nx = int(nx), out.ny = int(ny);
+  for (const auto& h : g["heights"]) {
+    if (!h.is_number()) return what + "heights must be numbers";
+    out.heights.push_back(h.get<float>());
+  }
+  out.measured.assign(out.heights.size(), 1);
+  return "";
+}
+
 }  // namespace
 
 Result<Tileset> load_tileset(const std::string& dir) {
@@ -110,6 +133,8 @@ Result<Tileset> load_tileset(const std::string& dir) {
     return R::failure(path + ": " + e.what());
   }
   if (!error.empty()) return R::failure(path + ": " + error);
+  if (doc.contains("extras") && doc["extras"].is_object() && doc["extras"].contains("merian_ground"))
+    if (std::string bad = read_ground(doc["extras"]["merian_ground"], ts.ground); !bad.empty()) return R::failure(path + ": " + bad);
   return R::success(std::move(ts));
 }
 

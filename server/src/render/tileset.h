@@ -8,6 +8,7 @@
 #include <glm/glm.hpp>
 
 #include "camera.h"
+#include "merian/ground.h"
 #include "merian/result.h"
 
 namespace merian::render {
@@ -25,6 +26,9 @@ struct TileNode {
 struct Tileset {
   glm::dmat4 root_transform{1.0};  // root frame → ECEF
   std::vector<TileNode> nodes;     // nodes[0] is the root
+  // tileset.json extras.merian_ground (docs/tile-format.md "Terrain tiles"), heights
+  // bilinear as the tiler's ground_height; the plane (flat) without one
+  merian::Ground ground;
 };
 
 Result<Tileset> load_tileset(const std::string& dir);
