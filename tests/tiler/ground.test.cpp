@@ -178,6 +178,44 @@ TEST(GroundSea, OpenCoastlineClippedByTheExtract) {
   EXPECT_NEAR(area(sea) + area(north), 1e6, 1.0);
 }
 
+TEST(GroundSea, CoastlineTouchingTheExtentItMadeStillGivesTheSea) {
+  // the extent is made from the lines, so the coast's lowest point lies on its south
+  // side (Monaco's did): the ring closed along that side must not touch itself there
+  const std::vector<Line> coast{line("natural=coastline", "way/1", {{0, 50}, {50, 0}, {100, 50}, {100, 60}})};
+  Box box;
+  for (const auto& v : coast[0].points) box.add(Vec3{v.x, v.y, 0});
+  box.add(Vec3{0, 100, 0});
+  auto sea = make_sea(coast, box);
+  ASSERT_FALSE(sea.empty());
+  EXPECT_NEAR(area(sea), 2 * 50 * 50 / 2.0, 1e-6);  // the two triangles under the V
+  EXPECT_TRUE(covers(sea, {10, 10}));
+  EXPECT_TRUE(covers(sea, {90, 10}));
+  EXPECT_FALSE(covers(sea, {50, 60}));
+}
+
+TEST(GroundSea, TheSeaCutsTheGround) {
+  // 11 × 11 nodes 10 m apart, 5 m high, one below sea level; the sea east of x = 52
+  Ground g;
+  g.x0 = 0, g.y0 = 0, g.spacing = 10, g.nx = 11, g.ny = 11;
+  g.heights.assign(121, 5.0f);
+  g.measured.assign(121, 1);
+  g.heights[5 * 11 + 9] = -2.0f;
+  const std::vector<Polygon> sea{{{{52, -5}, {105, -5}, {105, 105}, {52, 105}}, {}}};
+  long under = 0;
+  for (int j = 0; j < 11; ++j)
+    for (int i = 0; i < 11; ++i) under += (i * 10 > 52 && g.heights[j * 11 + i] > 0);
+  EXPECT_EQ(cut_sea(g, sea), under);
+  for (int j = 0; j < 11; ++j)
+    for (int i = 0; i < 11; ++i) {
+      const float z = g.heights[j * 11 + i];
+      if (i == 9 && j == 5) EXPECT_EQ(z, -2.0f);  // already below: kept
+      else EXPECT_EQ(z, i * 10 > 52 ? 0.0f : 5.0f) << i << "," << j;
+    }
+  EXPECT_EQ(cut_sea(g, sea), 0);  // nothing left above the sea
+  Ground plane;
+  EXPECT_EQ(cut_sea(plane, sea), 0);
+}
+
 TEST(GroundSea, CoastlineInPiecesIsJoined) {
   const Box box = extent(0, 0, 1000, 1000);
   auto whole = make_sea({line("natural=coastline", "way/1", {{0, 300}, {400, 350}, {1000, 300}})}, box);

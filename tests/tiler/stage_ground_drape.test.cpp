@@ -4,7 +4,7 @@
 // searched triangle by triangle, not through TerrainSurface), no triangle dips
 // under it, the area is the flat one's and the outlines stay the only edges;
 // on a rough synthetic relief across leaf borders and on Monaco's SRTM3 DEM
-// with its OSM streets, water and green.
+// with its OSM streets, water, green and the sea cut into the ground.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -234,6 +234,9 @@ TEST(GroundDrape, MonacoStreetsWaterAndGreenFollowTheLeaves) {
   ASSERT_TRUE(prep.ok()) << (prep.errors.empty() ? "" : prep.errors.front());
   Prepared& P = *prep.value;
   ASSERT_FALSE(P.ground.flat());
+  // the coastline's sea cut the SRTM3 ground: its blurred coast (up to 24 m over the water) is at 0
+  EXPECT_GT(P.sea_nodes_lowered, 50);
+  RecordProperty("sea_nodes_lowered", int(P.sea_nodes_lowered));
   // the ground stage's own steps (run.cpp build_ground)
   Box extent = P.extent;
   for (const auto& l : P.ground_lines)

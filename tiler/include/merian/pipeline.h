@@ -594,6 +594,12 @@ std::vector<GroundFeature> make_ground_features(const std::vector<Line>& lines, 
 // clockwise from a chain's end to the next chain's start. Coastline islands
 // alone (no open chain) leave the sea all around them. Empty without a coastline.
 std::vector<Polygon> make_sea(const std::vector<Line>& lines, const Box& extent);
+// The sea cuts the ground (docs/tile-format.md "Ground"): every ground node
+// under the sea is lowered to sea level, z = min(z, 0) (the DEM's datum), so
+// that neither the terrain nor what stands on the coast rises above the water
+// where a DEM's pixels blur the coast or its voids were filled from the land
+// around. Returns the nodes lowered; nothing for a flat ground.
+long cut_sea(Ground& g, const std::vector<Polygon>& sea);
 
 // One ground tile: the features clipped to the square, overlaps resolved by
 // the priority (then by source id), triangulated at `lift`, feature rows

@@ -45,6 +45,7 @@ struct Prepared {
   std::vector<Line> lines;  // the street network in the root frame (cells of the generalization)
   std::vector<Line> ground_lines;  // every line in the root frame (ground features); areas stay in `source`
   long landmark_tier = 0;   // buildings in the landmark tier (Building::landmark_tier)
+  long sea_nodes_lowered = 0;  // ground nodes under the coastline's sea lowered to 0 (cut_sea)
   double read_ms = 0, repair_ms = 0, partition_ms = 0, ground_ms = 0;
   std::vector<std::string> warnings;  // e.g. a DEM that covers nothing of the input
   // the footprints' extent of the whole input (root frame), before --shard kept its share

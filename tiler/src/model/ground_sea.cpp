@@ -100,9 +100,15 @@ struct Border {
 std::vector<Polygon> make_sea(const std::vector<Line>& lines, const Box& extent) {
   const std::vector<Ring> chains = chains_of(lines);
   if (chains.empty() || extent.empty()) return {};
-  const Border border{extent.lo.x, extent.lo.y, extent.hi.x, extent.hi.y};
+  // The rings are closed along a border 1 m outside the extent: the extent is
+  // made from the lines, so the coastline touches its sides at its extreme
+  // points, and a ring walking along a side it touches is not simple (Monaco's
+  // gave no sea at all). The sea is clipped to the extent itself below.
+  const double margin = 1.0;
+  const Border border{extent.lo.x - margin, extent.lo.y - margin, extent.hi.x + margin, extent.hi.y + margin};
   Poly box;
-  bgx::to_ring(Ring{{border.x0, border.y0}, {border.x1, border.y0}, {border.x1, border.y1}, {border.x0, border.y1}}, box.outer());
+  bgx::to_ring(Ring{{extent.lo.x, extent.lo.y}, {extent.hi.x, extent.lo.y}, {extent.hi.x, extent.hi.y}, {extent.lo.x, extent.hi.y}},
+               box.outer());
   bg::correct(box);
 
   Multi islands, water;
@@ -183,6 +189,21 @@ std::vector<Polygon> make_sea(const std::vector<Line>& lines, const Box& extent)
   if (islands.empty()) out = std::move(clipped);
   else bg::difference(clipped, islands, out);
   return bgx::from_bg(out);
+}
+
+long cut_sea(Ground& g, const std::vector<Polygon>& sea) {
+  if (g.flat() || sea.empty()) return 0;
+  const Multi water = bgx::to_bg(sea);
+  long lowered = 0;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      float& z = g.heights[std::size_t(j) * g.nx + i];
+      if (z <= 0) continue;
+      if (!bg::within(bgx::Pt(g.x0 + i * g.spacing, g.y0 + j * g.spacing), water)) continue;
+      z = 0;
+      ++lowered;
+    }
+  return lowered;
 }
 
 }  // namespace merian

@@ -156,6 +156,17 @@ Result<Prepared> prepare(const TilerOptions& opt) {
     p.landmark_tier = std::count_if(p.buildings.begin(), p.buildings.end(),
                                     [](const Building& b) { return !b.landmark_tier.empty() && !b.footprint.empty(); });
   }
+  // the sea cuts the ground before anything stands on it: the sea of the ground
+  // stage (run.cpp: the same extent, every footprint and line)
+  if (!p.ground.flat() && !p.ground_lines.empty()) {
+    Box extent;
+    for (const auto& b : p.buildings)
+      for (const auto& poly : b.footprint)
+        for (const auto& v : poly.outer) extent.add(Vec3{v.x, v.y, 0});
+    for (const auto& l : p.ground_lines)
+      for (const auto& v : l.points) extent.add(Vec3{v.x, v.y, 0});
+    p.sea_nodes_lowered = cut_sea(p.ground, make_sea(p.ground_lines, extent));
+  }
   // after parts and landmarks: the footprints that will be built stand on
   // the lowest ground under them (docs/tile-format.md "Ground")
   if (!p.ground.flat())

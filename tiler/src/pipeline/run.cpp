@@ -554,7 +554,8 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
                         {"terrain_triangles", terrain_counts.triangles},
                         {"terrain_glb_bytes", terrain_counts.glb_bytes},
                         {"terrain_max_error", terrain_counts.max_error_leaves},
-                        {"terrain_skirt", terrain_counts.skirt}};
+                        {"terrain_skirt", terrain_counts.skirt},
+                        {"sea_nodes_lowered", P.sea_nodes_lowered}};
   }
   const std::string report_text = canonical_json(report);
   if (auto w = dir.value->write("report.json", report_text); !w.ok()) return fail(RunError::write, w.errors.front());
