@@ -18,6 +18,8 @@ layout(location = 7) in vec4 a_facade_wall;
 uniform mat4 u_model_view;   // tile → root frame → view, composed in double on the CPU
 uniform mat4 u_projection;
 
+const float GROUND_FEATURE_DEPTH_STEPS = 8.0;
+
 out vec3 v_normal;           // view space
 out float v_depth;           // linear view depth, metres
 flat out uint v_feature;
@@ -40,4 +42,10 @@ void main() {
   v_facade = a_facade;
   v_facade_wall = a_facade_wall;
   gl_Position = u_projection * p;
+  // Ground features (surface tags 3..8) lie 5 cm over the terrain they are draped
+  // on, less than one step of a 24-bit depth buffer beyond about 900 m (a step is
+  // d² 2^-24 / near): pulled 8 steps towards the eye in window depth, a polygon
+  // offset's "units" done here so that both runners do the same (docs/rendering.md
+  // "Ground features").
+  if (v_surface >= 3u) gl_Position.z -= GROUND_FEATURE_DEPTH_STEPS * (2.0 / 16777216.0) * gl_Position.w;
 }
