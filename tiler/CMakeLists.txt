@@ -101,6 +101,8 @@ add_library(merian_tiler_core STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/ground_rules_default.cpp
   src/model/ground_features.cpp
   src/model/ground_sea.cpp
+  src/model/trees.cpp
+  src/model/tree_prototypes.cpp
   src/derive/edges.cpp
   src/tiles/partition.cpp
   src/tiles/shard_grid.cpp
@@ -110,6 +112,7 @@ add_library(merian_tiler_core STATIC
   src/pipeline/build_generalized_tile.cpp
   src/pipeline/build_ground_tile.cpp
   src/pipeline/build_terrain.cpp
+  src/pipeline/build_tree_tile.cpp
   src/pipeline/report.cpp
   src/pipeline/output_dir.cpp
   src/pipeline/output_guard.cpp

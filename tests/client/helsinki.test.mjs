@@ -25,7 +25,7 @@ test('every Helsinki tile parses and is consistent', { skip }, async () => {
   assert.ok(content.length > 0, 'tileset has content tiles');
   let empty = 0, generalized = 0;
   let features = 0, vertices = 0, triangles = 0, lines = 0, bytes = 0;
-  let groundTiles = 0, groundRows = 0;
+  let groundTiles = 0, groundRows = 0, treeTiles = 0, trees = 0;
   const sources = new Set();
   const t0 = performance.now();
   for (const tile of content) {
@@ -45,6 +45,16 @@ test('every Helsinki tile parses and is consistent', { skip }, async () => {
         assert.match(b, /^ground:(street|rail|pedestrian|water|green|wood)$/, `${tile.contentUri}: row ${i}`);
         assert.match(c.propertyTable.properties.source_id[i], /^((way|relation)\/\d+|coastline)$/, `${tile.contentUri}: row ${i}`);
       }
+      continue;
+    }
+    if (tile.contentUri.startsWith('tiles/trees/')) {
+      // tree tiles (docs/tile-format.md "Trees"): one row per instance, every instance drawn
+      treeTiles++;
+      trees += c.propertyTable.count;
+      for (const b of c.propertyTable.properties.building) assert.match(b, /^tree:(conifer|broadleaf|shrub)$/, `${tile.contentUri}: row`);
+      assert.equal(new Set(c.featureIds).size, c.propertyTable.count, `${tile.contentUri}: instances drawn vs rows`);
+      assert.ok(c.shadowVolume && c.shadowVolume.indices.length > 0, `${tile.contentUri}: no shadow volume`);
+      assert.ok(c.nprEdges, `${tile.contentUri}: no edge records`);
       continue;
     }
     assert.ok(c.featureCount > 0, `${tile.contentUri}: no features`);
@@ -101,6 +111,13 @@ test('every Helsinki tile parses and is consistent', { skip }, async () => {
   }
   assert.equal(sources.size, features);
   assert.ok(groundTiles > 0 && groundRows > 0, 'Helsinki has ground tiles');
+  if (existsSync(report)) {
+    const rep = JSON.parse(readFileSync(report, 'utf8'));
+    assert.equal(trees, rep.trees.drawn, 'tree instances = report trees.drawn');
+    assert.equal(rep.trees.drawn, rep.trees.planted, 'every planted tree is drawn');
+    assert.equal(treeTiles, rep.trees.tiles);
+  }
+  console.log(`# helsinki trees: ${treeTiles} tiles, ${trees} trees`);
   assert.ok(generalized > 0, 'inner tiles carry generalized levels (the default)');
   console.log(`# helsinki ground: ${groundTiles} tiles, ${groundRows} rows`);
   console.log(`# helsinki: ${content.length} tiles (${generalized} generalized), ${features} features, ${vertices} vertices, ${triangles} triangles, ${lines} outline lines, ${empty} features without geometry, ${(bytes / 1e6).toFixed(2)} MB, parsed in ${ms.toFixed(0)} ms`);

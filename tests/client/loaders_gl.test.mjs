@@ -66,6 +66,23 @@ test('loaders.gl reads feature ids, surface tags and properties of every Helsink
     assert.ok(ours.ok, ours.error);
     const c = ours.value;
     const gltf = await loaders.parse(arrayBufferOf(buf), loaders.GLTFLoader, documentedOptions(c.json));
+    if (uri.startsWith('tiles/trees/')) {
+      // tree tiles (docs/tile-format.md "Trees"): loaders.gl gives the prototypes and the
+      // nodes' EXT_mesh_gpu_instancing; their vertices times the instances are merian's
+      let n = 0;
+      for (const node of gltf.json.nodes) {
+        const inst = node.extensions?.EXT_mesh_gpu_instancing;
+        assert.ok(inst, `${uri}: node without EXT_mesh_gpu_instancing`);
+        n += (gltf.json.meshes[node.mesh].primitives[0].attributes.POSITION.value.length / 3) * c.json.accessors[inst.attributes.TRANSLATION].count;
+      }
+      assert.equal(n, c.vertexCount, `${uri}: prototype vertices × instances`);
+      const table = gltf.json.extensions.EXT_structural_metadata.propertyTables[0];
+      for (const [key, col] of Object.entries(table.properties)) {
+        assert.deepEqual(Array.from(col.data), c.propertyTable.properties[key], `${uri}: column ${key}`);
+      }
+      vertices += c.vertexCount;
+      continue;
+    }
     const attrs = gltf.json.meshes[0].primitives[0].attributes;
     assert.ok(attrs._FEATURE_ID_0, `${uri}: loaders.gl has _FEATURE_ID_0 (${Object.keys(attrs)})`);
     assert.equal(attrs._FEATURE_ID_0.value.length, c.vertexCount, `${uri}: vertex count`);

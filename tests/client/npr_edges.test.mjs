@@ -27,8 +27,10 @@ function glbs(root, out = []) {
 
 test('Helsinki tiles: edges are decoded triangle edges with the faces\' normals', { skip, timeout: 120000 }, async () => {
   const draco = await draco3d.createDecoderModule();
-  // building tiles (leaves and generalized levels); ground tiles (tiles/ground/) are not solids
-  const files = glbs(path.join(dir, 'tiles')).filter((f) => !f.includes(`${path.sep}ground${path.sep}`));
+  // building tiles (leaves and generalized levels); ground tiles (tiles/ground/) are not solids, tree
+  // tiles (tiles/trees/) are prototypes (tests/client/trees.test.mjs)
+  const files = glbs(path.join(dir, 'tiles')).filter((f) => !f.includes(`${path.sep}ground${path.sep}`) &&
+    !path.relative(dir, f).startsWith(`tiles${path.sep}trees${path.sep}`));
   assert.ok(files.length > 0);
   // A spread of tiles, not all (the test must stay quick on 2 cores).
   const sample = files.filter((_, i) => i % Math.max(1, Math.floor(files.length / 6)) === 0);

@@ -75,9 +75,12 @@ test('Helsinki tiles carry closed shadow volumes', { skip }, async () => {
     const c = g.value;
     // generalized inner tiles (a `members` column) carry volumes too, closed like the
     // leaves'; the report's counts are the leaves' buildings
-    const leaf = !('members' in c.propertyTable.properties);
+    // tree tiles (docs/tile-format.md "Trees"): one volume over every instance of their
+    // prototypes (one mesh each); their trees are no buildings of the report's counts
+    const trees = uri.startsWith('tiles/trees/');
+    const leaf = !trees && !('members' in c.propertyTable.properties);
     if (leaf) buildings += c.propertyTable.count;
-    assert.equal(c.json.meshes.length, 1, `${uri}: the volume has no mesh of its own`);
+    assert.equal(c.json.meshes.length, trees ? c.json.nodes.length : 1, `${uri}: the volume has no mesh of its own`);
     const sv = c.shadowVolume;
     if (!sv) return;
     assert.deepEqual(c.json.meshes[0].primitives[0].extensions.MERIAN_shadow_volume, { version: 2 });

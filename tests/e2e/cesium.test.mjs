@@ -96,7 +96,11 @@ async function checkTileset(name, { expectTiles }) {
     assert.ok(result.tilesLoaded, `tiles loaded within the time limit (${result.frames} frames)`);
     assert.ok(result.loaded.length >= expectTiles, `${result.loaded.length} tiles loaded, expected ≥ ${expectTiles}`);
     assert.ok(result.samples.length > 0, 'some tile became visible');
+    let treeSamples = 0;
     for (const s of result.samples) {
+      // tree tiles (docs/tile-format.md "Trees"): instanced prototypes (EXT_mesh_gpu_instancing),
+      // one row per instance, building "tree:<kind>"
+      if (s.url.includes('/tiles/trees/')) treeSamples += 1, assert.match(String(s.building), /^tree:/, `${s.url}: tree row`);
       for (const key of ['source_id', 'name', 'height', 'min_height', 'levels', 'building', 'roof_shape', 'fallbacks']) {
         assert.ok(s.ids.includes(key), `${s.url}: property ${key} in ${s.ids}`);
       }
@@ -105,7 +109,10 @@ async function checkTileset(name, { expectTiles }) {
       if (String(s.building).startsWith('ground:')) assert.equal(s.height, 0, `${s.url}: ground row height`);
       else assert.ok(Number.isFinite(s.height) && s.height > 0, `${s.url}: height ${s.height}`);
     }
-    assert.ok(result.samples.some((s) => !String(s.building).startsWith('ground:')), `a building tile became visible: ${result.samples.map((s) => s.url)}`);
+    assert.ok(result.samples.some((s) => !String(s.building).startsWith('ground:') && !s.url.includes('/tiles/trees/')),
+      `a building tile became visible: ${result.samples.map((s) => s.url)}`);
+    // CesiumJS reads EXT_mesh_gpu_instancing: Helsinki's tree tiles load without a failure
+    if (name === 'helsinki') assert.ok(result.loaded.some((u) => u.includes('/tiles/trees/')), `CesiumJS loaded a tree tile (${treeSamples} among the samples)`);
     const hit = await pickSomething(page);
     assert.ok(hit, 'a pick on the canvas hits a building feature');
     assert.ok(typeof hit.props.source_id === 'string' && hit.props.source_id.length > 0, JSON.stringify(hit.props));

@@ -25,5 +25,8 @@ export const REFERENCE_VIEWS = [
   // façade close-ups: the architectural look, and the default style's sketch
   { name: 'facades-architectural-street', style: 'architectural', camera: FACADE_CAMERA, width: 480, height: 360 },
   { name: 'facades-sketch-street', style: 'default', camera: FACADE_CAMERA, width: 480, height: 360 },
+  // trees (docs/tile-format.md "Trees"): the instanced prototypes of the park north of the
+  // centre, in tones with edges and their shadow volumes, among the buildings
+  { name: 'trees-park', style: 'shadows', camera: { lon: 24.947, lat: 60.1704, height: 250, heading: 0, pitch: -35, fov: 50 }, width: 480, height: 360 },
   { name: 'two-tone-south', style: 'two-tone', camera: { lon: 24.9455, lat: 60.1775, height: 600, heading: 185, pitch: -50, fov: 50 }, width: 480, height: 360 },
 ];

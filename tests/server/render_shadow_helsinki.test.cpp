@@ -149,13 +149,15 @@ TEST_F(HelsinkiShadows, IoUForSunElevations) {
 }
 
 // From 700 m up, looking over the whole extract to the horizon: a depth step is
-// metres wide at the far end. Measured 0.940 (0.319 with volumes to infinity, 0.904
-// with per-face near-cap offsets); far away a shadow is a few pixels wide, so its
-// borders weigh more.
+// metres wide at the far end. Measured 0.940 for the buildings alone (0.319 with
+// volumes to infinity, 0.904 with per-face near-cap offsets); far away a shadow is a
+// few pixels wide, so its borders weigh more. With Helsinki's 734 trees casting too
+// (docs/tile-format.md "Trees"), whose shadows are one to three pixels wide here:
+// measured 0.915.
 TEST_F(HelsinkiShadows, FarAwayOverview) {
   const FrameCamera cam = camera(24.9445, 60.1605, 700, 10, -35, 320, 200);
   const Shot s = shoot("overview", cam, sun_dir(290, 25));
-  EXPECT_GE(s.iou, 0.92);
+  EXPECT_GE(s.iou, 0.905);
   EXPECT_LT(s.rendered, s.truth * 1.05);  // no false shadow streaks
 }
 

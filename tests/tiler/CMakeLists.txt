@@ -4,6 +4,14 @@ target_compile_definitions(merian_tiles_io_test PRIVATE MERIAN_TEST_DATA="${CMAK
 merian_target(merian_tiles_io_test)
 gtest_discover_tests(merian_tiles_io_test)
 
+add_executable(merian_trees_test trees.test.cpp run_helpers.cpp metadata_conformance.cpp test_meshes.cpp)
+target_link_libraries(merian_trees_test PRIVATE merian_tiles_io merian_tiler_core GTest::gtest_main)
+target_compile_definitions(merian_trees_test PRIVATE
+  MERIAN_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../data"
+  MERIAN_TILER_BIN="$<TARGET_FILE:merian-tiler>")
+merian_target(merian_trees_test)
+gtest_discover_tests(merian_trees_test)
+
 add_executable(merian_ground_test ground.test.cpp)
 target_link_libraries(merian_ground_test PRIVATE merian_tiles_io merian_tiler_core GTest::gtest_main)
 target_compile_definitions(merian_ground_test PRIVATE MERIAN_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../data")

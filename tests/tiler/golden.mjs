@@ -6,6 +6,7 @@
 // a change did to the tiles. tests/tiler/golden.test.mjs compares;
 // `node scripts/update-golden.mjs` regenerates them (CONTRIBUTING.md).
 import { spawnSync } from 'node:child_process';
+import { createHash } from 'node:crypto';
 import { existsSync, mkdtempSync, readFileSync, readdirSync, rmSync, statSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -31,6 +32,8 @@ export const goldenCases = [
   ['empty.geojson', []],
   ['ground_features.osm', []],
   ['ground_features.osm', ['--no-ground']],
+  // tree nodes, rows sharing nodes, a clipped row, a wood with a building, scrub (docs/tile-format.md "Trees")
+  ['trees.osm', []],
 ];
 
 // The file name is the command line's flags: "--lod1" → "lod1", "--a b" → "a=b",
@@ -64,6 +67,16 @@ function files(dir, under = '') {
   return out;
 }
 
+// The object with every array of numbers replaced by {count, sha256} of its canonical text.
+function digestArrays(v) {
+  if (Array.isArray(v) && v.length > 16 && v.every((x) => typeof x === 'number')) {
+    return { count: v.length, sha256: createHash('sha256').update(JSON.stringify(v)).digest('hex') };
+  }
+  if (Array.isArray(v)) return v.map(digestArrays);
+  if (v && typeof v === 'object') return Object.fromEntries(Object.entries(v).map(([k, x]) => [k, digestArrays(x)]));
+  return v;
+}
+
 function run(args) {
   const r = spawnSync(tilerBin, args, { encoding: 'utf8', maxBuffer: 1 << 28 });
   if (r.status !== 0) throw new Error(`merian-tiler ${args.join(' ')}: exit ${r.status}: ${r.stderr}`);
@@ -81,7 +94,13 @@ export function renderCase([input, flags]) {
     delete report.timings_ms;  // wall-clock
     delete report.input.files;  // paths of this checkout
     const tiles = {};
-    for (const f of files(dir).filter((f) => f.endsWith('.glb'))) tiles[f] = JSON.parse(run(['inspect', path.join(dir, f)]));
+    for (const f of files(dir).filter((f) => f.endsWith('.glb'))) {
+      const t = JSON.parse(run(['inspect', path.join(dir, f)]));
+      // tree tiles (docs/tile-format.md "Trees"): every instance expanded is megabytes of
+      // copies of three prototypes; kept as counts and a digest of each array instead
+      if (f.startsWith('tiles/trees/')) t.primitives = digestArrays(t.primitives), t.shadow_volume = digestArrays(t.shadow_volume);
+      tiles[f] = t;
+    }
     const tileset = JSON.parse(readFileSync(path.join(dir, 'tileset.json'), 'utf8'));
     return canonical({ command: ['merian-tiler', input, ...flags], report, tiles, tileset });
   } finally {

@@ -95,6 +95,11 @@ ReadBack read_back(const std::string& dir) {
       ++r.ground_tiles;
       continue;
     }
+    // tree tiles (docs/tile-format.md "Trees") hold instanced prototypes, not buildings
+    if (rel.rfind("tiles/trees/", 0) == 0) {
+      ++r.tree_tiles;
+      continue;
+    }
     auto t = read_glb_file(dir + "/" + rel);
     if (!t.ok()) {
       r.errors.push_back(t.errors.front());

@@ -25,6 +25,7 @@ struct ReadBack {
   nlohmann::json tileset, report;
   std::vector<std::string> tiles;           // relative paths of .glb files (building and ground tiles)
   std::size_t ground_tiles = 0;             // of them under tiles/ground/: metadata checked, no building rows
+  std::size_t tree_tiles = 0;               // of them under tiles/trees/: metadata checked, no building rows
   std::map<std::string, Feature> features;  // by source_id
   std::size_t duplicate_ids = 0;
   std::size_t triangles = 0, outline_pairs = 0;

@@ -71,6 +71,12 @@ test('the ground\'s squares are split among the shards and merged back whole', {
   const ground = leafUris(one).filter((u) => u.startsWith('tiles/ground/'));
   assert.deepEqual(leafUris(merged).filter((u) => u.startsWith('tiles/ground/')), ground);
   for (const uri of ground) assert.ok(readFileSync(path.join(merged, uri)).equals(readFileSync(path.join(one, uri))), uri);
+  // the trees likewise: every share plants the whole input's, draws its squares; merge sums them
+  assert.ok(a.trees.drawn > 0);
+  for (const key of ['drawn', 'tiles', 'glb_bytes', 'planted']) assert.equal(m.trees[key], a.trees[key], `trees.${key}`);
+  const trees = leafUris(one).filter((u) => u.startsWith('tiles/trees/'));
+  assert.deepEqual(leafUris(merged).filter((u) => u.startsWith('tiles/trees/')), trees);
+  for (const uri of trees) assert.ok(readFileSync(path.join(merged, uri)).equals(readFileSync(path.join(one, uri))), uri);
 });
 
 // The shard count for which the buildings west and east of the border fall in different shards.

@@ -35,11 +35,11 @@ export function leafUris(dir) {
 }
 
 // The source ids of the buildings in the leaf tiles (merian-tiler inspect), sorted;
-// the ground's features (tiles/ground/) are not buildings.
+// the ground's features (tiles/ground/) and the trees (tiles/trees/) are not buildings.
 export function leafBuildings(dir) {
   const ids = [];
   for (const uri of leafUris(dir)) {
-    if (uri.startsWith('tiles/ground/')) continue;
+    if (uri.startsWith('tiles/ground/') || uri.startsWith('tiles/trees/')) continue;
     const r = tileOk(['inspect', path.join(dir, uri)]);
     ids.push(...JSON.parse(r.stdout).properties.properties.source_id);
   }

@@ -112,9 +112,11 @@ TEST_F(Helsinki, EveryBuildingObjectIsAFeatureOrIncomplete) {
   EXPECT_EQ(c["buildings_in"], in.size());
   EXPECT_EQ(c["buildings_out"], out.size());
   EXPECT_EQ(c["incomplete"], incomplete.size());
-  EXPECT_EQ(c["tiles"], b.tiles.size() - b.ground_tiles);
+  EXPECT_EQ(c["tiles"], b.tiles.size() - b.ground_tiles - b.tree_tiles);
   EXPECT_GT(b.ground_tiles, 0u);
   EXPECT_EQ(b.report["ground"]["tiles"], b.ground_tiles);
+  EXPECT_GT(b.tree_tiles, 0u);  // trees by default (docs/tile-format.md "Trees")
+  EXPECT_EQ(b.report["trees"]["tiles"], b.tree_tiles);
   EXPECT_EQ(c["triangles"], b.triangles);
   EXPECT_EQ(c["outline_edges"], b.outline_pairs);
 }
@@ -264,6 +266,7 @@ TEST_F(Helsinki, SurfaceTagsMatchTheFaces) {
   std::size_t count[3] = {0, 0, 0};
   for (const auto& rel : back_->tiles) {
     if (rel.rfind("tiles/ground/", 0) == 0) continue;  // ground classes: tests/tiler/ground.test.cpp
+    if (rel.rfind("tiles/trees/", 0) == 0) continue;   // instanced prototypes: tests/tiler/trees.test.cpp
     auto t = read_glb_file(*dir_ + "/" + rel);
     ASSERT_TRUE(t.ok()) << t.errors.front();
     const auto& fids = t.value->gltf["meshes"][0]["primitives"][0]["extensions"]["EXT_mesh_features"]["featureIds"];

@@ -18,6 +18,9 @@
 using namespace merian;
 
 namespace {
+
+// Ground squares and tree tiles (docs/tile-format.md "Ground features", "Trees") hold no buildings.
+bool not_buildings(const std::string& uri) { return uri.rfind("tiles/ground/", 0) == 0 || uri.rfind("tiles/trees/", 0) == 0; }
 const std::string data = MERIAN_TEST_DATA "/tiler/";
 }
 
@@ -111,11 +114,11 @@ TEST(Landmarks, CellOfLandmarksOnlyKeepsThemAtEveryLevel) {
       return;
     }
     for (const auto& k : t["children"])
-      if (k.contains("content") && k["content"]["uri"].get<std::string>().rfind("tiles/ground/", 0) != 0) below(k, ids);
+      if (k.contains("content") && !not_buildings(k["content"]["uri"].get<std::string>())) below(k, ids);
   };
   int landmark_only = 0;
   std::function<void(const json&, double)> visit = [&](const json& t, double parent_error) {
-    if (!t.contains("content") || t["content"]["uri"].get<std::string>().rfind("tiles/ground/", 0) == 0) return;
+    if (!t.contains("content") || not_buildings(t["content"]["uri"].get<std::string>())) return;
     const double e = t["geometricError"].get<double>();
     EXPECT_LE(e, parent_error);
     if (!t.contains("children")) return;

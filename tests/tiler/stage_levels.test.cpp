@@ -89,10 +89,12 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
-// The ground subtree (docs/tile-format.md "Ground features"): refine ADD over flat ground tiles, no buildings.
+// The ground and tree subtrees (docs/tile-format.md "Ground features", "Trees"): refine ADD over
+// flat ground tiles or tree tiles, no buildings.
 bool ground_subtree(const json& t) {
-  return !t.contains("content") && t.contains("children") && !t["children"].empty() && t["children"][0].contains("content") &&
-         t["children"][0]["content"]["uri"].get<std::string>().rfind("tiles/ground/", 0) == 0;
+  if (t.contains("content") || !t.contains("children") || t["children"].empty() || !t["children"][0].contains("content")) return false;
+  const std::string uri = t["children"][0]["content"]["uri"].get<std::string>();
+  return uri.rfind("tiles/ground/", 0) == 0 || uri.rfind("tiles/trees/", 0) == 0;
 }
 
 // source ids with geometry below a tile (its leaves), and the tile's depicted members

@@ -11,6 +11,7 @@ import { bufferViewBytes, readAccessor } from './buffers.js';
 import { deriveNprEdges } from './npr_edges.js';
 import { deriveShadowVolume } from './shadow_volume.js';
 import { deriveFacades, parseEntrances } from './facades.js';
+import { instancingNodes, readInstances, expandInstances, concatParts } from './instancing.js';
 
 export { bufferViewBytes };
 
@@ -163,60 +164,22 @@ function parseGlbUnsafe(buffer, options, name) {
   if (!json.asset || typeof json.asset.version !== 'string' || !json.asset.version.startsWith('2.')) {
     return fail(`${name}: asset.version missing or not 2.x`);
   }
-  const supported = new Set(['KHR_draco_mesh_compression', 'EXT_mesh_features', 'EXT_structural_metadata', 'CESIUM_primitive_outline']);
+  const supported = new Set(['KHR_draco_mesh_compression', 'EXT_mesh_features', 'EXT_structural_metadata', 'CESIUM_primitive_outline',
+    'EXT_mesh_gpu_instancing']);
   for (const ext of json.extensionsRequired || []) {
     if (!supported.has(ext)) return fail(`${name}: required extension ${ext} is not supported`);
   }
+  const instanced = instancingNodes(json);
+  if (instanced.length) return parseInstanced(json, bin, instanced, options, name, warnings);
   const mesh = json.meshes && json.meshes[0];
   if (!mesh || !Array.isArray(mesh.primitives) || mesh.primitives.length === 0) return fail(`${name}: no mesh with a primitive`);
   const drawn = json.meshes.reduce((n, m) => n + (m.primitives || []).length, 0);
   if (drawn > 1) warnings.push(`${name}: only the first primitive of the first mesh is read`);
   const prim = mesh.primitives[0];
   const what = `${name} mesh 0 primitive 0`;
-  if ((prim.mode ?? 4) !== 4) return fail(`${what}: mode ${prim.mode}, expected 4 (triangles)`);
-  const attrs = prim.attributes || {};
-  if (attrs.POSITION === undefined) return fail(`${what}: no POSITION attribute`);
-  const posAcc = json.accessors && json.accessors[attrs.POSITION];
-  if (!posAcc) return fail(`${what}: POSITION accessor ${attrs.POSITION} does not exist`);
-  // glTF 2.0 §5.1.1 requires POSITION min/max; CesiumJS fails tiles without them.
-  if (!Array.isArray(posAcc.min) || !Array.isArray(posAcc.max)) warnings.push(`${what}: POSITION accessor has no min/max (required by glTF 2.0)`);
-
-  // Surface tags: the EXT_mesh_features set labelled "surface" (docs/tile-format.md
-  // "Surface tags"), read with the other attributes.
-  const surfaceSet = findSurfaceSet(prim, what);
-  if (!surfaceSet.ok) return surfaceSet;
-  const surfaceAttr = surfaceSet.value && surfaceSet.value.attribute;
-  const semantics = surfaceAttr ? { ...ATTRIBUTE_COMPONENTS, [surfaceAttr]: 1 } : ATTRIBUTE_COMPONENTS;
-  const geometry = readPrimitiveGeometry(json, bin, prim, semantics, options, what);
-  if (!geometry.ok) return geometry;
-  const { data, indices, vertexCount } = geometry.value;
-  let surfaces = null;
-  if (surfaceAttr) {
-    const tags = data[surfaceAttr];
-    if (!tags) return fail(`${what}: the "surface" feature id set names ${surfaceAttr}, which the primitive lacks`);
-    const count = surfaceSet.value.count;
-    surfaces = new Uint8Array(tags.length);
-    for (let i = 0; i < tags.length; i++) {
-      const v = tags[i];
-      if (!(Number.isInteger(v) && v >= 0 && v < count)) {
-        return fail(`${what}: ${surfaceAttr} (surface) value ${v} at vertex ${i} is not below its featureCount ${count}`);
-      }
-      surfaces[i] = v;
-    }
-  }
-
-  // CESIUM_primitive_outline: line pairs indexing the decoded vertices.
-  let outlineIndices = null;
-  const outline = prim.extensions && prim.extensions.CESIUM_primitive_outline;
-  if (outline) {
-    const arr = readAccessor(json, bin, outline.indices, `${what} CESIUM_primitive_outline`);
-    if (!arr.ok) return arr;
-    if (arr.value.length % 2 !== 0) return fail(`${what} CESIUM_primitive_outline: ${arr.value.length} indices is not a multiple of 2`);
-    outlineIndices = Uint32Array.from(arr.value);
-    for (let i = 0; i < outlineIndices.length; i++) {
-      if (outlineIndices[i] >= vertexCount) return fail(`${what} CESIUM_primitive_outline: index ${outlineIndices[i]} ≥ vertex count ${vertexCount}`);
-    }
-  }
+  const read = readTrianglePrimitive(json, bin, prim, options, what, warnings);
+  if (!read.ok) return read;
+  const { data, indices, vertexCount, surfaces, outlineIndices } = read.value;
 
   // EXT_mesh_features: feature count and the property table it points to.
   let featureCount = 0;
@@ -230,6 +193,13 @@ function parseGlbUnsafe(buffer, options, name) {
     if (fid.propertyTable !== undefined) tableIndex = fid.propertyTable;
   }
 
+  return finishTile(json, bin, name, prim, what, { data, indices, vertexCount, surfaces, outlineIndices }, features, featureCount, tableIndex, warnings);
+}
+
+// The property table, feature ids, edge records and shadow volume of a tile's
+// (merged) primitive: the parse's value.
+function finishTile(json, bin, name, prim, what, geometry, features, featureCount, tableIndex, warnings) {
+  const { data, indices, vertexCount, surfaces, outlineIndices, instanced = false } = geometry;
   let propertyTable = null;
   if (tableIndex !== null) {
     const table = decodePropertyTable(json, bin, tableIndex, name);
@@ -275,7 +245,8 @@ function parseGlbUnsafe(buffer, options, name) {
 
   // façade parameters (docs/tile-format.md "Façades"), derived from the primitive and
   // the rows' levels and source ids
-  const facades = data.NORMAL && data._FEATURE_ID_0 && vertexCount
+  // (the buildings' walls: an instanced prototype, a tree's trunk, has none)
+  const facades = !instanced && data.NORMAL && data._FEATURE_ID_0 && vertexCount
     ? deriveFacades({ positions: data.POSITION, normals: data.NORMAL, featureIds: data._FEATURE_ID_0, surfaces, indices,
       levels: Array.from(propertyTable?.properties?.levels ?? []), sourceIds: propertyTable?.properties?.source_id ?? [],
       doors: Array.from(propertyTable?.properties?.entrances ?? [], parseEntrances) })
@@ -297,6 +268,89 @@ function parseGlbUnsafe(buffer, options, name) {
     propertyTable,
     bounds: computeBounds(data.POSITION),
   }, warnings);
+}
+
+// One triangle primitive: its geometry, surface tags and outline.
+// Result<{data, indices, vertexCount, surfaces, outlineIndices}> (warnings pushed to `warnings`).
+function readTrianglePrimitive(json, bin, prim, options, what, warnings) {
+  if ((prim.mode ?? 4) !== 4) return fail(`${what}: mode ${prim.mode}, expected 4 (triangles)`);
+  const attrs = prim.attributes || {};
+  if (attrs.POSITION === undefined) return fail(`${what}: no POSITION attribute`);
+  const posAcc = json.accessors && json.accessors[attrs.POSITION];
+  if (!posAcc) return fail(`${what}: POSITION accessor ${attrs.POSITION} does not exist`);
+  // glTF 2.0 §5.1.1 requires POSITION min/max; CesiumJS fails tiles without them.
+  if (!Array.isArray(posAcc.min) || !Array.isArray(posAcc.max)) warnings.push(`${what}: POSITION accessor has no min/max (required by glTF 2.0)`);
+
+  // Surface tags: the EXT_mesh_features set labelled "surface" (docs/tile-format.md
+  // "Surface tags"), read with the other attributes.
+  const surfaceSet = findSurfaceSet(prim, what);
+  if (!surfaceSet.ok) return surfaceSet;
+  const surfaceAttr = surfaceSet.value && surfaceSet.value.attribute;
+  const semantics = surfaceAttr ? { ...ATTRIBUTE_COMPONENTS, [surfaceAttr]: 1 } : ATTRIBUTE_COMPONENTS;
+  const geometry = readPrimitiveGeometry(json, bin, prim, semantics, options, what);
+  if (!geometry.ok) return geometry;
+  const { data, indices, vertexCount } = geometry.value;
+  let surfaces = null;
+  if (surfaceAttr) {
+    const tags = data[surfaceAttr];
+    if (!tags) return fail(`${what}: the "surface" feature id set names ${surfaceAttr}, which the primitive lacks`);
+    const count = surfaceSet.value.count;
+    surfaces = new Uint8Array(tags.length);
+    for (let i = 0; i < tags.length; i++) {
+      const v = tags[i];
+      if (!(Number.isInteger(v) && v >= 0 && v < count)) {
+        return fail(`${what}: ${surfaceAttr} (surface) value ${v} at vertex ${i} is not below its featureCount ${count}`);
+      }
+      surfaces[i] = v;
+    }
+  }
+
+  // CESIUM_primitive_outline: line pairs indexing the decoded vertices.
+  let outlineIndices = null;
+  const outline = prim.extensions && prim.extensions.CESIUM_primitive_outline;
+  if (outline) {
+    const arr = readAccessor(json, bin, outline.indices, `${what} CESIUM_primitive_outline`);
+    if (!arr.ok) return arr;
+    if (arr.value.length % 2 !== 0) return fail(`${what} CESIUM_primitive_outline: ${arr.value.length} indices is not a multiple of 2`);
+    outlineIndices = Uint32Array.from(arr.value);
+    for (let i = 0; i < outlineIndices.length; i++) {
+      if (outlineIndices[i] >= vertexCount) return fail(`${what} CESIUM_primitive_outline: index ${outlineIndices[i]} ≥ vertex count ${vertexCount}`);
+    }
+  }
+
+  return ok({ data, indices, vertexCount, surfaces, outlineIndices });
+}
+
+// A tree tile (docs/tile-format.md "Trees"): every instancing node's primitive
+// expanded per instance (instancing.js), merged into one drawn like a building tile.
+function parseInstanced(json, bin, instanced, options, name, warnings) {
+  const parts = [];
+  let featureCount = 0;
+  let tableIndex = null;
+  let first = null;
+  for (const entry of instanced) {
+    const prim = json.meshes?.[entry.mesh]?.primitives?.[0];
+    const what = `${name} mesh ${entry.mesh} primitive 0`;
+    if (!prim) return fail(`${what}: missing (node ${entry.node} instances it)`);
+    first = first || prim;
+    const read = readTrianglePrimitive(json, bin, prim, options, what, warnings);
+    if (!read.ok) return read;
+    const g = read.value;
+    if (!g.data.NORMAL) return fail(`${what}: an instanced primitive needs NORMAL`);
+    const inst = readInstances(json, bin, entry, `${name} node ${entry.node}`);
+    if (!inst.ok) return inst;
+    const set = entry.features?.featureIds?.[0];
+    if (!set || !Number.isInteger(set.featureCount)) return fail(`${name} node ${entry.node}: EXT_instance_features featureIds[0].featureCount missing`);
+    featureCount += set.featureCount;
+    if (set.propertyTable !== undefined) tableIndex = set.propertyTable;
+    parts.push(expandInstances({ positions: g.data.POSITION, normals: g.data.NORMAL, surfaces: g.surfaces, indices: g.indices,
+      outline: g.outlineIndices }, inst.value));
+  }
+  const m = concatParts(parts);
+  const data = { POSITION: m.positions, NORMAL: m.normals, _FEATURE_ID_0: m.featureIds };
+  return finishTile(json, bin, name, first, `${name} instanced meshes`,
+    { data, indices: m.indices, vertexCount: m.vertexCount, surfaces: m.surfaces, outlineIndices: m.outline, instanced: true },
+    {}, featureCount, tableIndex, warnings);
 }
 
 // MERIAN_shadow_volume on the primitive (docs/tile-format.md "Shadow volumes"): the

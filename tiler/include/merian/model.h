@@ -68,13 +68,22 @@ struct SourceArea {
   std::string cls;
   std::vector<LonLatRing> outers;
   std::vector<LonLatRing> inners;
+  // Trees are scattered in natural=wood, landuse=forest and natural=scrub areas
+  // (src/model/trees.cpp): `kind` is that tag ("natural=wood"), "" for any
+  // other area; `leaf_type` the area's leaf_type tag, "" if none.
+  std::string kind;
+  std::string leaf_type;
 };
 
-// A tree of the input: natural=tree nodes and the nodes of tree_row ways.
+// A tree of the input: natural=tree nodes and the nodes of tree_row ways
+// (a node that is both is one tree, the node's).
 struct SourceTree {
-  std::string source_id;  // "node/123"
+  std::string source_id;  // "node/123", or "way/7/3" for the 3rd node of tree row way/7
   LonLat at;
-  std::string height;     // the `height` tag as given, "" if none
+  std::string height;     // the `height` tag as given (the row's for a row), "" if none
+  std::string leaf_type;  // leaf_type tag ("needleleaved", "broadleaved"), "" if none
+  std::string genus;      // genus tag ("Pinus", ...), "" if none
+  bool row = false;       // a tree_row node
 };
 
 struct SourceData {
@@ -84,6 +93,7 @@ struct SourceData {
   std::vector<SourceTree> trees;
   std::vector<Incomplete> incomplete;         // buildings only (report: buildings_in counts them)
   std::vector<Incomplete> ground_incomplete;  // ground areas that cannot be assembled
+  std::vector<Incomplete> tree_incomplete;    // tree rows with nodes missing from the extract
   std::vector<std::string> inputs;  // paths read, for the report
 };
 

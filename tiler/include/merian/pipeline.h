@@ -107,6 +107,12 @@ struct GroundOptions {
   double lift = 0.05;             // m above the ground plane (drawn over it, under every wall)
   double max_segment_error = 0.1; // m: round joins of street areas approximate the circle this closely
 };
+struct TreeOptions {
+  bool enabled = true;            // --no-trees: no tree tiles
+  double density = 100;           // trees per hectare scattered in wood, forest and scrub areas
+  int max_per_area = 5000;        // at most this many in one area: a larger one is scattered sparser
+  double tile_size = 500;         // m, side of a tree tile (the ground's grid)
+};
 struct TerrainOptions {
   double error = 0.5;  // m: the leaves' vertical error bound; it doubles per level up
   int cells = 64;      // grid cells per tile side (a power of two)
@@ -141,6 +147,7 @@ struct TilerOptions {
   EncodeOptions encode;
   GeneralizeOptions generalize;
   GroundOptions ground;
+  TreeOptions trees;
   ShardOptions shard;  // --shard i/N: this process tiles part N's share i (src/tiles/shard_grid.cpp)
   int threads = 0;  // 0: one per CPU
   static TilerOptions defaults() { return {}; }
@@ -630,6 +637,87 @@ struct GroundTileOut {
 // node without content (refine ADD) over the ground tiles; a root without
 // children gets a geometric error so that clients refine into it.
 void add_ground(nlohmann::json& tileset, const std::vector<GroundTileOut>& tiles, const TileNode& root);
+
+// ---- trees (src/model/trees.cpp, tree_prototypes.cpp, src/pipeline/build_tree_tile.cpp)
+// Vegetation as instanced prototypes (docs/tile-format.md "Trees"; Döllner &
+// Buchholz: a few shapes varied in height, crown and orientation by a seed).
+
+enum class TreeKind : uint8_t { conifer = 0, broadleaf = 1, shrub = 2 };
+constexpr int kTreeKinds = 3;
+const char* tree_kind_name(TreeKind k);  // "conifer", "broadleaf", "shrub"
+// One tree to draw, in the root frame.
+struct Tree {
+  std::string source_id;  // "node/1", "way/7/3" (row node), "way/9/t12" (scattered in way/9)
+  Vec3 at;                // where the trunk meets the ground (z: ground_height)
+  double height = 0;      // m, the `height` tag or seeded by kind
+  double crown = 0;       // m, crown diameter, seeded
+  double yaw = 0;         // radians about the vertical, seeded
+  TreeKind kind = TreeKind::broadleaf;
+  enum Source : uint8_t { node = 0, row = 1, area = 2 } source = node;
+};
+struct TreeStats {
+  long nodes = 0, rows = 0, scattered = 0;  // planted by source
+  long areas = 0;                 // areas scattered in
+  long sparser = 0;               // areas scattered sparser than the density (max_per_area)
+  long in_footprint = 0;          // scattered points left out under a building's footprint
+  Counters invalid_tags;          // `height` tags that do not parse (the tree gets a seeded height)
+};
+// The trees of the input: every SourceTree, plus a jittered grid in every
+// area with a SourceArea::kind (density per hectare, seeded by the area's id,
+// the grid widened until at most max_per_area fall inside), outside every
+// building footprint; each on the ground. Sorted by source id.
+std::vector<Tree> plant_trees(const SourceData& src, const Frame& frame, const Ground& ground,
+                              const std::vector<Building>& buildings, const TreeOptions& opt, TreeStats& stats);
+// splitmix64's finaliser (shard_grid.cpp): a fixed 64-bit mix, the one hash of
+// stable seeds (shard shares, trees).
+uint64_t splitmix64(uint64_t z);
+// A tree's stable 64-bit seed: splitmix64 over the FNV-1a hash of its source id
+// (the same id gives the same tree on every machine and in every run).
+uint64_t tree_seed(const std::string& source_id);
+// The prototype of a kind (tree_prototypes.cpp): a closed low-poly solid of
+// unit height and unit crown diameter in the glTF frame (y up, the trunk's
+// foot at the origin), flat normals, feature id 0, surfaces wall (trunk) and
+// roof (crown).
+const Mesh& tree_prototype(TreeKind k);
+
+// One tree tile: the trees whose foot lies in the grid square.
+struct TreeTile {
+  int x = 0, y = 0;                 // grid cell
+  double x0 = 0, y0 = 0, size = 0;  // the square in the root frame
+  std::vector<uint32_t> trees;      // indices into the tree list, in its order
+};
+// The grid of `tile_size` squares anchored at `origin` (the ground's grid)
+// with the trees standing in each; squares without trees are left out.
+std::vector<TreeTile> tree_grid(const std::vector<Tree>& trees, const Vec2& origin, double tile_size);
+std::string tree_tile_uri(const TreeTile& t);  // tiles/trees/<x>/<y>.glb
+// What write_tree_glb encodes: per kind used, the prototype with its edges
+// and shadow volume derived, and its instances in the tile frame (glTF y up).
+struct TreeInstances {
+  TileContent prototype;             // feature id 0 for every vertex; one dummy row
+  std::vector<float> translations;   // xyz per instance, tile frame
+  std::vector<float> rotations;      // xyzw quaternion per instance
+  std::vector<float> scales;         // xyz per instance
+  std::vector<uint16_t> rows;        // per instance: its row in the tile's property table
+};
+struct TreeTileContent {
+  std::vector<TreeInstances> kinds;  // kinds with instances, in TreeKind order
+  std::vector<Tree> rows;            // the property table: one row per tree (source id, height, building "tree:<kind>")
+};
+struct BuiltTreeTile {
+  TreeTileContent content;
+  Vec3 centre;        // tile frame origin in the root frame
+  Mat4 frame{};       // tile frame → ECEF
+  Box bounds;         // root frame
+  Box frame_bounds;   // in the tile frame
+};
+// The square's trees sorted by source id, each prototype's instances moved
+// into the tile frame (the foot exactly, as to_tile_frame moves a vertex).
+BuiltTreeTile build_tree_tile(const TreeTile& tile, const std::vector<Tree>& trees, const Frame& frame, const TilerOptions& opt);
+// One .glb (gltf_writer.cpp): a Draco mesh per prototype with its outline,
+// MERIAN_npr_edges and MERIAN_shadow_volume, drawn by a node with
+// EXT_mesh_gpu_instancing (TRANSLATION, ROTATION, SCALE, _FEATURE_ID_0) and
+// EXT_instance_features over a property table of class "building" (building = "tree:<kind>").
+Result<std::vector<uint8_t>> write_tree_glb(const TreeTileContent& content, const EncodeOptions& opt);
 
 // ---- 12 report (src/pipeline/report.cpp) -----------------------------------
 

@@ -54,6 +54,10 @@ struct Prepared {
   std::vector<uint32_t> orphans;
   std::size_t shard_cells = 0;  // --shard: the grid cells of this share that hold buildings
   std::string share_digest;     // --shard: what the share's tiles are made from (manifest.h share_digest)
+  // the trees of the whole input (plant_trees, before --shard kept its share), sorted by source id
+  std::vector<Tree> trees;
+  TreeStats tree_stats;
+  double trees_ms = 0;
 };
 Result<Prepared> prepare(const TilerOptions& opt);
 

@@ -110,6 +110,12 @@ const std::vector<Opt>& table() {
        [](CliArgs& a, const std::string&, const fs::path&) { a.tiler.ground.enabled = false; return std::string(); }},
       {"Ground", "ground-tile-size", 0, "M", "side of a ground tile",
        num(50, 100000, &O::ground, &GroundOptions::tile_size), dflt(&O::ground, &GroundOptions::tile_size)},
+      {"Trees", "no-trees", 0, nullptr, "no trees (natural=tree nodes, tree rows, trees scattered in wood, forest and scrub)",
+       [](CliArgs& a, const std::string&, const fs::path&) { a.tiler.trees.enabled = false; return std::string(); }},
+      {"Trees", "tree-density", 0, "N", "trees per hectare scattered in wood, forest and scrub areas (0: none scattered)",
+       num(0, 10000, &O::trees, &TreeOptions::density), dflt(&O::trees, &TreeOptions::density)},
+      {"Trees", "max-trees-per-area", 0, "N", "at most this many trees in one area: a larger area is scattered sparser",
+       num(1, 1000000, &O::trees, &TreeOptions::max_per_area), dflt(&O::trees, &TreeOptions::max_per_area)},
       {"Batch", "shard", 0, "I/N",
        "tile share I of N (0 <= I < N): the buildings whose centroid lies in the Web Mercator zoom-16 cells "
        "assigned to I, on a tile tree anchored on that grid; `merian-tiler merge` joins the N outputs "

@@ -19,7 +19,10 @@
 // Ground areas (config/ground.json "areas": closed ways and multipolygons)
 // go to SourceData::areas, those that cannot be assembled to
 // ground_incomplete; natural=tree nodes and the nodes of natural=tree_row
-// ways to SourceData::trees.
+// ways to SourceData::trees (a row's node that is a natural=tree node too
+// is that one tree; a node shared by two rows, one tree), the kind of the
+// areas trees are scattered in (natural=wood, landuse=forest, natural=scrub)
+// to SourceArea::kind.
 #include <algorithm>
 #include <cstring>
 #include <fstream>
@@ -44,8 +47,22 @@ constexpr const char* kKeys[] = {"building", "building:part", "name", "height", 
                                  "roof:levels", "roof:shape", "roof:angle", "roof:direction",
                                  "roof:orientation", "roof:colour",
                                  // the landmark rule's keys (config/landmarks.json)
-                                 "historic", "tourism", "amenity", "wikidata", "heritage", "man_made"};
+                                 "historic", "tourism", "amenity", "wikidata", "heritage", "man_made",
+                                 // trees (src/model/trees.cpp)
+                                 "leaf_type"};
 
+// Areas trees are scattered in (src/model/trees.cpp), as "key=value".
+constexpr const char* kTreeAreas[][2] = {{"natural", "wood"}, {"landuse", "forest"}, {"natural", "scrub"}};
+
+std::string tree_area_kind(const osmium::TagList& tags) {
+  for (const auto& kv : kTreeAreas)
+    if (const char* v = tags.get_value_by_key(kv[0]); v && std::strcmp(v, kv[1]) == 0) return std::string(kv[0]) + "=" + kv[1];
+  return "";
+}
+std::string tag_or_empty(const osmium::TagList& tags, const char* key) {
+  const char* v = tags.get_value_by_key(key);
+  return v ? v : "";
+}
 // Street classes that bound blocks (Glander & Döllner's cells).
 constexpr const char* kStreets[] = {"motorway", "trunk", "primary", "secondary", "tertiary", "unclassified",
                                     "residential", "living_street", "pedestrian", "motorway_link", "trunk_link",
@@ -121,6 +138,7 @@ struct Relation {
   osmium::object_id_type id;
   bool part;
   std::string ground;  // ground class of a ground multipolygon, "" for buildings
+  std::string tree_kind;  // tree_area_kind of a ground multipolygon
   Tags tags;
   std::vector<std::pair<osmium::object_id_type, bool>> members;  // way id, inner?
 };
@@ -134,6 +152,9 @@ class Pass : public osmium::handler::Handler {
   // every way's node ids: way id → [begin, end) in refs
   std::unordered_map<osmium::object_id_type, std::pair<uint32_t, uint32_t>> ways;
   std::vector<osmium::object_id_type> refs;
+  // nodes already planted: natural=tree nodes and tree_row nodes (files are
+  // sorted nodes first, so a row sees every tree node before it)
+  std::unordered_set<osmium::object_id_type> planted;
 
   // entrance=* nodes (not "no"): the doors of the buildings whose outline holds them
   std::unordered_map<osmium::object_id_type, LonLat> entrances;
@@ -143,8 +164,10 @@ class Pass : public osmium::handler::Handler {
       entrances.emplace(n.id(), LonLat{n.location().lon(), n.location().lat()});
     const char* natural = n.tags().get_value_by_key("natural");
     if (!natural || std::strcmp(natural, "tree") != 0 || !n.location().valid()) return;
-    const char* h = n.tags().get_value_by_key("height");
-    out_.trees.push_back({"node/" + std::to_string(n.id()), {n.location().lon(), n.location().lat()}, h ? h : ""});
+    planted.insert(n.id());
+    const auto& t = n.tags();
+    out_.trees.push_back({"node/" + std::to_string(n.id()), {n.location().lon(), n.location().lat()}, tag_or_empty(t, "height"),
+                          tag_or_empty(t, "leaf_type"), tag_or_empty(t, "genus"), false});
   }
 
   void way(const osmium::Way& w) {
@@ -194,7 +217,7 @@ class Pass : public osmium::handler::Handler {
       return;
     }
     if (std::string cls = area_class(w.tags()); !cls.empty()) {
-      SourceArea a{id, std::move(cls), {}, {}};
+      SourceArea a{id, std::move(cls), {}, {}, tree_area_kind(w.tags()), tag_or_empty(w.tags(), "leaf_type")};
       LonLatRing ring;
       for (const auto& n : w.nodes()) {
         if (!n.location().valid()) {
@@ -213,14 +236,21 @@ class Pass : public osmium::handler::Handler {
     }
     const char* natural = w.tags().get_value_by_key("natural");
     if (natural && std::strcmp(natural, "tree_row") == 0) {
-      // every node of a tree row is a tree (the row's id and the node's place in it)
-      const char* h = w.tags().get_value_by_key("height");
-      std::size_t k = 0;
+      // every node of a tree row is a tree (the row's id and the node's place in
+      // it), once: a node tagged natural=tree itself, or already in another row, is planted
+      std::size_t k = 0, missing = 0;
+      const auto& t = w.tags();
       for (const auto& n : w.nodes()) {
         ++k;
-        if (!n.location().valid()) continue;
-        out_.trees.push_back({id + "/" + std::to_string(k), {n.location().lon(), n.location().lat()}, h ? h : ""});
+        if (!n.location().valid()) {
+          ++missing;
+          continue;
+        }
+        if (!planted.insert(n.ref()).second) continue;
+        out_.trees.push_back({id + "/" + std::to_string(k), {n.location().lon(), n.location().lat()}, tag_or_empty(t, "height"),
+                              tag_or_empty(t, "leaf_type"), tag_or_empty(t, "genus"), true});
       }
+      if (missing) out_.tree_incomplete.push_back({id, std::to_string(missing) + " of " + std::to_string(k) + " row nodes missing from the extract"});
     }
   }
 
@@ -230,7 +260,7 @@ class Pass : public osmium::handler::Handler {
     if (!type || std::strcmp(type, "multipolygon") != 0) return;
     std::string ground;
     if (!is_building(r.tags(), part) && (ground = area_class(r.tags())).empty()) return;
-    Relation rel{r.id(), part, std::move(ground), copy_tags(r.tags()), {}};
+    Relation rel{r.id(), part, std::move(ground), tree_area_kind(r.tags()), copy_tags(r.tags()), {}};
     for (const auto& m : r.members())
       if (m.type() == osmium::item_type::way) rel.members.emplace_back(m.ref(), std::strcmp(m.role(), "inner") == 0);
     relations.push_back(std::move(rel));
@@ -370,7 +400,8 @@ Result<SourceData> read_osm(const std::string& path) {
         continue;
       }
       if (!rel.ground.empty()) {
-        out.areas.push_back({id, rel.ground, std::move(b.outers), std::move(b.inners)});
+        const std::string* leaf = rel.tags.find("leaf_type");
+        out.areas.push_back({id, rel.ground, std::move(b.outers), std::move(b.inners), rel.tree_kind, leaf ? *leaf : ""});
         continue;
       }
       b.source_id = id;

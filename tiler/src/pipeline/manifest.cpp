@@ -250,7 +250,7 @@ std::string share_objects_digest(const SourceData& src, const TilerOptions& opt)
     for (const auto& r : a.outers) box.add(r);
     for (const auto& r : a.outers) all.add(r);
     if (!whole && !near_share(box, margin, opt.shard)) continue;
-    h.add(std::string("area")), h.add(a.source_id), h.add(a.cls);
+    h.add(std::string("area")), h.add(a.source_id), h.add(a.cls), h.add(a.kind), h.add(a.leaf_type);
     add_rings(h, a.outers), add_rings(h, a.inners);
   }
   for (const auto& t : src.trees) {
@@ -258,8 +258,9 @@ std::string share_objects_digest(const SourceData& src, const TilerOptions& opt)
     box.add(t.at);
     if (!whole && !near_share(box, margin, opt.shard)) continue;
     h.add(std::string("tree")), h.add(t.source_id), h.add(t.at.lon), h.add(t.at.lat), h.add(t.height);
+    h.add(t.leaf_type), h.add(t.genus), h.add(t.row ? 1.0 : 0.0);
   }
-  for (const auto* list : {&src.incomplete, &src.ground_incomplete}) {
+  for (const auto* list : {&src.incomplete, &src.ground_incomplete, &src.tree_incomplete}) {
     h.add(std::string("refused"));
     for (const auto& i : *list) h.add(i.id), h.add(i.reason);
   }

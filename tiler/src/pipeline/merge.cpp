@@ -213,6 +213,9 @@ json merged_report(const std::vector<Shard>& shards, double merge_ms) {
       // share 0 reports the ground's features (the whole input's); its squares are split among the shares
       if (r.contains("ground"))
         for (const char* key : {"tiles", "glb_bytes", "triangles"}) out["ground"][key] = out["ground"][key].get<uint64_t>() + r["ground"][key].get<uint64_t>();
+      // the trees are planted from the whole input in every share; its squares are split among them
+      if (r.contains("trees"))
+        for (const char* key : {"drawn", "tiles", "glb_bytes"}) out["trees"][key] = out["trees"][key].get<uint64_t>() + r["trees"][key].get<uint64_t>();
     }
     for (const auto& inc : r.value("incomplete", json::array())) incomplete.push_back(inc);
     const double ms = r.value("timings_ms", json::object()).value("total", 0.0);
@@ -220,6 +223,10 @@ json merged_report(const std::vector<Shard>& shards, double merge_ms) {
     const json& sh = r["shard"];
     listed.push_back({{"dir", shards[i].dir}, {"index", sh["index"]}, {"cells", sh["cells"]}, {"empty", sh["empty"]},
                       {"buildings_out", r["counts"]["buildings_out"]}, {"tiles", r["counts"]["tiles"]}, {"total_ms", ms}});
+  }
+  if (out.contains("trees")) {
+    const auto drawn = out["trees"]["drawn"].get<uint64_t>();
+    out["trees"]["bytes_per_tree"] = drawn ? static_cast<double>(out["trees"]["glb_bytes"].get<uint64_t>()) / static_cast<double>(drawn) : 0.0;
   }
   if (out.contains("generalization")) out["generalization"]["pixels_per_tile"] = shards.front().report["generalization"]["pixels_per_tile"];
   std::sort(incomplete.begin(), incomplete.end(), [](const json& a, const json& b) {

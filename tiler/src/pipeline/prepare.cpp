@@ -85,6 +85,7 @@ Result<Prepared> prepare(const TilerOptions& opt) {
     std::move(d.areas.begin(), d.areas.end(), std::back_inserter(src.areas));
     std::move(d.trees.begin(), d.trees.end(), std::back_inserter(src.trees));
     std::move(d.ground_incomplete.begin(), d.ground_incomplete.end(), std::back_inserter(src.ground_incomplete));
+    std::move(d.tree_incomplete.begin(), d.tree_incomplete.end(), std::back_inserter(src.tree_incomplete));
     src.inputs.insert(src.inputs.end(), d.inputs.begin(), d.inputs.end());
   }
   std::stable_sort(src.buildings.begin(), src.buildings.end(),
@@ -180,6 +181,13 @@ Result<Prepared> prepare(const TilerOptions& opt) {
   for (const auto& b : p.buildings)
     for (const auto& poly : b.footprint)
       for (const auto& v : poly.outer) p.extent.add(Vec3{v.x, v.y, 0});
+  p.repair_ms += ms_since(t);
+  // the trees of the whole input, kept out of every building's footprint (of
+  // every share: --shard runs keep only theirs next)
+  t = Clock::now();
+  if (opt.trees.enabled) p.trees = plant_trees(p.source, p.frame, p.ground, p.buildings, opt.trees, p.tree_stats);
+  p.trees_ms = ms_since(t);
+  t = Clock::now();
   if (opt.shard.enabled()) {
     keep_share(p, opt.shard, tags_of);
     p.share_digest = share_digest(share_objects, opt, p);

@@ -96,6 +96,9 @@ nlohmann::json options_record(const TilerOptions& o) {
           {"ground",
            {{"enabled", o.ground.enabled}, {"tile_size", o.ground.tile_size}, {"lift", o.ground.lift},
             {"max_segment_error", o.ground.max_segment_error}}},
+          {"trees",
+           {{"enabled", o.trees.enabled}, {"density", o.trees.density}, {"max_per_area", o.trees.max_per_area},
+            {"tile_size", o.trees.tile_size}}},
           {"shards", o.shard.count}};
 }
 

@@ -153,7 +153,7 @@ struct GroundRun {
   std::vector<Incomplete> incomplete;
   std::vector<GroundTile> tiles;
   std::vector<LeafOut> outs;
-  std::size_t features = 0, trees = 0, glb_bytes = 0, triangles = 0;
+  std::size_t features = 0, glb_bytes = 0, triangles = 0;
   Counters by_class;
 };
 
@@ -161,7 +161,6 @@ template <class ClockFor>
 GroundRun build_ground(Prepared& P, const TilerOptions& opt, ClockFor clock_for) {
   GroundRun g;
   g.incomplete = P.source.ground_incomplete;
-  g.trees = P.source.trees.size();
   // the extent: the buildings (of the whole input, so that every --shard
   // share draws the same grid) and every line (the sea is closed along its border)
   Box extent = P.extent;
@@ -203,7 +202,63 @@ json ground_report(const GroundRun& g, std::size_t tiles, bool whole_input) {
   for (const auto& [k, n] : g.stats.invalid.items) invalid[k] = n;
   return {{"features", g.features}, {"from_lines", g.stats.lines}, {"from_areas", g.stats.areas}, {"sea", g.stats.sea},
           {"width_tag", g.stats.width_tag}, {"classes", classes}, {"left_out", invalid}, {"incomplete", incomplete},
-          {"tiles", tiles}, {"glb_bytes", g.glb_bytes}, {"triangles", g.triangles}, {"trees_in", g.trees}};
+          {"tiles", tiles}, {"glb_bytes", g.glb_bytes}, {"triangles", g.triangles}};
+}
+
+// The trees of a run (docs/tile-format.md "Trees"): planted from the whole
+// input, then one tile per grid square with trees (a --shard run keeps the
+// squares of its share, as for the ground), written to `dir`.
+struct TreeRun {
+  TreeStats stats;
+  std::size_t planted = 0, drawn = 0, glb_bytes = 0;
+  std::vector<GroundTileOut> tiles;  // as the tileset takes them
+  Box bounds;
+  std::vector<Incomplete> incomplete;
+};
+
+Result<TreeRun> write_trees(const Prepared& P, const TilerOptions& opt, OutputDir& dir) {
+  TreeRun r;
+  const std::vector<Tree>& trees = P.trees;
+  r.stats = P.tree_stats;
+  r.planted = trees.size();
+  r.incomplete = P.source.tree_incomplete;
+  std::sort(r.incomplete.begin(), r.incomplete.end(), [](const Incomplete& a, const Incomplete& b) { return a.id < b.id; });
+  // the buildings' grid origin, so that every share draws the same squares
+  const Vec2 origin = P.extent.empty() ? Vec2{} : Vec2{P.extent.lo.x, P.extent.lo.y};
+  for (const TreeTile& t : tree_grid(trees, origin, opt.trees.tile_size)) {
+    const Vec2 c{t.x0 + t.size / 2, t.y0 + t.size / 2};
+    if (opt.shard.enabled() && shard_of(shard_cell_of(P.frame, c), opt.shard.count) != opt.shard.index) continue;
+    BuiltTreeTile b = build_tree_tile(t, trees, P.frame, opt);
+    auto glb = write_tree_glb(b.content, opt.encode);
+    if (!glb.ok()) return Result<TreeRun>::failure(tree_tile_uri(t) + ": " + glb.errors.front());
+    if (auto w = dir.write(tree_tile_uri(t), glb.value->data(), glb.value->size()); !w.ok())
+      return Result<TreeRun>::failure(w.errors.front());
+    r.drawn += t.trees.size(), r.glb_bytes += glb.value->size();
+    r.bounds.add(b.bounds);
+    r.tiles.push_back({tree_tile_uri(t), b.bounds, b.centre, b.frame, b.frame_bounds});
+  }
+  return Result<TreeRun>::success(std::move(r));
+}
+
+// A --shard share other than 0 reports its squares alone (as the ground does): the
+// planted trees are the whole input's, share 0 reports them once, merge sums the squares.
+json tree_report(const TreeRun& r, bool whole_input) {
+  const double per_tree = r.drawn ? static_cast<double>(r.glb_bytes) / static_cast<double>(r.drawn) : 0.0;
+  if (!whole_input) return {{"drawn", r.drawn}, {"tiles", r.tiles.size()}, {"glb_bytes", r.glb_bytes}, {"bytes_per_tree", per_tree}};
+  json incomplete = json::array(), invalid = json::object();
+  for (const auto& i : r.incomplete) incomplete.push_back({{"id", i.id}, {"reason", i.reason}});
+  for (const auto& [k, n] : r.stats.invalid_tags.items) invalid[k] = n;
+  return {{"planted", r.planted},
+          {"by_source", {{"nodes", r.stats.nodes}, {"rows", r.stats.rows}, {"scattered", r.stats.scattered}}},
+          {"areas", r.stats.areas},
+          {"areas_sparser", r.stats.sparser},
+          {"left_out_in_footprint", r.stats.in_footprint},
+          {"invalid_tags", invalid},
+          {"incomplete", incomplete},
+          {"drawn", r.drawn},
+          {"tiles", r.tiles.size()},
+          {"glb_bytes", r.glb_bytes},
+          {"bytes_per_tree", per_tree}};
 }
 
 // Terrain errors and bounds bottom-up: a node's error never below a child's
@@ -485,9 +540,20 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
                                                : "no buildings with geometry: the tileset is empty");
   finish_bounds(P.root);
   finish_errors(P.root);
+  // ---- trees (docs/tile-format.md "Trees")
+  const auto ttrees = Clock::now();
+  TreeRun trees;
+  if (opt.trees.enabled) {
+    auto tr = write_trees(P, opt, *dir.value);
+    if (!tr.ok()) return fail(RunError::write, tr.errors.front());
+    trees = std::move(*tr.value);
+  }
+  const double trees_ms = ms_since(ttrees);
   P.root.bounds.add(ground_bounds);
+  P.root.bounds.add(trees.bounds);
   json tileset = make_tileset(P.root, P.frame, "merian-tiler " MERIAN_VERSION);
   if (!ground_tiles.empty()) add_ground(tileset, ground_tiles, P.root);
+  if (!trees.tiles.empty()) add_ground(tileset, trees.tiles, P.root);
   TerrainNode terrain = terrain_tree(P.ground, opt.terrain);
   TerrainCounts terrain_counts;
   double terrain_ms = 0;
@@ -522,6 +588,7 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   timings["levels_wall"] = inner_wall;
   timings["tile"] = tile_ms;
   timings["ground"] = ground_ms;
+  if (opt.trees.enabled) timings["trees"] = P.trees_ms + trees_ms;
   timings["total"] = ms_since(t_start);
   if (terrain.size > 0) timings["terrain"] = terrain_ms;
   json report = make_report(opt, P.source.inputs, P.frame, counts, fallbacks, incomplete, P.invalid_tags, timings);
@@ -531,8 +598,9 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
   for (uint32_t b = 0; b < buildings.size(); ++b)
     if (!placed[b]) without_geometry.push_back(b);
   report["counts"]["buildings_with_geometry"] = with_geometry;
-  if (opt.ground.enabled)
-    report["ground"] = ground_report(ground, ground_tiles.size(), !opt.shard.enabled() || opt.shard.index == 0);
+  const bool whole_input = !opt.shard.enabled() || opt.shard.index == 0;
+  if (opt.ground.enabled) report["ground"] = ground_report(ground, ground_tiles.size(), whole_input);
+  if (opt.trees.enabled) report["trees"] = tree_report(trees, whole_input);
   if (opt.shard.enabled()) report["shard"] = shard_report(opt, P.shard_cells, leaves.empty());
   // the work bounds (roof_skeleton_bounded) give the same roofs on any
   // machine; only the wall-clock guard against a hang does not

@@ -270,26 +270,23 @@ json schema(bool with_members, bool with_entrances) {
   return j;
 }
 
-}  // namespace
-
-int position_bits_for(double extent, double error) {
-  for (int bits = 10; bits <= 20; ++bits)
-    if (extent / ((1 << bits) - 1) <= 2 * error) return bits;
-  return 20;
-}
-
-Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions& opt) {
+// One triangle primitive of `c` (Draco geometry, the outline remapped onto the
+// decoded vertices, MERIAN_npr_edges and MERIAN_shadow_volume markers), its
+// bufferViews, bytes and accessors appended; `table_set`: the feature id set
+// over the property table (instanced prototypes take their ids per instance).
+Result<json> encode_primitive(const TileContent& c, const EncodeOptions& opt, bool table_set, json& views, std::vector<uint8_t>& bin,
+                              json& accessors) {
   const Mesh& m = c.mesh;
   const std::size_t nv = m.vertex_count();
-  if (nv == 0 || m.indices.empty()) return Result<std::vector<uint8_t>>::failure("tile has no triangles");
-  if (c.features.size() > 65535) return Result<std::vector<uint8_t>>::failure("more than 65535 features in a tile");
+  if (nv == 0 || m.indices.empty()) return Result<json>::failure("tile has no triangles");
+  if (c.features.size() > 65535) return Result<json>::failure("more than 65535 features in a tile");
   // Surface tags (_FEATURE_ID_1: 0 ground, 1 wall, 2 roof, 3.. ground classes) when the model gave them.
   const bool has_surfaces = m.surfaces.size() == nv;
   bool ground_classes = false;
   if (has_surfaces)
     for (uint8_t s : m.surfaces) {
       if (s >= kSurfaceCount)
-        return Result<std::vector<uint8_t>>::failure("surface tag " + std::to_string(s) + " is not below " + std::to_string(kSurfaceCount));
+        return Result<json>::failure("surface tag " + std::to_string(s) + " is not below " + std::to_string(kSurfaceCount));
       ground_classes = ground_classes || s > static_cast<uint8_t>(Surface::roof);
     }
   // building tiles keep the three building surfaces; ground tiles count every class
@@ -359,14 +356,14 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   enc.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
   draco::EncoderBuffer eb;
   if (auto st = enc.EncodeMeshToBuffer(dm, &eb); !st.ok())
-    return Result<std::vector<uint8_t>>::failure(std::string("draco encode: ") + st.error_msg());
+    return Result<json>::failure(std::string("draco encode: ") + st.error_msg());
 
   // --- decode what we wrote, remap the outline onto the decoded vertices.
   draco::DecoderBuffer db;
   db.Init(eb.data(), eb.size());
   draco::Decoder dec;
   auto decoded = dec.DecodeMeshFromBuffer(&db);
-  if (!decoded.ok()) return Result<std::vector<uint8_t>>::failure("draco decode of own output failed");
+  if (!decoded.ok()) return Result<json>::failure("draco decode of own output failed");
   const draco::Mesh& out_mesh = *decoded.value();
   const Decoded d = decode_points(out_mesh, dm.attribute(pos_id)->unique_id(),
                                   dm.attribute(nrm_id)->unique_id(), dm.attribute(fid_id)->unique_id());
@@ -376,7 +373,7 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
             static_cast<float>((1u << bits) - 1) / qt.range()};
   std::vector<uint32_t> outline;
   const std::size_t failed = remap_outline(m, c.edges, d, grid, outline);
-  if (failed) return Result<std::vector<uint8_t>>::failure(std::to_string(failed) + " outline edges not found after Draco");
+  if (failed) return Result<json>::failure(std::to_string(failed) + " outline edges not found after Draco");
 
   const std::size_t np = d.fid.size();
   float dlo[3] = {1e30f, 1e30f, 1e30f}, dhi[3] = {-1e30f, -1e30f, -1e30f};
@@ -387,8 +384,6 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
     }
 
   // --- binary chunk and JSON.
-  std::vector<uint8_t> bin;
-  json views = json::array();
   const int draco_view = add_view(views, bin, eb.data(), eb.size());
   const bool short_idx = np <= 65535;
   const int idx_type = short_idx ? gltf_enum::component_u16 : gltf_enum::component_u32;
@@ -405,38 +400,23 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   }
   if (has_edges) views[outline_view]["target"] = gltf_enum::target_element_array_buffer;
 
-  json props = json::object();
-  const std::pair<const char*, std::string FeatureRow::*> strings[] = {
-      {"source_id", &FeatureRow::source_id}, {"name", &FeatureRow::name}, {"building", &FeatureRow::building},
-      {"roof_shape", &FeatureRow::roof_shape}, {"roof_colour", &FeatureRow::roof_colour}, {"fallbacks", &FeatureRow::fallbacks},
-      {"entrances", &FeatureRow::entrances}};
-  for (const auto& [key, field] : strings)
-    if (json p = string_property(views, bin, c.features, field); !p.is_null()) props[key] = std::move(p);
-  props["height"] = scalar_property<float>(views, bin, c.features, [](const FeatureRow& r) { return r.height; });
-  props["min_height"] = scalar_property<float>(views, bin, c.features, [](const FeatureRow& r) { return r.min_height; });
-  props["levels"] = scalar_property<int16_t>(views, bin, c.features, [](const FeatureRow& r) { return r.levels; });
-  if (generalized(c.features)) {
-    for (const auto& [key, field] : {std::pair{"members", &FeatureRow::members}, std::pair{"landmark", &FeatureRow::landmark}})
-      if (json p = string_property(views, bin, c.features, field); !p.is_null()) props[key] = std::move(p);
-    props["member_count"] = scalar_property<uint32_t>(views, bin, c.features, [](const FeatureRow& r) { return r.member_count; });
-  }
-  align(bin, 8);
-
   auto minmax = [](const float* a) { return json::array({a[0], a[1], a[2]}); };
-  json accessors = json::array({
+  const std::size_t base = accessors.size();
+  for (json a : json::array({
       {{"componentType", gltf_enum::component_f32}, {"count", np}, {"type", "VEC3"}, {"min", minmax(dlo)}, {"max", minmax(dhi)}},
       {{"componentType", gltf_enum::component_f32}, {"count", np}, {"type", "VEC3"}},
       // Generic Draco attributes: the accessor has the type Draco stores, as
       // KHR_draco_mesh_compression requires (CesiumJS sizes vertices by it).
       {{"componentType", gltf_enum::component_u16}, {"count", np}, {"type", "SCALAR"}},
       {{"componentType", idx_type}, {"count", d.tri.size()}, {"type", "SCALAR"}},
-  });
+  }))
+    accessors.push_back(std::move(a));
   if (has_edges)
     accessors.push_back({{"bufferView", outline_view}, {"componentType", idx_type}, {"count", outline.size()}, {"type", "SCALAR"}});
   // MERIAN_npr_edges: the outline accessor and a version; readers derive the records
   // from the decoded primitive (docs/tile-format.md "MERIAN_npr_edges").
-  json npr = {{"indices", 4}, {"version", 2}};
-  json attributes = {{"POSITION", 0}, {"NORMAL", 1}, {"_FEATURE_ID_0", 2}};
+  json npr = {{"indices", base + 4}, {"version", 2}};
+  json attributes = {{"POSITION", base}, {"NORMAL", base + 1}, {"_FEATURE_ID_0", base + 2}};
   json draco_attributes = {{"POSITION", dm.attribute(pos_id)->unique_id()},
                            {"NORMAL", dm.attribute(nrm_id)->unique_id()},
                            {"_FEATURE_ID_0", dm.attribute(fid_id)->unique_id()}};
@@ -446,7 +426,8 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   for (uint32_t f : m.feature_ids)
     if (f < has_vertex.size()) has_vertex[f] = 1;
   const auto drawn_features = std::count(has_vertex.begin(), has_vertex.end(), 1);
-  json feature_ids = json::array({{{"featureCount", drawn_features}, {"attribute", 0}, {"propertyTable", 0}}});
+  json feature_ids = json::array();
+  if (table_set) feature_ids.push_back({{"featureCount", drawn_features}, {"attribute", 0}, {"propertyTable", 0}});
   if (has_surfaces) {
     // docs/tile-format.md "Surface tags": the second feature id set, no property table.
     accessors.push_back({{"componentType", gltf_enum::component_u8}, {"count", np}, {"type", "SCALAR"}});
@@ -456,48 +437,67 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   }
   json extensions = {{"KHR_draco_mesh_compression", {{"bufferView", draco_view}, {"attributes", draco_attributes}}},
                      {"EXT_mesh_features", {{"featureIds", feature_ids}}}};
-  if (has_edges) extensions["CESIUM_primitive_outline"] = {{"indices", 4}}, extensions["MERIAN_npr_edges"] = npr;
+  if (has_edges) extensions["CESIUM_primitive_outline"] = {{"indices", base + 4}}, extensions["MERIAN_npr_edges"] = npr;
   json primitive = {
       {"attributes", attributes},
-      {"indices", 3},
+      {"indices", base + 3},
       {"material", 0},
       {"mode", gltf_enum::mode_triangles},
       {"extensions", extensions}};
-  json meshes = json::array({{{"primitives", json::array({primitive})}}});
-  json used = has_edges ? json::array({"CESIUM_primitive_outline", "EXT_mesh_features", "EXT_structural_metadata",
-                                      "KHR_draco_mesh_compression", "MERIAN_npr_edges"})
-                        : json::array({"EXT_mesh_features", "EXT_structural_metadata", "KHR_draco_mesh_compression"});
   // Shadow volumes: a marker only; readers derive the volume from this primitive's
   // decoded vertices and triangles (docs/tile-format.md "Shadow volumes").
-  if (!c.shadow.indices.empty()) {
-    meshes[0]["primitives"][0]["extensions"]["MERIAN_shadow_volume"] = {{"version", 2}};
-    used.push_back("MERIAN_shadow_volume");
+  if (!c.shadow.indices.empty()) primitive["extensions"]["MERIAN_shadow_volume"] = {{"version", 2}};
+  return Result<json>::success(std::move(primitive));
+}
+
+// The property table's columns of class "building" (schema()) for `rows`.
+json building_properties(json& views, std::vector<uint8_t>& bin, const std::vector<FeatureRow>& rows) {
+  json props = json::object();
+  const std::pair<const char*, std::string FeatureRow::*> strings[] = {
+      {"source_id", &FeatureRow::source_id}, {"name", &FeatureRow::name}, {"building", &FeatureRow::building},
+      {"roof_shape", &FeatureRow::roof_shape}, {"roof_colour", &FeatureRow::roof_colour}, {"fallbacks", &FeatureRow::fallbacks},
+      {"entrances", &FeatureRow::entrances}};
+  for (const auto& [key, field] : strings)
+    if (json p = string_property(views, bin, rows, field); !p.is_null()) props[key] = std::move(p);
+  props["height"] = scalar_property<float>(views, bin, rows, [](const FeatureRow& r) { return r.height; });
+  props["min_height"] = scalar_property<float>(views, bin, rows, [](const FeatureRow& r) { return r.min_height; });
+  props["levels"] = scalar_property<int16_t>(views, bin, rows, [](const FeatureRow& r) { return r.levels; });
+  if (generalized(rows)) {
+    for (const auto& [key, field] : {std::pair{"members", &FeatureRow::members}, std::pair{"landmark", &FeatureRow::landmark}})
+      if (json p = string_property(views, bin, rows, field); !p.is_null()) props[key] = std::move(p);
+    props["member_count"] = scalar_property<uint32_t>(views, bin, rows, [](const FeatureRow& r) { return r.member_count; });
   }
-  json gltf = {
-      {"asset", {{"version", "2.0"}, {"generator", "merian-tiler"}}},
-      {"scene", 0},
-      {"scenes", json::array({{{"nodes", json::array({0})}}})},
-      {"nodes", json::array({{{"mesh", 0}}})},
-      {"meshes", meshes},
-      {"materials", json::array({{{"pbrMetallicRoughness",
-                                   {{"baseColorFactor", json::array({1.0, 1.0, 1.0, 1.0})},
-                                    {"metallicFactor", 0.0},
-                                    {"roughnessFactor", 1.0}}},
-                                  {"doubleSided", false}}})},
-      {"accessors", accessors},
-      {"bufferViews", views},
-      {"buffers", json::array({{{"byteLength", bin.size()}}})},
-      {"extensionsUsed", used},
-      {"extensionsRequired", json::array({"KHR_draco_mesh_compression"})},
-      {"extensions",
-       {{"EXT_structural_metadata",
-         {{"schema", schema(generalized(c.features), std::any_of(c.features.begin(), c.features.end(), [](const FeatureRow& r) { return !r.entrances.empty(); }))},
-          {"propertyTables", json::array({{{"class", "building"}, {"count", c.features.size()}, {"properties", props}}})}}}}},
-  };
+  return props;
+}
+
+// extensionsUsed of a glTF with these primitives, sorted (the order does not matter to readers, but to the bytes).
+json used_extensions(const std::vector<const json*>& prims, std::initializer_list<const char*> more) {
+  std::vector<std::string> used{"EXT_mesh_features", "EXT_structural_metadata", "KHR_draco_mesh_compression"};
+  bool shadow = false;
+  for (const json* p : prims) {
+    if (p->at("extensions").contains("CESIUM_primitive_outline")) used.push_back("CESIUM_primitive_outline"), used.push_back("MERIAN_npr_edges");
+    shadow = shadow || p->at("extensions").contains("MERIAN_shadow_volume");
+  }
+  for (const char* m : more) used.push_back(m);
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  json out = json(used);
+  // after the others, as tiles have always listed it
+  if (shadow) out.push_back("MERIAN_shadow_volume");
+  return out;
+}
+
+json material() {
+  return json::array({{{"pbrMetallicRoughness",
+                        {{"baseColorFactor", json::array({1.0, 1.0, 1.0, 1.0})}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}},
+                       {"doubleSided", false}}});
+}
+
+// GLB container (glTF 2.0 §4.4): header, JSON chunk, BIN chunk.
+std::vector<uint8_t> glb_bytes(const json& gltf, const std::vector<uint8_t>& bin) {
   std::string text = gltf.dump();
   while (text.size() % 4) text.push_back(' ');
 
-  // GLB container (glTF 2.0 §4.4): header, JSON chunk, BIN chunk.
   std::vector<uint8_t> glb;
   auto u32 = [&](uint32_t v) {
     uint8_t b[4];
@@ -514,7 +514,125 @@ Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions
   u32(static_cast<uint32_t>(bin.size()));
   u32(0x004E4942);
   glb.insert(glb.end(), bin.begin(), bin.end());
-  return Result<std::vector<uint8_t>>::success(std::move(glb));
+  return glb;
+}
+
+}  // namespace
+
+int position_bits_for(double extent, double error) {
+  for (int bits = 10; bits <= 20; ++bits)
+    if (extent / ((1 << bits) - 1) <= 2 * error) return bits;
+  return 20;
+}
+
+Result<std::vector<uint8_t>> write_glb(const TileContent& c, const EncodeOptions& opt) {
+  if (c.features.size() > 65535) return Result<std::vector<uint8_t>>::failure("more than 65535 features in a tile");
+  std::vector<uint8_t> bin;
+  json views = json::array(), accessors = json::array();
+  auto prim = encode_primitive(c, opt, true, views, bin, accessors);
+  if (!prim.ok()) return Result<std::vector<uint8_t>>::failure(prim.errors.front());
+  const json primitive = std::move(*prim.value);
+  json props = building_properties(views, bin, c.features);
+  align(bin, 8);
+  json meshes = json::array({{{"primitives", json::array({primitive})}}});
+  json used = used_extensions({&primitive}, {});
+  json gltf = {
+      {"asset", {{"version", "2.0"}, {"generator", "merian-tiler"}}},
+      {"scene", 0},
+      {"scenes", json::array({{{"nodes", json::array({0})}}})},
+      {"nodes", json::array({{{"mesh", 0}}})},
+      {"meshes", meshes},
+      {"materials", material()},
+      {"accessors", accessors},
+      {"bufferViews", views},
+      {"buffers", json::array({{{"byteLength", bin.size()}}})},
+      {"extensionsUsed", used},
+      {"extensionsRequired", json::array({"KHR_draco_mesh_compression"})},
+      {"extensions",
+       {{"EXT_structural_metadata",
+         {{"schema", schema(generalized(c.features), std::any_of(c.features.begin(), c.features.end(),
+                                                                   [](const FeatureRow& r) { return !r.entrances.empty(); }))},
+          {"propertyTables", json::array({{{"class", "building"}, {"count", c.features.size()}, {"properties", props}}})}}}}},
+  };
+  return Result<std::vector<uint8_t>>::success(glb_bytes(gltf, bin));
+}
+
+// The property table's `kind` values (here, with the writer that puts them in tiles).
+const char* tree_kind_name(TreeKind k) {
+  static const char* names[kTreeKinds] = {"conifer", "broadleaf", "shrub"};
+  return names[static_cast<int>(k)];
+}
+
+// Tree tiles (docs/tile-format.md "Trees"): EXT_mesh_gpu_instancing is in
+// extensionsRequired as well as extensionsUsed, since a reader without it would
+// draw one tree at the tile's origin instead of all of them (KhronosGroup/glTF
+// issue 2402); EXT_instance_features only in extensionsUsed (without it the
+// trees are still drawn, not picked).
+Result<std::vector<uint8_t>> write_tree_glb(const TreeTileContent& t, const EncodeOptions& opt) {
+  using R = Result<std::vector<uint8_t>>;
+  if (t.rows.empty() || t.kinds.empty()) return R::failure("tree tile has no trees");
+  if (t.rows.size() > 65535) return R::failure("more than 65535 trees in a tile");
+  std::vector<uint8_t> bin;
+  json views = json::array(), accessors = json::array(), meshes = json::array(), nodes = json::array(), scene = json::array();
+  // the prototypes are unit-sized: their positions are as accurate as the tile's
+  // at the largest scale an instance gives them
+  double max_scale = 1;
+  for (const Tree& r : t.rows) max_scale = std::max({max_scale, r.height, r.crown});
+  EncodeOptions popt = opt;
+  popt.position_error = opt.position_error / max_scale;
+  std::vector<json> prims;
+  auto instance_attribute = [&](const void* data, std::size_t bytes, int component, const char* type, std::size_t count) {
+    const int v = add_view(views, bin, data, bytes);
+    accessors.push_back({{"bufferView", v}, {"componentType", component}, {"count", count}, {"type", type}});
+    return accessors.size() - 1;
+  };
+  for (const TreeInstances& k : t.kinds) {
+    const std::size_t n = k.rows.size();
+    if (k.translations.size() != 3 * n || k.rotations.size() != 4 * n || k.scales.size() != 3 * n)
+      return R::failure("tree instances: attributes of different lengths");
+    auto prim = encode_primitive(k.prototype, popt, false, views, bin, accessors);
+    if (!prim.ok()) return R::failure("tree prototype: " + prim.errors.front());
+    prims.push_back(std::move(*prim.value));
+    meshes.push_back({{"primitives", json::array({prims.back()})}});
+    json attributes = {
+        {"TRANSLATION", instance_attribute(k.translations.data(), 4 * k.translations.size(), gltf_enum::component_f32, "VEC3", n)},
+        {"ROTATION", instance_attribute(k.rotations.data(), 4 * k.rotations.size(), gltf_enum::component_f32, "VEC4", n)},
+        {"SCALE", instance_attribute(k.scales.data(), 4 * k.scales.size(), gltf_enum::component_f32, "VEC3", n)},
+        {"_FEATURE_ID_0", instance_attribute(k.rows.data(), 2 * n, gltf_enum::component_u16, "SCALAR", n)}};
+    scene.push_back(nodes.size());
+    nodes.push_back({{"mesh", meshes.size() - 1},
+                     {"extensions",
+                      {{"EXT_mesh_gpu_instancing", {{"attributes", attributes}}},
+                       {"EXT_instance_features",
+                        {{"featureIds", json::array({{{"featureCount", n}, {"attribute", 0}, {"propertyTable", 0}}})}}}}}});
+  }
+  // rows of class "building", as the ground's (building = "tree:<kind>", min_height 0):
+  // every style and client that reads buildings reads trees alike
+  std::vector<FeatureRow> rows(t.rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    rows[i].source_id = t.rows[i].source_id, rows[i].building = std::string("tree:") + tree_kind_name(t.rows[i].kind),
+    rows[i].height = float(t.rows[i].height);
+  json props = building_properties(views, bin, rows);
+  align(bin, 8);
+  std::vector<const json*> pp;
+  for (const json& p : prims) pp.push_back(&p);
+  json gltf = {
+      {"asset", {{"version", "2.0"}, {"generator", "merian-tiler"}}},
+      {"scene", 0},
+      {"scenes", json::array({{{"nodes", scene}}})},
+      {"nodes", nodes},
+      {"meshes", meshes},
+      {"materials", material()},
+      {"accessors", accessors},
+      {"bufferViews", views},
+      {"buffers", json::array({{{"byteLength", bin.size()}}})},
+      {"extensionsUsed", used_extensions(pp, {"EXT_instance_features", "EXT_mesh_gpu_instancing"})},
+      {"extensionsRequired", json::array({"EXT_mesh_gpu_instancing", "KHR_draco_mesh_compression"})},
+      {"extensions",
+       {{"EXT_structural_metadata",
+         {{"schema", schema(false, false)}, {"propertyTables", json::array({{{"class", "building"}, {"count", rows.size()}, {"properties", props}}})}}}}},
+  };
+  return R::success(glb_bytes(gltf, bin));
 }
 
 }  // namespace merian

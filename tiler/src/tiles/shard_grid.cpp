@@ -22,14 +22,6 @@ constexpr double kEquator = 40075016.685578488;
 // Tile coordinates stay in 32 bits: levels below a cell are capped here.
 constexpr int kMaxLevel = 30;
 
-// splitmix64's finaliser (Steele, Lea & Flood 2014, "Fast splittable
-// pseudorandom number generators"): every bit of the cell moves the share.
-uint64_t mix64(uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
 
 // Tile (x, y south) of the unit point at `level`.
 long tile_coord(double unit, int level) { return static_cast<long>(std::floor(std::ldexp(unit, level))); }
@@ -91,6 +83,15 @@ struct Anchored {
 
 }  // namespace
 
+// splitmix64's finaliser (Steele, Lea & Flood 2014, "Fast splittable
+// pseudorandom number generators"): every bit of the input moves the output.
+uint64_t splitmix64(uint64_t z) {
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
 Vec2 mercator_unit(double lon, double lat) {
   // Web Mercator stops at ±85.0511°, where the map is square
   const double phi = std::clamp(lat, -85.05112878, 85.05112878) * kPi / 180;
@@ -108,7 +109,7 @@ ShardCell shard_cell(double lon, double lat) {
 
 int shard_of(const ShardCell& c, int count) {
   const uint64_t key = (static_cast<uint64_t>(static_cast<uint32_t>(c.x)) << 32) | static_cast<uint32_t>(c.y);
-  return static_cast<int>(mix64(key) % static_cast<uint64_t>(count));
+  return static_cast<int>(splitmix64(key) % static_cast<uint64_t>(count));
 }
 
 ShardCell shard_cell_of(const Frame& frame, const Vec2& enu) {

@@ -4,7 +4,9 @@
 #include "merian/tile_reader.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <tuple>
 #include <fstream>
 #include <iterator>
 
@@ -222,6 +224,68 @@ DecodedPrimitive derive_shadow_volume(const DecodedPrimitive& p) {
   return out;
 }
 
+
+// EXT_mesh_gpu_instancing (docs/tile-format.md "Trees"): the primitive drawn
+// once per instance of every node that instances mesh `mi`, each copy moved
+// by T · R · S (positions) and R · S⁻¹ (normals, renormalised) and carrying
+// the instance's feature id (EXT_instance_features _FEATURE_ID_0); the outline
+// repeated per copy. A primitive no instancing node draws is returned as is.
+// Error message, empty on success.
+std::string expand_instances(const tinygltf::Model& model, std::size_t original_views, int mi, DecodedPrimitive& p) {
+  DecodedPrimitive out;
+  bool instanced = false;
+  std::string e;
+  for (const auto& node : model.nodes) {
+    if (node.mesh != mi) continue;
+    auto ext = node.extensions.find("EXT_mesh_gpu_instancing");
+    if (ext == node.extensions.end()) continue;
+    instanced = true;
+    const tinygltf::Value& attrs = ext->second.Get("attributes");
+    auto attr = [&](const char* name, std::vector<float>& v, std::size_t comps) {
+      if (!attrs.Has(name)) return std::string(name) + " missing";
+      if (!read_accessor(model, attrs.Get(name).GetNumberAsInt(), original_views, v, e)) return std::string(name) + ": " + e;
+      if (v.size() % comps) return std::string(name) + ": not " + std::to_string(comps) + " components";
+      return std::string();
+    };
+    std::vector<float> t, r, s, f;
+    for (auto [name, v, comps] : {std::tuple{"TRANSLATION", &t, 3}, std::tuple{"ROTATION", &r, 4}, std::tuple{"SCALE", &s, 3},
+                                  std::tuple{"_FEATURE_ID_0", &f, 1}})
+      if (auto err = attr(name, *v, comps); !err.empty()) return "EXT_mesh_gpu_instancing " + err;
+    const std::size_t n = f.size();
+    if (t.size() != 3 * n || r.size() != 4 * n || s.size() != 3 * n) return "EXT_mesh_gpu_instancing: attributes of different counts";
+    const std::size_t nv = p.positions.size() / 3;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto base = static_cast<uint32_t>(out.positions.size() / 3);
+      const double qx = r[4 * i], qy = r[4 * i + 1], qz = r[4 * i + 2], qw = r[4 * i + 3];
+      // rotation matrix of the unit quaternion (rows)
+      const double R[9] = {1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qz * qw), 2 * (qx * qz + qy * qw),
+                           2 * (qx * qy + qz * qw), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qx * qw),
+                           2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy)};
+      const float* S = &s[3 * i];
+      const float* T = &t[3 * i];
+      for (std::size_t v = 0; v < nv; ++v) {
+        // in doubles, in the order instancing.js computes them: both readers give the same floats
+        const double a[3] = {double(p.positions[3 * v]) * S[0], double(p.positions[3 * v + 1]) * S[1], double(p.positions[3 * v + 2]) * S[2]};
+        const double b[3] = {double(p.normals[3 * v]) / S[0], double(p.normals[3 * v + 1]) / S[1], double(p.normals[3 * v + 2]) / S[2]};
+        double nb[3], len = 0;
+        for (int k = 0; k < 3; ++k) {
+          out.positions.push_back(float(R[3 * k] * a[0] + R[3 * k + 1] * a[1] + R[3 * k + 2] * a[2] + T[k]));
+          nb[k] = R[3 * k] * b[0] + R[3 * k + 1] * b[1] + R[3 * k + 2] * b[2];
+          len += nb[k] * nb[k];
+        }
+        len = len > 0 ? std::sqrt(len) : 1;
+        for (double c : nb) out.normals.push_back(float(c / len));
+        out.feature_ids.push_back(static_cast<uint32_t>(f[i] + 0.5f));
+      }
+      out.surfaces.insert(out.surfaces.end(), p.surfaces.begin(), p.surfaces.end());
+      for (uint32_t k : p.indices) out.indices.push_back(base + k);
+      for (uint32_t k : p.outline) out.outline.push_back(base + k);
+    }
+  }
+  if (instanced) p = std::move(out);
+  return {};
+}
+
 }  // namespace
 
 Result<DecodedTile> read_glb_bytes(const std::vector<uint8_t>& bytes) {
@@ -248,6 +312,8 @@ Result<DecodedTile> read_glb_bytes(const std::vector<uint8_t>& bytes) {
   auto props = read_properties(model, tile.gltf);
   if (!props.ok()) return R::failure(props.errors.front());
   tile.properties = std::move(*props.value);
+  DecodedPrimitive casters;  // the primitives with MERIAN_shadow_volume, merged
+  std::size_t shadow_primitives = 0;
   for (std::size_t mi = 0; mi < model.meshes.size(); ++mi) {
     for (std::size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
       const auto& prim = model.meshes[mi].primitives[pi];
@@ -285,6 +351,12 @@ Result<DecodedTile> read_glb_bytes(const std::vector<uint8_t>& bytes) {
         if (!read_accessor(model, ext->second.Get("indices").GetNumberAsInt(), original_views, out.outline, e))
           return R::failure("outline: " + e);
       }
+      {
+        const std::size_t nv = out.positions.size() / 3;
+        if (out.normals.size() != 3 * nv || (!out.surfaces.empty() && out.surfaces.size() != nv))
+          return R::failure("primitive: NORMAL and surfaces not one per vertex");
+      }
+      if (auto r = expand_instances(model, original_views, static_cast<int>(mi), out); !r.empty()) return R::failure(r);
       const std::size_t nv = out.positions.size() / 3;
       if (!out.surfaces.empty() && out.surfaces.size() != nv) return R::failure("surfaces: not one per vertex");
       for (uint32_t i : out.indices)
@@ -294,19 +366,32 @@ Result<DecodedTile> read_glb_bytes(const std::vector<uint8_t>& bytes) {
       if (auto npr = prim.extensions.find("MERIAN_npr_edges"); npr != prim.extensions.end()) {
         if (auto r = derive_npr_edges(npr->second, tile.properties, out); !r.empty()) return R::failure("MERIAN_npr_edges: " + r);
       }
-      derive_facade(tile.properties, out);
+      // façades are the buildings' walls; an instanced prototype (a tree's trunk) has none
+      const bool instanced = std::any_of(model.nodes.begin(), model.nodes.end(), [&](const tinygltf::Node& n) {
+        return n.mesh == static_cast<int>(mi) && n.extensions.count("EXT_mesh_gpu_instancing");
+      });
+      if (!instanced) derive_facade(tile.properties, out);
       if (auto sv = prim.extensions.find("MERIAN_shadow_volume"); sv != prim.extensions.end()) {
         // docs/tile-format.md "Shadow volumes": derived from this primitive as decoded
         if (!sv->second.Has("version") || sv->second.Get("version").GetNumberAsInt() != 2)
           return R::failure("MERIAN_shadow_volume: version 2 expected (the volume is derived from the primitive)");
-        if (!tile.shadow_volume.indices.empty()) return R::failure("MERIAN_shadow_volume: on more than one primitive");
         if (out.feature_ids.size() != nv || out.normals.size() != 3 * nv)
           return R::failure("MERIAN_shadow_volume: the primitive needs NORMAL and _FEATURE_ID_0");
-        tile.shadow_volume = derive_shadow_volume(out);
+        // one volume per tile, derived once: a tree tile's prototypes (one primitive each)
+        // cast together, as the client derives it from their merged instances
+        const auto base = static_cast<uint32_t>(casters.positions.size() / 3);
+        casters.positions.insert(casters.positions.end(), out.positions.begin(), out.positions.end());
+        casters.normals.insert(casters.normals.end(), out.normals.begin(), out.normals.end());
+        casters.feature_ids.insert(casters.feature_ids.end(), out.feature_ids.begin(), out.feature_ids.end());
+        for (uint32_t i : out.indices) casters.indices.push_back(base + i);
+        ++shadow_primitives;
       }
       tile.primitives.push_back(std::move(out));
     }
   }
+  if (shadow_primitives > 1 && tile.gltf.value("nodes", json::array()).size() != shadow_primitives)
+    return R::failure("MERIAN_shadow_volume: on more than one primitive of a tile without instancing");
+  if (shadow_primitives) tile.shadow_volume = derive_shadow_volume(casters);
   return R::success(std::move(tile));
 }
 
