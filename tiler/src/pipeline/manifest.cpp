@@ -259,6 +259,7 @@ std::string share_objects_digest(const SourceData& src, const TilerOptions& opt)
     if (!whole && !near_share(box, margin, opt.shard)) continue;
     h.add(std::string("tree")), h.add(t.source_id), h.add(t.at.lon), h.add(t.at.lat), h.add(t.height);
     h.add(t.leaf_type), h.add(t.genus), h.add(t.row ? 1.0 : 0.0);
+    h.add(t.leaf_type), h.add(t.genus), h.add(t.row ? 1.0 : 0.0);
   }
   for (const auto* list : {&src.incomplete, &src.ground_incomplete, &src.tree_incomplete}) {
     h.add(std::string("refused"));
