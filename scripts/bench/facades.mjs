@@ -98,7 +98,7 @@ if (withBrowser) {
 }
 
 // ---- bytes: all but the doors is derived by the readers; the doors are the property
-// table's `entrances` column (its values, offsets and their padding to 8 bytes, and its
+// table's `entrances` column (its values, array offsets and their padding to 8 bytes, and its
 // JSON in the property table and the schema) — tests/tiler/stage_helsinki.test.cpp
 // measures the same by encoding each leaf with and without it
 const report = JSON.parse(readFileSync(path.join(tileset, 'report.json'), 'utf8'));
@@ -114,9 +114,9 @@ const pad8 = (x) => Math.ceil(x / 8) * 8;
     const col = meta.propertyTables[0].properties.entrances;
     if (col) {
       const views = g.value.json.bufferViews;
-      columnBytes += pad8(views[col.values].byteLength) + pad8(views[col.stringOffsets].byteLength);
+      columnBytes += pad8(views[col.values].byteLength) + pad8(views[col.arrayOffsets].byteLength);
       columnBytes += JSON.stringify({ entrances: col }).length + JSON.stringify({ entrances: meta.schema.classes.building.properties.entrances }).length;
-      for (const e of g.value.propertyTable.properties.entrances) if (e) { doorBuildings += 1; doors += e.split(';').length; }
+      for (const e of g.value.propertyTable.properties.entrances) if (e.length) { doorBuildings += 1; doors += e.length; }
     }
   }
   for (const k of t.children ?? []) walk(k);

@@ -6,10 +6,16 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { FACADE_RULE, deriveFacades, wallWindows } from '../../client/src/core/facades.js';
+import { FACADE_RULE, deriveFacades, entranceMetres, wallWindows } from '../../client/src/core/facades.js';
 import { caseMesh } from './facade_cases.mjs';
 
 const cases = JSON.parse(readFileSync(new URL('../data/facades/window_cases.json', import.meta.url)));
+const entranceCases = JSON.parse(readFileSync(new URL('../data/facades/entrance_cases.json', import.meta.url)));
+
+// The entrances column of one row (shared with tests/tiler/facades.test.cpp).
+for (const c of entranceCases.cases) {
+  test(`entrance cases: ${c.name}`, () => assert.deepEqual(entranceMetres(c.row), c.metres));
+}
 
 test('the rule constants are the case file\'s', () => {
   assert.deepEqual({ storey: FACADE_RULE.storey, bay: FACADE_RULE.bay, min_bay: FACADE_RULE.minBay, min_height: FACADE_RULE.minHeight }, cases.rule);
@@ -100,7 +106,6 @@ test('entrances: the tiler writes the outline\'s entrance nodes, the reader puts
   const { tilerBin } = await import('../support/paths.mjs');
   const { parseGlb } = await import('../../client/src/core/glb.js');
   const { dracoDecoder } = await import('./helpers/glb_builder.mjs');
-  const { parseEntrances } = await import('../../client/src/core/facades.js');
   const out = mkdtempSync(path.join(os.tmpdir(), 'merian-entrances-'));
   t.after(() => rmSync(out, { recursive: true, force: true }));
   const input = new URL('../data/tiler/entrances.osm', import.meta.url).pathname;
@@ -109,16 +114,20 @@ test('entrances: the tiler writes the outline\'s entrance nodes, the reader puts
   const leaves = readdirSync(path.join(out, 'ts', 'tiles'), { recursive: true }).filter((f) => f.endsWith('.glb'));
   const draco = await dracoDecoder();
   const rows = new Map();
+  let def = null;
   for (const f of leaves) {
     const g = parseGlb(readFileSync(path.join(out, 'ts', 'tiles', f)), { draco, name: f, requireDraco: true });
     assert.ok(g.ok, g.error);
     const P = g.value.propertyTable.properties;
-    P.source_id.forEach((id, k) => rows.set(id, { entrances: P.entrances?.[k] ?? '', walls: g.value.facades.walls.filter((w) => w.feature === k), levels: P.levels[k] }));
+    def ??= g.value.json.extensions.EXT_structural_metadata.schema.classes.building.properties.entrances;
+    P.source_id.forEach((id, k) => rows.set(id, { entrances: P.entrances?.[k] ?? [], walls: g.value.facades.walls.filter((w) => w.feature === k), levels: P.levels[k] }));
   }
   const a = rows.get('way/101'), b = rows.get('way/102');
   assert.ok(a && b, 'both buildings written');
-  assert.equal(parseEntrances(a.entrances).length, 2, `one entrance on way/101 (entrance=no is none): "${a.entrances}"`);
-  assert.equal(b.entrances, '', 'way/102 has none');
+  // the column as stored: VEC2 INT16 decimetres, a variable-length array per row
+  assert.deepEqual(def, { type: 'VEC2', componentType: 'INT16', array: true, noData: [], default: [] });
+  assert.equal(entranceMetres(a.entrances).length, 2, `one entrance on way/101 (entrance=no is none): ${JSON.stringify(a.entrances)}`);
+  assert.deepEqual(b.entrances, [], 'way/102 has none');
   assert.equal(a.walls.filter((w) => w.door).length, 1, 'one door');
   const doorWall = a.walls.find((w) => w.door);
   assert.ok(Math.abs(doorWall.length - 20) < 0.2, `the door is on the 20 m south wall (${doorWall.length.toFixed(2)} m)`);

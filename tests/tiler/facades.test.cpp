@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "merian/facade.h"
+#include "merian/pipeline.h"
 
 namespace {
 
@@ -100,6 +101,36 @@ TEST(Facades, WindowCases) {
       EXPECT_NEAR(f.vertex[8 * v + 1], m.positions[3 * v + 1], 1e-5);
     }
   }
+}
+
+// The entrances column (tests/data/facades/entrance_cases.json, which the JS reader runs too).
+TEST(Facades, EntranceCases) {
+  std::ifstream in(MERIAN_TEST_DATA "/facades/entrance_cases.json");
+  for (const json& c : json::parse(in)["cases"]) {
+    const std::vector<float> m = merian::entrance_metres(c["row"]);
+    ASSERT_EQ(m.size(), c["metres"].size()) << c["name"];
+    for (std::size_t k = 0; k < m.size(); ++k) EXPECT_EQ(m[k], c["metres"][k].get<float>()) << c["name"] << " " << k;
+  }
+}
+
+// The writer's side of the column: metres to INT16 decimetres, a coordinate beyond
+// ±3276.7 m (after rounding) refused, never wrapped; -32768 is left unused.
+TEST(Facades, EntranceDecimetresGuardTheInt16Range) {
+  int16_t d = 0;
+  ASSERT_TRUE(merian::entrance_decimetres(12.34, d));
+  EXPECT_EQ(d, 123);
+  ASSERT_TRUE(merian::entrance_decimetres(-0.06, d));
+  EXPECT_EQ(d, -1);
+  ASSERT_TRUE(merian::entrance_decimetres(3276.74, d));
+  EXPECT_EQ(d, 32767);
+  ASSERT_TRUE(merian::entrance_decimetres(-3276.7, d));
+  EXPECT_EQ(d, -32767);
+  d = 7;
+  EXPECT_FALSE(merian::entrance_decimetres(3276.76, d));
+  EXPECT_FALSE(merian::entrance_decimetres(-3276.76, d));
+  EXPECT_FALSE(merian::entrance_decimetres(1e9, d));
+  EXPECT_FALSE(merian::entrance_decimetres(std::nan(""), d));
+  EXPECT_EQ(d, 7) << "a refused coordinate leaves the output alone";
 }
 
 }  // namespace

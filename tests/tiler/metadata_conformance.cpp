@@ -9,9 +9,12 @@
 //   last string offset (STRING), ceil(n / 8) (BOOLEAN);
 // - `stringOffsets` / `arrayOffsets`: (n + 1) offsets of the offset type
 //   (UINT8..UINT64, default UINT32), exact byteLength, aligned, ascending, from 0;
+//   array offsets count elements (a VEC2 is one), the last one the values' elements;
+//   merian's own rule on top: the smallest offset type that holds the last offset;
 // - strings are UTF-8; buffer views lie inside the GLB's BIN chunk, byteLength >= 1.
 #include "metadata_conformance.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -57,8 +60,27 @@ bool valid_utf8(const uint8_t* s, std::size_t n) {
   return true;
 }
 
-// Whether a JSON noData/default value has the shape and range of the property.
+bool component_fits(const json& v, const json& def);
+
+// Whether a JSON noData/default value has the shape and range of the property: an
+// array property's an array (of `count` elements if fixed; a variable-length array's
+// may be empty), a VECn/MATn element an array of its components.
 bool value_fits(const json& v, const json& def) {
+  const std::string type = def.value("type", "");
+  auto element_fits = [&](const json& e) {
+    const std::size_t comps = kTypeComponents.count(type) ? kTypeComponents.at(type) : 1;
+    if (comps == 1) return component_fits(e, def);
+    if (!e.is_array() || e.size() != comps) return false;
+    return std::all_of(e.begin(), e.end(), [&](const json& c) { return component_fits(c, def); });
+  };
+  if (def.value("array", false)) {
+    if (!v.is_array() || (def.contains("count") && v.size() != def["count"].get<std::size_t>())) return false;
+    return std::all_of(v.begin(), v.end(), element_fits);
+  }
+  return element_fits(v);
+}
+
+bool component_fits(const json& v, const json& def) {
   const std::string type = def.value("type", "");
   if (type == "STRING") return v.is_string();
   if (type == "BOOLEAN") return v.is_boolean();
@@ -123,6 +145,12 @@ class Checker {
         return fail(what + " " + view_key + ": offsets decrease at " + std::to_string(i) + " (" + std::to_string(out[i - 1]) +
                     " → " + std::to_string(out[i]) + ")");
     }
+    // merian writes the smallest offset type that holds the last offset
+    // (docs/tile-format.md): a wider one costs bytes on every row
+    const std::size_t smallest = out[n] <= 0xFF ? 1 : out[n] <= 0xFFFF ? 2 : out[n] <= 0xFFFFFFFFull ? 4 : 8;
+    if (size != smallest)
+      return fail(what + " " + view_key + ": " + type_key + " " + type + " but the last offset " + std::to_string(out[n]) +
+                  " fits in " + std::to_string(smallest) + " byte(s) (merian writes the smallest type)");
     return true;
   }
 

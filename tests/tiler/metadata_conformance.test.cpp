@@ -53,10 +53,12 @@ std::vector<uint8_t> join(const Glb& g) {
 }
 
 // Three boxes with every kind of column: non-empty and empty strings, scalars,
-// levels known and unknown.
+// levels known and unknown, a variable-length array (entrances: two doors, none, one).
 std::vector<uint8_t> written_tile() {
   TileContent c = test::boxes(3);
   c.features[0].name = "Ateneum";
+  c.features[0].entrances = {12, -34, 56, 78};
+  c.features[2].entrances = {-5, 5};
   c.features[1].levels = 4;
   c.features[2].fallbacks = "default_height";
   auto glb = write_glb(c, {});
@@ -198,4 +200,34 @@ TEST(MetadataConformance, FeatureCountBeyondTheTable) {
     g.gltf["meshes"][0]["primitives"][0]["extensions"]["EXT_mesh_features"]["featureIds"][0]["featureCount"] = 9;
   });
   EXPECT_TRUE(mentions(e, "featureCount 9 exceeds the table's 3 rows")) << all(e);
+}
+
+TEST(MetadataConformance, ArrayOffsetsCountElementsInTheSmallestType) {
+  // the entrances column as written: 3 VEC2 INT16 elements (12 bytes), offsets 0, 2, 2, 3
+  Glb g = split(written_tile());
+  EXPECT_EQ(table(g)["properties"]["entrances"]["arrayOffsetType"], "UINT8");
+  EXPECT_EQ(view_of(g, "entrances", "values")["byteLength"], 12);
+  EXPECT_EQ(view_of(g, "entrances", "arrayOffsets")["byteLength"], 4);
+  // offsets that decrease, a last offset beyond the values, a wider type than needed
+  const auto e = planted([](Glb& g) { g.bin[view_of(g, "entrances", "arrayOffsets")["byteOffset"].get<std::size_t>() + 2] = 1; });
+  EXPECT_TRUE(mentions(e, "'entrances' arrayOffsets: offsets decrease at 2 (2 → 1)")) << all(e);
+  const auto e2 = planted([](Glb& g) { g.bin[view_of(g, "entrances", "arrayOffsets")["byteOffset"].get<std::size_t>() + 3] = 4; });
+  EXPECT_TRUE(mentions(e2, "'entrances' values: byteLength 12, expected 16 for 4 values")) << all(e2);
+  const auto e3 = planted([](Glb& g) {
+    auto& p = table(g)["properties"]["entrances"];
+    p["arrayOffsetType"] = "UINT16";
+    g.gltf["bufferViews"][p["arrayOffsets"].get<int>()]["byteLength"] = 8;
+    const std::size_t at = g.gltf["bufferViews"][p["arrayOffsets"].get<int>()]["byteOffset"];
+    const uint16_t wide[4] = {0, 2, 2, 3};  // the view's 8-byte padding holds them
+    std::memcpy(g.bin.data() + at, wide, 8);
+  });
+  EXPECT_TRUE(mentions(e3, "'entrances' arrayOffsets: arrayOffsetType UINT16 but the last offset 3 fits in 1 byte(s)")) << all(e3);
+  // noData / default of an array property must be arrays of its elements
+  const auto e4 = planted([](Glb& g) {
+    auto& def = g.gltf["extensions"]["EXT_structural_metadata"]["schema"]["classes"]["building"]["properties"]["entrances"];
+    def["noData"] = "";
+    def["default"] = json::array({json::array({1, 40000})});
+  });
+  EXPECT_TRUE(mentions(e4, "'entrances': noData \"\" does not fit")) << all(e4);
+  EXPECT_TRUE(mentions(e4, "'entrances': default [[1,40000]] does not fit")) << all(e4);
 }

@@ -34,8 +34,8 @@ using namespace merian;
 // so fewer coordinates repeat exactly and geometry grew 134.6 -> 143.4 (total 391).
 constexpr double BUDGET_GEOMETRY = 148, BUDGET_OUTLINE = 146, BUDGET_PROPERTIES = 58, BUDGET_CONTAINER = 46,
                  BUDGET_SURFACES = 14, BUDGET_TOTAL = 400;
-// The façades' one stored column, entrances (docs/tile-format.md "Façades"), beside the
-// total: the rest of their parameters is derived by the readers.
+// The façades' one stored column, entrances (docs/tile-format.md "Façades"), has its own
+// budget and counts in the total: the rest of their parameters is derived by the readers.
 constexpr double BUDGET_FACADES = 40;
 
 namespace {
@@ -213,14 +213,16 @@ TEST_F(Helsinki, BytesPerBuildingPerPartWithinBudget) {
   Prepared& P = *prepared.value;
   GlbParts parts;
   double total = 0, without_facades = 0, facades = 0;
-  long doors = 0;
+  long doors = 0, entrances_in = 0;
   for (TileNode* leaf : tile_leaves(P.root)) {
     BuiltTile b = build_tile(*leaf, P.buildings, opt);
     TileContent& c = b.content;
     // into the tile's own frame, as the run does (docs/tile-format.md "Frames")
     const Mat4 tile = tile_frame(P.frame, {b.centre.x, b.centre.y});
     to_tile_frame(P.frame, b.centre, opt.encode.height_offset, tile, c.mesh);
-    entrances_to_rows(P.frame, b.centre, opt.encode.height_offset, tile, c);
+    const std::size_t entrances = c.doors.feature_ids.size();
+    ASSERT_EQ(entrances_to_rows(P.frame, b.centre, opt.encode.height_offset, tile, c), 0u) << "every door within the INT16 range";
+    entrances_in += static_cast<long>(entrances);
     ASSERT_EQ(c.mesh.surfaces.size(), c.mesh.vertex_count()) << "every building tags its surfaces";
     // the façades' doors, the one façade column (docs/tile-format.md "Façades"): their own
     // budget; the other parts are measured without them
@@ -228,7 +230,7 @@ TEST_F(Helsinki, BytesPerBuildingPerPartWithinBudget) {
     ASSERT_TRUE(with_doors.ok());
     total += static_cast<double>(with_doors.value->size());
     for (auto& r : c.features) {
-      doors += r.entrances.empty() ? 0 : 1 + std::count(r.entrances.begin(), r.entrances.end(), ';');
+      doors += static_cast<long>(r.entrances.size() / 2);
       r.entrances.clear();
     }
     auto with = write_glb(c, opt.encode);
@@ -254,9 +256,14 @@ TEST_F(Helsinki, BytesPerBuildingPerPartWithinBudget) {
   EXPECT_LE(per.properties, BUDGET_PROPERTIES);
   EXPECT_LE(per.container, BUDGET_CONTAINER);
   EXPECT_LE(per.surfaces, BUDGET_SURFACES);
-  EXPECT_LE(without_facades / n, BUDGET_TOTAL);
-  std::printf("façades: %ld doors, %.2f bytes per building (budget %.0f)\n", doors, facades / n, BUDGET_FACADES);
+  // the doors count in the total (issue 11's budget holds with the façades' column)
+  EXPECT_LE(total / n, BUDGET_TOTAL);
+  std::printf("façades: %ld doors, %.2f bytes per building (budget %.0f); total without them %.1f\n", doors, facades / n,
+              BUDGET_FACADES, without_facades / n);
   EXPECT_GT(doors, 0) << "Helsinki's entrance nodes reach the tiles";
+  EXPECT_EQ(doors, entrances_in) << "every entrance a row";
+  EXPECT_EQ(doors, back_->report["counts"]["doors"].get<long>());
+  EXPECT_EQ(back_->report["counts"]["doors_left_out"].get<long>(), 0);
   EXPECT_LE(facades / n, BUDGET_FACADES);
 }
 

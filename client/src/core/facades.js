@@ -25,13 +25,17 @@ export function facadeBays(length, rule = FACADE_RULE) {
   return Math.max(1, lround(length / rule.bay));
 }
 
-// The property table's `entrances` of one row ("x,z;x,z") as [x, z, ...]; what does
-// not read as two numbers is left out (parse_entrances in tiler/src/derive/facades.cpp).
-export function parseEntrances(s) {
+// The property table's `entrances` of one row as decodePropertyTable gives it (an
+// array of [x, z] INT16 decimetres, docs/tile-format.md "Façades") as [x, z, ...] in
+// metres (the float of d / 10); an element that is not two integers within ±32767 is
+// left out, a row that is not an array has none (entrance_metres in
+// tiler/src/derive/facades.cpp; shared cases tests/data/facades/entrance_cases.json).
+export function entranceMetres(row) {
   const out = [];
-  for (const pair of String(s ?? '').split(';')) {
-    const m = /^(-?\d+(?:\.\d+)?),(-?\d+(?:\.\d+)?)$/.exec(pair);
-    if (m) out.push(Math.fround(Number(m[1])), Math.fround(Number(m[2])));
+  if (!Array.isArray(row)) return out;
+  const decimetres = (v) => Number.isInteger(v) && v >= -32767 && v <= 32767;
+  for (const e of row) {
+    if (Array.isArray(e) && e.length === 2 && decimetres(e[0]) && decimetres(e[1])) out.push(Math.fround(e[0] / 10), Math.fround(e[1] / 10));
   }
   return out;
 }

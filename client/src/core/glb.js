@@ -10,7 +10,7 @@ import { decodePropertyTable } from './metadata.js';
 import { bufferViewBytes, readAccessor } from './buffers.js';
 import { deriveNprEdges } from './npr_edges.js';
 import { deriveShadowVolume } from './shadow_volume.js';
-import { deriveFacades, parseEntrances } from './facades.js';
+import { deriveFacades, entranceMetres } from './facades.js';
 import { instancingNodes, readInstances, expandInstances, concatParts } from './instancing.js';
 
 export { bufferViewBytes };
@@ -249,7 +249,7 @@ function finishTile(json, bin, name, prim, what, geometry, features, featureCoun
   const facades = !instanced && data.NORMAL && data._FEATURE_ID_0 && vertexCount
     ? deriveFacades({ positions: data.POSITION, normals: data.NORMAL, featureIds: data._FEATURE_ID_0, surfaces, indices,
       levels: Array.from(propertyTable?.properties?.levels ?? []), sourceIds: propertyTable?.properties?.source_id ?? [],
-      doors: Array.from(propertyTable?.properties?.entrances ?? [], parseEntrances) })
+      doors: Array.from(propertyTable?.properties?.entrances ?? [], entranceMetres) })
     : null;
 
   return ok({

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace merian {
 
 // The documented rule constants (docs/tile-format.md "Façades").
@@ -68,9 +70,12 @@ struct Facades {
 
 Facades derive_facades(const FacadeInput& in, const FacadeRule& rule = {});
 
-// The property table's `entrances` of one row ("x,z;x,z", docs/tile-format.md
-// "Façades") as x, z pairs; what does not read as two numbers is left out.
-std::vector<float> parse_entrances(const std::string& s);
+// The property table's `entrances` of one row as the metadata readers give it (an
+// array of [x, z] INT16 decimetres, docs/tile-format.md "Façades") as x, z in metres
+// (the float of d / 10); an element that is not two integers within ±32767 is left
+// out, a row that is not an array has none. entranceMetres (client/src/core/facades.js)
+// is the twin; shared cases tests/data/facades/entrance_cases.json.
+std::vector<float> entrance_metres(const nlohmann::json& row);
 
 // The per-building seed (tiler/src/derive/edge_records.cpp): FNV-1a 32 over the source
 // id, mixed with k (murmur3 fmix); the edge seeds (k the edge's index within the

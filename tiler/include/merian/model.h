@@ -280,9 +280,10 @@ struct FeatureRow {
   std::string members;
   uint32_t member_count = 0;
   std::string landmark;  // why it is in the landmark tier (Building::landmark_tier), "" if not
-  // the building's entrances in the tile frame (glTF x, z, m to the decimetre):
-  // "x,z;x,z", "" if none (docs/tile-format.md "Façades"); written by into_tile_frame
-  std::string entrances;
+  // the building's entrances in the tile frame: glTF x, z pairs in decimetres (INT16,
+  // within ±3276.7 m of the tile centre), empty if none (docs/tile-format.md
+  // "Façades"); written by entrances_to_rows
+  std::vector<int16_t> entrances;
 };
 
 // What write_glb encodes: everything derived, nothing left to compute.

@@ -218,8 +218,12 @@ Vec3 root_to_ecef(const Frame& frame, const Vec3& p);
 // tile frame (z up).
 Box to_tile_frame(const Frame& frame, const Vec3& centre, double height_offset, const Mat4& tile, Mesh& mesh);
 // The rows' entrances (TileContent::doors) into the tile frame, then written into
-// FeatureRow::entrances as glTF "x,z" to the decimetre (docs/tile-format.md "Façades").
-void entrances_to_rows(const Frame& frame, const Vec3& centre, double height_offset, const Mat4& tile, TileContent& c);
+// FeatureRow::entrances as glTF x, z in decimetres (docs/tile-format.md "Façades").
+// Returns the entrances left out: beyond the INT16 range (±3276.7 m of the tile centre).
+std::size_t entrances_to_rows(const Frame& frame, const Vec3& centre, double height_offset, const Mat4& tile, TileContent& c);
+// One coordinate of an entrance in the tile frame (m) as INT16 decimetres; false if
+// it does not round into [-32767, 32767] (-32768 is left unused, symmetric range).
+bool entrance_decimetres(double metres, int16_t& out);
 
 // ---- 3 repair, 4 heights (src/model), per source object --------------------
 
@@ -431,6 +435,7 @@ struct TileStats {
   double model_ms = 0, derive_ms = 0;
   std::size_t vertices = 0, triangles = 0, edges = 0;
   ShadowStats shadow;
+  long doors = 0, doors_left_out = 0;  // entrances written, and beyond the INT16 range (entrances_to_rows)
 };
 struct BuiltTile {
   TileContent content;  // ready for write_glb
@@ -727,6 +732,7 @@ struct RunCounts {
   long represented_by_parts = 0, party_wall_buildings = 0;
   std::size_t vertices = 0, triangles = 0, outline_edges = 0, glb_bytes = 0;
   ShadowStats shadow;
+  long doors = 0, doors_left_out = 0;  // entrances in the leaves' rows; beyond the INT16 range
   LandmarkStats landmarks;
   // generalization (docs/tile-format.md "Levels"), summed over the inner tiles
   std::size_t generalized_tiles = 0, generalized_solids = 0, generalized_triangles = 0, generalized_glb_bytes = 0;

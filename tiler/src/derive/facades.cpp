@@ -25,22 +25,13 @@ int facade_bays(double length, const FacadeRule& rule) {
   return std::max(1, int(std::lround(length / rule.bay)));
 }
 
-std::vector<float> parse_entrances(const std::string& s) {
+std::vector<float> entrance_metres(const nlohmann::json& row) {
   std::vector<float> out;
-  std::size_t i = 0;
-  while (i < s.size()) {
-    std::size_t j = s.find(';', i);
-    if (j == std::string::npos) j = s.size();
-    const std::string pair = s.substr(i, j - i);
-    char* end = nullptr;
-    const float x = std::strtof(pair.c_str(), &end);
-    if (end && *end == ',') {
-      char* end2 = nullptr;
-      const float z = std::strtof(end + 1, &end2);
-      if (end2 != end + 1 && *end2 == '\0' && std::isfinite(x) && std::isfinite(z)) out.push_back(x), out.push_back(z);
-    }
-    i = j + 1;
-  }
+  if (!row.is_array()) return out;
+  auto decimetres = [](const nlohmann::json& v) { return v.is_number_integer() && v.get<int64_t>() >= -32767 && v.get<int64_t>() <= 32767; };
+  for (const auto& e : row)
+    if (e.is_array() && e.size() == 2 && decimetres(e[0]) && decimetres(e[1]))
+      out.push_back(static_cast<float>(e[0].get<int64_t>() / 10.0)), out.push_back(static_cast<float>(e[1].get<int64_t>() / 10.0));
   return out;
 }
 

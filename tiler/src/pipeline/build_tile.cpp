@@ -4,6 +4,7 @@
 // before any mesh is made.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "../model/geometry2d.h"
@@ -103,16 +104,30 @@ BuiltTile build_tile(const TileNode& leaf, const std::vector<Building>& bs, cons
   return out;
 }
 
-void entrances_to_rows(const Frame& frame, const Vec3& centre, double height_offset, const Mat4& tile, TileContent& c) {
-  if (c.doors.positions.empty()) return;
+bool entrance_decimetres(double metres, int16_t& out) {
+  const double d = std::round(metres * 10);
+  if (!(d >= -32767 && d <= 32767)) return false;
+  out = static_cast<int16_t>(d);
+  return true;
+}
+
+std::size_t entrances_to_rows(const Frame& frame, const Vec3& centre, double height_offset, const Mat4& tile, TileContent& c) {
+  if (c.doors.positions.empty()) return 0;
   to_tile_frame(frame, centre, height_offset, tile, c.doors);
+  std::size_t left_out = 0;
   for (std::size_t k = 0; k < c.doors.feature_ids.size(); ++k) {
-    char s[48];
-    std::snprintf(s, sizeof s, "%.1f,%.1f", double(c.doors.positions[3 * k]), double(c.doors.positions[3 * k + 2]));
-    std::string& e = c.features[c.doors.feature_ids[k]].entrances;
-    e += (e.empty() ? "" : ";") + std::string(s);
+    // the column is INT16 decimetres: a door beyond ±3276.7 m of the tile centre (only a
+    // tile over 6.5 km wide has one) is left out and counted, never wrapped
+    int16_t x, z;
+    if (!entrance_decimetres(c.doors.positions[3 * k], x) || !entrance_decimetres(c.doors.positions[3 * k + 2], z)) {
+      ++left_out;
+      continue;
+    }
+    auto& e = c.features[c.doors.feature_ids[k]].entrances;
+    e.push_back(x), e.push_back(z);
   }
   c.doors = {};
+  return left_out;
 }
 
 void finish_tile(TileContent& c, const TilerOptions& opt, TileStats& stats) {

@@ -22,6 +22,8 @@ nlohmann::json make_report(const TilerOptions& opt, const std::vector<std::strin
                        {"shadow_repaired", n.shadow.repaired},
                        {"shadow_left_out", n.shadow.left_out},
                        {"shadow_quads", n.shadow.quads},
+                       {"doors", n.doors},
+                       {"doors_left_out", n.doors_left_out},
                        {"landmarks", n.landmarks.placed},
                        {"landmarks_by_id", n.landmarks.by_id},
                        {"landmarks_by_overlap", n.landmarks.by_overlap},

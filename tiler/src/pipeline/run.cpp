@@ -53,10 +53,12 @@ std::size_t buildings_of(const TileNode& n) { return n.leaf() ? n.buildings.size
 std::size_t buildings_of(const GroundTile&) { return 0; }
 
 // A tile's content into its own frame (docs/tile-format.md "Frames"); its box there.
-Box into_tile_frame(const Frame& frame, double height_offset, const Mat4& tile, const Vec3& centre, TileContent& c) {
+Box into_tile_frame(const Frame& frame, double height_offset, const Mat4& tile, const Vec3& centre, TileContent& c, TileStats& stats) {
   Box b = to_tile_frame(frame, centre, height_offset, tile, c.mesh);
   if (!c.shadow.positions.empty()) b.add(to_tile_frame(frame, centre, height_offset, tile, c.shadow));
-  entrances_to_rows(frame, centre, height_offset, tile, c);
+  const long doors = static_cast<long>(c.doors.feature_ids.size());
+  stats.doors_left_out = static_cast<long>(entrances_to_rows(frame, centre, height_offset, tile, c));
+  stats.doors = doors - stats.doors_left_out;
   return b;
 }
 
@@ -65,7 +67,7 @@ LeafOut encode(const Node& leaf, BuiltTile t, const TilerOptions& opt, const Fra
   LeafOut out;
   const auto t0 = Clock::now();
   out.frame = tile_frame(frame, {t.centre.x, t.centre.y}, opt.encode.height_offset);
-  out.frame_bounds = into_tile_frame(frame, opt.encode.height_offset, out.frame, t.centre, t.content);
+  out.frame_bounds = into_tile_frame(frame, opt.encode.height_offset, out.frame, t.centre, t.content, t.stats);
   // a ground square whose features all lie under others' has nothing to encode
   auto glb = t.content.features.empty() && t.bounds.empty() ? Result<std::vector<uint8_t>>::success({}) : write_glb(t.content, opt.encode);
   out.encode_ms = ms_since(t0);
@@ -292,7 +294,7 @@ Result<TerrainCounts> write_terrain(TerrainNode& root, const Ground& ground, con
   for (TerrainNode* t : nodes) {
     BuiltTile b = build_terrain_tile(*t, ground, opt.terrain, n.skirt);
     t->frame = tile_frame(frame, {b.centre.x, b.centre.y}, opt.encode.height_offset);
-    t->frame_bounds = into_tile_frame(frame, opt.encode.height_offset, t->frame, b.centre, b.content);
+    t->frame_bounds = into_tile_frame(frame, opt.encode.height_offset, t->frame, b.centre, b.content, b.stats);
     auto glb = write_glb(b.content, opt.encode);
     if (!glb.ok()) return R::failure(terrain_uri(*t) + ": " + glb.errors.front());
     t->geometric_error = b.geometric_error, t->bounds = b.bounds, t->centre = b.centre;
@@ -460,6 +462,7 @@ Result<RunOutcome> run_tiler(const TilerOptions& opt, const Progress& progress) 
     counts.glb_bytes += o.glb.size();
     counts.shadow.casters += o.stats.shadow.casters, counts.shadow.repaired += o.stats.shadow.repaired;
     counts.shadow.left_out += o.stats.shadow.left_out, counts.shadow.quads += o.stats.shadow.quads;
+    counts.doors += o.stats.doors, counts.doors_left_out += o.stats.doors_left_out;
     counts.buildings_out += leaf.buildings.size();
     // a row without triangles: no footprint left after repair, or not even its hull extruded (build_tile)
     for (uint32_t b : leaf.buildings) {

@@ -194,6 +194,24 @@ int add_view(json& views, std::vector<uint8_t>& bin, const void* data, std::size
   return static_cast<int>(views.size() - 1);
 }
 
+// String or array offsets (ascending, from 0) as a new view in the smallest type that
+// holds the last one (3D Metadata stringOffsetType / arrayOffsetType); its index, and
+// the type's name in `type`.
+int offsets_view(json& views, std::vector<uint8_t>& bin, const std::vector<uint32_t>& offsets, const char*& type) {
+  if (offsets.back() <= 0xFF) {
+    const std::vector<uint8_t> o(offsets.begin(), offsets.end());
+    type = "UINT8";
+    return add_view(views, bin, o.data(), o.size());
+  }
+  if (offsets.back() <= 0xFFFF) {
+    const std::vector<uint16_t> o(offsets.begin(), offsets.end());
+    type = "UINT16";
+    return add_view(views, bin, o.data(), o.size() * 2);
+  }
+  type = "UINT32";
+  return add_view(views, bin, offsets.data(), offsets.size() * 4);
+}
+
 // A STRING column (values exactly as long as the last offset, 3D Metadata
 // "Binary Table Format"), or null when every string is empty: a bufferView may
 // not be empty (glTF 2.0: byteLength >= 1), so such a column is left out of the
@@ -209,20 +227,30 @@ json string_property(json& views, std::vector<uint8_t>& bin,
   }
   if (chars.empty()) return nullptr;
   const int values = add_view(views, bin, chars.data(), chars.size());
-  // offsets in the smallest type that holds the column's length (3D Metadata
-  // stringOffsetType): most columns of a tile are under 64 KiB, many under 256 B
-  int offs;
+  // most columns of a tile are under 64 KiB, many under 256 B
   const char* type;
-  if (chars.size() <= 0xFF) {
-    const std::vector<uint8_t> o(offsets.begin(), offsets.end());
-    offs = add_view(views, bin, o.data(), o.size()), type = "UINT8";
-  } else if (chars.size() <= 0xFFFF) {
-    const std::vector<uint16_t> o(offsets.begin(), offsets.end());
-    offs = add_view(views, bin, o.data(), o.size() * 2), type = "UINT16";
-  } else {
-    offs = add_view(views, bin, offsets.data(), offsets.size() * 4), type = "UINT32";
-  }
+  const int offs = offsets_view(views, bin, offsets, type);
   return {{"values", values}, {"stringOffsets", offs}, {"stringOffsetType", type}};
+}
+
+// The entrances column: a variable-length array of VEC2 INT16 per row (x, z in
+// decimetres; 3D Metadata "Binary Table Format"): the values, then count + 1
+// arrayOffsets counting elements (VEC2s, not bytes), in the smallest arrayOffsetType
+// that holds the last one. Null when every row is empty: the column is left out and
+// readers take the class default [] (as string_property).
+json vec2_array_property(json& views, std::vector<uint8_t>& bin, const std::vector<FeatureRow>& rows,
+                         std::vector<int16_t> FeatureRow::*field) {
+  std::vector<int16_t> values;
+  std::vector<uint32_t> offsets{0};
+  for (const auto& r : rows) {
+    values.insert(values.end(), (r.*field).begin(), (r.*field).end());
+    offsets.push_back(static_cast<uint32_t>(values.size() / 2));
+  }
+  if (values.empty()) return nullptr;
+  const int v = add_view(views, bin, values.data(), values.size() * 2);
+  const char* type;
+  const int offs = offsets_view(views, bin, offsets, type);
+  return {{"values", v}, {"arrayOffsets", offs}, {"arrayOffsetType", type}};
 }
 
 template <class T, class F>
@@ -241,7 +269,7 @@ bool generalized(const std::vector<FeatureRow>& rows) {
 // Every row has a source id, a height and a min_height (required). The other
 // properties are optional with a noData and a default, so that every client
 // reads a missing value alike: "" for strings (also for a column left out),
-// -1 for unknown levels.
+// -1 for unknown levels, [] for the entrances (no doors).
 json schema(bool with_members, bool with_entrances) {
   auto required_str = json{{"type", "STRING"}, {"required", true}};
   auto str = json{{"type", "STRING"}, {"noData", ""}, {"default", ""}};
@@ -260,7 +288,9 @@ json schema(bool with_members, bool with_entrances) {
                 {"roof_colour", str},
                 {"fallbacks", str}}}}}}}};
   // only in tiles with a door: the schema of every other tile stays as it was
-  if (with_entrances) j["classes"]["building"]["properties"]["entrances"] = str;
+  if (with_entrances)
+    j["classes"]["building"]["properties"]["entrances"] = {
+        {"type", "VEC2"}, {"componentType", "INT16"}, {"array", true}, {"noData", json::array()}, {"default", json::array()}};
   if (with_members) {
     auto& props = j["classes"]["building"]["properties"];
     props["members"] = str;
@@ -280,6 +310,8 @@ Result<json> encode_primitive(const TileContent& c, const EncodeOptions& opt, bo
   const std::size_t nv = m.vertex_count();
   if (nv == 0 || m.indices.empty()) return Result<json>::failure("tile has no triangles");
   if (c.features.size() > 65535) return Result<json>::failure("more than 65535 features in a tile");
+  for (const FeatureRow& r : c.features)
+    if (r.entrances.size() % 2) return Result<json>::failure(r.source_id + ": entrances are not x, z pairs");
   // Surface tags (_FEATURE_ID_1: 0 ground, 1 wall, 2 roof, 3.. ground classes) when the model gave them.
   const bool has_surfaces = m.surfaces.size() == nv;
   bool ground_classes = false;
@@ -455,10 +487,10 @@ json building_properties(json& views, std::vector<uint8_t>& bin, const std::vect
   json props = json::object();
   const std::pair<const char*, std::string FeatureRow::*> strings[] = {
       {"source_id", &FeatureRow::source_id}, {"name", &FeatureRow::name}, {"building", &FeatureRow::building},
-      {"roof_shape", &FeatureRow::roof_shape}, {"roof_colour", &FeatureRow::roof_colour}, {"fallbacks", &FeatureRow::fallbacks},
-      {"entrances", &FeatureRow::entrances}};
+      {"roof_shape", &FeatureRow::roof_shape}, {"roof_colour", &FeatureRow::roof_colour}, {"fallbacks", &FeatureRow::fallbacks}};
   for (const auto& [key, field] : strings)
     if (json p = string_property(views, bin, rows, field); !p.is_null()) props[key] = std::move(p);
+  if (json p = vec2_array_property(views, bin, rows, &FeatureRow::entrances); !p.is_null()) props["entrances"] = std::move(p);
   props["height"] = scalar_property<float>(views, bin, rows, [](const FeatureRow& r) { return r.height; });
   props["min_height"] = scalar_property<float>(views, bin, rows, [](const FeatureRow& r) { return r.min_height; });
   props["levels"] = scalar_property<int16_t>(views, bin, rows, [](const FeatureRow& r) { return r.levels; });

@@ -83,6 +83,21 @@ bool view_bytes(const tinygltf::Model& m, const json& idx, const uint8_t*& data,
   return true;
 }
 
+// The count + 1 string or array offsets of a property (`view_key`, of `type_key`,
+// default UINT32) into `out`; an error message, empty on success.
+std::string read_offsets(const tinygltf::Model& m, const json& p, const char* view_key, const char* type_key, std::size_t count,
+                         std::vector<uint32_t>& out) {
+  const std::string ot = p.value(type_key, "UINT32");
+  const std::size_t os = ot == "UINT8" ? 1 : ot == "UINT16" ? 2 : ot == "UINT32" ? 4 : 0;
+  if (!os) return std::string(type_key) + " " + ot + " is not UINT8, UINT16 or UINT32";
+  const uint8_t* offs;
+  std::size_t no;
+  if (!view_bytes(m, p.contains(view_key) ? p[view_key] : json(), offs, no) || no < (count + 1) * os) return std::string("bad ") + view_key;
+  out.assign(count + 1, 0);
+  for (std::size_t i = 0; i <= count; ++i) std::memcpy(&out[i], offs + os * i, os);  // little-endian, as glTF
+  return {};
+}
+
 // The property table as {"class", "count", "properties": {name: [...]}}.
 Result<json> read_properties(const tinygltf::Model& m, const json& gltf) {
   const auto* meta = gltf.contains("extensions") ? &gltf["extensions"] : nullptr;
@@ -107,34 +122,57 @@ Result<json> read_properties(const tinygltf::Model& m, const json& gltf) {
     if (!view_bytes(m, p["values"], data, n)) return Result<json>::failure("property " + name + ": bad values view");
     json values = json::array();
     if (type == "STRING") {
-      const uint8_t* offs;
-      std::size_t no;
-      const std::string ot = p.value("stringOffsetType", "UINT32");
-      const std::size_t os = ot == "UINT8" ? 1 : ot == "UINT16" ? 2 : ot == "UINT32" ? 4 : 0;
-      if (!os) return Result<json>::failure("property " + name + ": stringOffsetType " + ot + " is not UINT8, UINT16 or UINT32");
-      if (!view_bytes(m, p["stringOffsets"], offs, no) || no < (count + 1) * os)
-        return Result<json>::failure("property " + name + ": bad stringOffsets");
-      auto offset = [&](std::size_t i) {
-        uint32_t v = 0;
-        std::memcpy(&v, offs + os * i, os);  // little-endian, as glTF
-        return v;
-      };
+      std::vector<uint32_t> o;
+      if (std::string e = read_offsets(m, p, "stringOffsets", "stringOffsetType", count, o); !e.empty())
+        return Result<json>::failure("property " + name + ": " + e);
       for (std::size_t i = 0; i < count; ++i) {
-        const uint32_t a = offset(i), b = offset(i + 1);
+        const uint32_t a = o[i], b = o[i + 1];
         if (a > b || b > n) return Result<json>::failure("property " + name + ": string offset out of range");
         values.push_back(std::string(reinterpret_cast<const char*>(data + a), b - a));
       }
-    } else if (type == "SCALAR") {
+    } else if (type == "SCALAR" || type == "VEC2" || type == "VEC3" || type == "VEC4") {
       const std::string ct = def.value("componentType", "");
       const std::size_t size = ct == "FLOAT32" || ct == "INT32" || ct == "UINT32" ? 4 : ct == "INT16" || ct == "UINT16" ? 2 : 0;
-      if (!size || n < count * size) return Result<json>::failure("property " + name + ": unsupported or short");
+      const std::size_t comps = type == "SCALAR" ? 1 : static_cast<std::size_t>(type[3] - '0');
+      if (!size) return Result<json>::failure("property " + name + ": unsupported componentType " + ct);
+      // Elements per row: one, or a variable-length array's share of the values by its
+      // arrayOffsets (3D Metadata "Binary Table Format": count + 1 offsets counting
+      // elements, ascending, the last one the number of elements).
+      const bool var_array = def.value("array", false) && !def.contains("count");
+      if (def.value("array", false) && !var_array) return Result<json>::failure("property " + name + ": fixed-length arrays are not read");
+      std::vector<uint32_t> starts(count + 1);
+      for (std::size_t i = 0; i <= count; ++i) starts[i] = static_cast<uint32_t>(i);
+      if (var_array) {
+        if (std::string e = read_offsets(m, p, "arrayOffsets", "arrayOffsetType", count, starts); !e.empty())
+          return Result<json>::failure("property " + name + ": " + e);
+        for (std::size_t i = 1; i <= count; ++i)
+          if (starts[i] < starts[i - 1]) return Result<json>::failure("property " + name + ": array offsets decrease at row " + std::to_string(i));
+      }
+      if (n < starts[count] * comps * size) return Result<json>::failure("property " + name + ": values shorter than its elements");
+      auto component = [&](std::size_t k) -> json {
+        const uint8_t* q = data + k * size;
+        if (ct == "FLOAT32") { float f; std::memcpy(&f, q, 4); return f; }
+        if (ct == "INT32") { int32_t v; std::memcpy(&v, q, 4); return v; }
+        if (ct == "UINT32") { uint32_t v; std::memcpy(&v, q, 4); return v; }
+        if (ct == "INT16") { int16_t v; std::memcpy(&v, q, 2); return v; }
+        uint16_t v;
+        std::memcpy(&v, q, 2);
+        return v;
+      };
+      auto element = [&](std::size_t e) -> json {
+        if (comps == 1) return component(e);
+        json v = json::array();
+        for (std::size_t c = 0; c < comps; ++c) v.push_back(component(e * comps + c));
+        return v;
+      };
       for (std::size_t i = 0; i < count; ++i) {
-        const uint8_t* q = data + i * size;
-        if (ct == "FLOAT32") { float f; std::memcpy(&f, q, 4); values.push_back(f); }
-        else if (ct == "INT32") { int32_t v; std::memcpy(&v, q, 4); values.push_back(v); }
-        else if (ct == "UINT32") { uint32_t v; std::memcpy(&v, q, 4); values.push_back(v); }
-        else if (ct == "INT16") { int16_t v; std::memcpy(&v, q, 2); values.push_back(v); }
-        else { uint16_t v; std::memcpy(&v, q, 2); values.push_back(v); }
+        if (!var_array) {
+          values.push_back(element(i));
+          continue;
+        }
+        json row = json::array();
+        for (uint32_t e = starts[i]; e < starts[i + 1]; ++e) row.push_back(element(e));
+        values.push_back(std::move(row));
       }
     } else {
       return Result<json>::failure("property " + name + ": unsupported type " + type);
@@ -186,7 +224,7 @@ void derive_facade(const json& properties, DecodedPrimitive& out) {
   in.surfaces = &out.surfaces, in.indices = &out.indices;
   for (const auto& l : props.value("levels", json::array())) in.levels.push_back(l.is_number() ? l.get<int>() : -1);
   for (const auto& id : props.value("source_id", json::array())) in.source_ids.push_back(id.is_string() ? id.get<std::string>() : "");
-  for (const auto& e : props.value("entrances", json::array())) in.doors.push_back(parse_entrances(e.is_string() ? e.get<std::string>() : ""));
+  for (const auto& e : props.value("entrances", json::array())) in.doors.push_back(entrance_metres(e));
   Facades f = derive_facades(in);
   out.facade = std::move(f.vertex);
   out.facade_features = std::move(f.features);
