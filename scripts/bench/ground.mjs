@@ -15,7 +15,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { buildDir, helsinkiTileset, repoRoot, tilerBin } from '../../tests/support/paths.mjs';
 import { REFERENCE_CAMERA } from '../../tests/e2e/reference_view.mjs';
-import { cameraArgs, median, renderBench, requireTileset, writeBenchJson } from './support.mjs';
+import { cameraArgs, renderBench, requireTileset, viewerFrameMs, writeBenchJson } from './support.mjs';
 
 const arg = (name) => process.argv.indexOf(name);
 const frames = Number(process.argv[arg('--frames') + 1]) || 10;
@@ -61,19 +61,9 @@ async function measure(tilesets, cam) {
   const context = await launchBrowser({ viewport: { width: W + 40, height: H + 40 }, deviceScaleFactor: 1 });
   try {
     for (const name of Object.keys(tilesets)) {
-      const page = await context.newPage();
-      const q = new URLSearchParams({ tileset: name, style: 'default', w: String(W), h: String(H),
-        ...Object.fromEntries(Object.entries(cam).map(([k, v]) => [k, String(v)])) });
-      await page.goto(`${server.url}/?${q}`);
-      await page.waitForFunction(() => window.merianViewer && typeof window.merianViewer.whenIdle === 'function', null, { timeout: 60000 });
-      const runs = await page.evaluate(async (n) => {
-        await window.merianViewer.whenIdle();
-        window.merianViewer.measureFrames(1);  // warm-up
-        return Array.from({ length: 3 }, () => window.merianViewer.measureFrames(n));
-      }, Math.max(2, Math.round(frames / 3)));
-      browser[name] = median(runs);
+      browser[name] = await viewerFrameMs(context, server.url, { tileset: name, style: 'default', w: String(W), h: String(H),
+        ...Object.fromEntries(Object.entries(cam).map(([k, v]) => [k, String(v)])) }, frames);
       console.log(`browser ${name}: ${browser[name].toFixed(1)} ms/frame (${W}x${H})`);
-      await page.close();
     }
   } finally {
     await context.close();

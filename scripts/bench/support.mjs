@@ -39,3 +39,22 @@ export function writeBenchJson(name, doc, build = buildDir) {
   renameSync(`${file}.tmp`, file);
   return file;
 }
+
+// The viewer's ms per frame (measureFrames) for `params` (tileset, style, w, h and the camera
+// of cameraArgs' shape): one warm-up frame, then the median of 3 runs of
+// max(2, frames / 3) frames, in a fresh page of `context` (Chromium) on the server at `url`.
+export async function viewerFrameMs(context, url, params, frames) {
+  const page = await context.newPage();
+  try {
+    await page.goto(`${url}/?${new URLSearchParams(params)}`);
+    await page.waitForFunction(() => window.merianViewer && typeof window.merianViewer.whenIdle === 'function', null, { timeout: 60000 });
+    const runs = await page.evaluate(async (n) => {
+      await window.merianViewer.whenIdle();
+      window.merianViewer.measureFrames(1);  // warm-up
+      return Array.from({ length: 3 }, () => window.merianViewer.measureFrames(n));
+    }, Math.max(2, Math.round(frames / 3)));
+    return median(runs);
+  } finally {
+    await page.close();
+  }
+}

@@ -19,7 +19,7 @@ import { parseGlb } from '../../client/src/core/glb.js';
 import { dracoDecoder } from '../../tests/client/helpers/glb_builder.mjs';
 import { buildDir, helsinkiTileset, repoRoot, tilerBin } from '../../tests/support/paths.mjs';
 import { REFERENCE_VIEWS } from '../../tests/e2e/reference_view.mjs';
-import { cameraArgs, median, renderBench, requireTileset, writeBenchJson } from './support.mjs';
+import { cameraArgs, median, renderBench, requireTileset, viewerFrameMs, writeBenchJson } from './support.mjs';
 import { scatter } from './svg_chart.mjs';
 
 const dir = requireTileset(helsinkiTileset());
@@ -71,19 +71,9 @@ if (arg('--no-browser') < 0) {
   const context = await launchBrowser({ viewport: { width: view.width + 40, height: view.height + 40 }, deviceScaleFactor: 1 });
   try {
     for (const name of ['on', 'off']) {
-      const page = await context.newPage();
-      const q = new URLSearchParams({ tileset: name, style: view.style, w: String(view.width), h: String(view.height),
-        ...Object.fromEntries(Object.entries(view.camera).map(([k, v]) => [k, String(v)])) });
-      await page.goto(`${server.url}/?${q}`);
-      await page.waitForFunction(() => window.merianViewer && typeof window.merianViewer.whenIdle === 'function', null, { timeout: 60000 });
-      const runs = await page.evaluate(async (n) => {
-        await window.merianViewer.whenIdle();
-        window.merianViewer.measureFrames(1);  // warm-up
-        return Array.from({ length: 3 }, () => window.merianViewer.measureFrames(n));
-      }, Math.max(2, Math.round(frames / 3)));
-      browser[name] = median(runs);
+      browser[name] = await viewerFrameMs(context, server.url, { tileset: name, style: view.style, w: String(view.width),
+        h: String(view.height), ...Object.fromEntries(Object.entries(view.camera).map(([k, v]) => [k, String(v)])) }, frames);
       console.log(`browser trees ${name}: ${browser[name].toFixed(1)} ms/frame (${view.width}x${view.height}, ${view.name})`);
-      await page.close();
     }
   } finally {
     await context.close();
