@@ -11,6 +11,11 @@ import { createRequire } from 'node:module';
 import { parseGlb } from '../../client/src/core/glb.js';
 import { dracoDecoder } from './helpers/glb_builder.mjs';
 
+// A column's rows, each a variable-length array's elements as flat numbers: loaders.gl
+// gives a typed array per row (entrances: [x, z, x, z] Int16Array), merian's reader one
+// array of VEC2 per row; other values as they are.
+const rows = (column) => Array.from(column, (v) => (ArrayBuffer.isView(v) || Array.isArray(v) ? Array.from(v).flat(Infinity).map(Number) : v));
+
 const require = createRequire(import.meta.url);
 const dir = process.env.MERIAN_HELSINKI_TILESET;
 let loaders = null;
@@ -78,7 +83,7 @@ test('loaders.gl reads feature ids, surface tags and properties of every Helsink
       assert.equal(n, c.vertexCount, `${uri}: prototype vertices × instances`);
       const table = gltf.json.extensions.EXT_structural_metadata.propertyTables[0];
       for (const [key, col] of Object.entries(table.properties)) {
-        assert.deepEqual(Array.from(col.data), c.propertyTable.properties[key], `${uri}: column ${key}`);
+        assert.deepEqual(rows(col.data), rows(c.propertyTable.properties[key]), `${uri}: column ${key}`);
       }
       vertices += c.vertexCount;
       continue;
@@ -94,7 +99,14 @@ test('loaders.gl reads feature ids, surface tags and properties of every Helsink
     const table = gltf.json.extensions.EXT_structural_metadata.propertyTables[0];
     assert.equal(table.count, c.propertyTable.count);
     for (const [key, col] of Object.entries(table.properties)) {
-      assert.deepEqual(Array.from(col.data), c.propertyTable.properties[key], `${uri}: column ${key}`);
+      // loaders.gl 4.5 takes a VECn variable-length array's arrayOffsets as component
+      // offsets, where the spec (and the official validator's 3d-tiles-tools) count
+      // elements: its entrances rows are cut wrong (docs/clients.md), so only their count is compared
+      if (key === 'entrances') {
+        assert.equal(col.data.length, c.propertyTable.properties[key].length, `${uri}: column ${key} rows`);
+        continue;
+      }
+      assert.deepEqual(rows(col.data), rows(c.propertyTable.properties[key]), `${uri}: column ${key}`);
     }
     assert.ok('source_id' in table.properties && 'height' in table.properties, `${uri}: required columns`);
   }

@@ -87,6 +87,7 @@ std::map<std::string, BuildingSpan> spans(const std::string& dir) {
   std::map<std::string, BuildingSpan> out;
   for (const auto& [uri, o] : tiles) {
     if (uri.rfind("tiles/", 0) != 0) continue;
+    if (uri.rfind("tiles/trees/", 0) == 0) continue;  // trees stand on the ground too, but are no buildings
     auto t = read_glb_file(dir + "/" + uri);
     EXPECT_TRUE(t.ok()) << uri;
     if (!t.ok()) continue;
