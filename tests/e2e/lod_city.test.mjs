@@ -25,11 +25,12 @@ const skip = (!existsSync(bench) && `not built: ${bench}`) || (!existsSync(path.
 
 const SIZE = [256, 256];
 const MAX_SSE = 16; // config/styles/default.json
-// Measured on the 3 × 3 city at 256 × 256: at most 4 tiles along the path (2, 2, 4,
-// 1, 1, 1 from 300 m up: the overview is the root alone); the bound leaves room for
+// Measured on the 3 × 3 city at 256 × 256: at most 13 tiles along the path (10, 10,
+// 13, 1, 1, 1 from 300 m up: the overview is the root alone); the trees' 500 m squares
+// refine in below about 1 km (without them 2, 2, 4, 1, 1, 1). The bound leaves room for
 // changes of the tiler's measured errors, far below the goal's 100. The overview's
 // building pixels measured 1.23 × the footprint share (goal 0.9).
-const TILES_BOUND = 12;
+const TILES_BOUND = 24;
 
 const tmp = mkdtempSync(path.join(tmpdir(), 'merian-lod-city-'));
 after(() => rmSync(tmp, { recursive: true, force: true }));
