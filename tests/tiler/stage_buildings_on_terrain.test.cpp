@@ -15,9 +15,6 @@
 #include "run_helpers.h"
 #include "test_dem.h"
 
-#ifndef MERIAN_SHARED_DATA
-#define MERIAN_SHARED_DATA "/work/shared/data"
-#endif
 
 using namespace merian;
 namespace fs = std::filesystem;
@@ -25,10 +22,6 @@ using json = nlohmann::json;
 
 namespace {
 
-std::string shared(const std::string& rel) {
-  const char* env = std::getenv("MERIAN_SHARED_DATA");
-  return std::string(env && *env ? env : MERIAN_SHARED_DATA) + "/" + rel;
-}
 
 // Every content tile of a tileset with its frame's origin in the root frame
 // (below the root every transform is a translation).
@@ -124,7 +117,7 @@ std::string two_buildings(const std::string& path, double lon0, double lat0) {
 }  // namespace
 
 TEST(BuildingsOnTerrain, MonacoBasesFollowTheDem) {
-  const std::string dem = shared("dem/monaco_srtm3.tif");
+  const std::string dem = test::shared_data("dem/monaco_srtm3.tif");
   if (!fs::exists(dem)) GTEST_SKIP() << dem << " is absent (../shared/data): Monaco on its terrain is not tested";
   TilerOptions opt;
   opt.inputs = {MERIAN_TEST_DATA "/../../data/osm/monaco.osm.gz"};

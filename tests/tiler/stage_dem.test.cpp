@@ -13,10 +13,6 @@
 #include "merian/pipeline.h"
 #include "test_dem.h"
 
-// The shared test data (read in place; DEMs are never copied into the repository).
-#ifndef MERIAN_SHARED_DATA
-#define MERIAN_SHARED_DATA "/work/shared/data"
-#endif
 
 using namespace merian;
 namespace fs = std::filesystem;
@@ -160,8 +156,7 @@ TEST(Dem, ADemElsewhereGivesThePlaneWithAWarning) {
 }
 
 TEST(Dem, MonacoSrtm3) {
-  const char* env = std::getenv("MERIAN_SHARED_DATA");
-  const std::string path = std::string(env && *env ? env : MERIAN_SHARED_DATA) + "/dem/monaco_srtm3.tif";
+  const std::string path = test::shared_data("dem/monaco_srtm3.tif");
   if (!fs::exists(path)) GTEST_SKIP() << path << " is absent (../shared/data): the Monaco DEM test is skipped";
   const Frame f = monaco_frame();
   DemOptions o;

@@ -13,11 +13,9 @@
 #include <map>
 
 #include "merian/pipeline.h"
+#include "test_dem.h"
 #include "merian/tiler.h"
 
-#ifndef MERIAN_SHARED_DATA
-#define MERIAN_SHARED_DATA "/work/shared/data"
-#endif
 
 using namespace merian;
 namespace fs = std::filesystem;
@@ -25,19 +23,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // Hills, a 30 m cliff and a fixed-hash noise: many RTIN triangles, steep ones.
-Ground relief(int n, double spacing) {
-  Ground g;
-  g.x0 = -300, g.y0 = -250, g.spacing = spacing, g.nx = n, g.ny = n;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const double x = i * spacing, y = j * spacing;
-      double h = 40 * std::sin(x / 170) * std::cos(y / 230) + (x > 0.55 * n * spacing ? 30 : 0);
-      h += double((i * 7919 + j * 104729) % 97) / 97.0 * 3;
-      g.heights.push_back(float(h));
-      g.measured.push_back(1);
-    }
-  return g;
-}
+Ground relief(int n, double spacing) { return test::hilly_ground(n, spacing, -300, -250, 0.55, 3); }
 
 struct LeafMesh {
   double x0, y0, size;
@@ -224,8 +210,7 @@ TEST(GroundDrape, WithoutTerrainTheTileIsTheFlatOne) {
 }
 
 TEST(GroundDrape, MonacoStreetsWaterAndGreenFollowTheLeaves) {
-  const char* env = std::getenv("MERIAN_SHARED_DATA");
-  const std::string dem = std::string(env && *env ? env : MERIAN_SHARED_DATA) + "/dem/monaco_srtm3.tif";
+  const std::string dem = test::shared_data("dem/monaco_srtm3.tif");
   if (!fs::exists(dem)) GTEST_SKIP() << dem << " is absent (../shared/data): Monaco's draped ground is not tested";
   TilerOptions opt;
   opt.inputs = {MERIAN_TEST_DATA "/../../data/osm/monaco.osm.gz"};

@@ -8,6 +8,7 @@
 #include <map>
 
 #include "merian/pipeline.h"
+#include "test_dem.h"
 #include "merian/tile_reader.h"
 
 using namespace merian;
@@ -15,19 +16,7 @@ using namespace merian;
 namespace {
 
 // A rough relief: hills, a 30 m cliff and noise from a fixed hash.
-Ground rough(int n, double spacing) {
-  Ground g;
-  g.x0 = -100, g.y0 = 50, g.spacing = spacing, g.nx = n, g.ny = n;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const double x = i * spacing, y = j * spacing;
-      double h = 40 * std::sin(x / 170) * std::cos(y / 230) + (x > 0.6 * n * spacing ? 30 : 0);
-      h += double((i * 7919 + j * 104729) % 97) / 97.0 * 2;
-      g.heights.push_back(float(h));
-      g.measured.push_back(1);
-    }
-  return g;
-}
+Ground rough(int n, double spacing) { return test::hilly_ground(n, spacing, -100, 50, 0.6, 2); }
 
 // The surface height of a mesh at (x, y) (surface triangles only), NaN outside.
 double surface_at(const TerrainMesh& m, double x, double y) {

@@ -5,6 +5,7 @@
 #include <ogr_spatialref.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <vector>
 
@@ -30,6 +31,25 @@ std::string write_test_dem(const std::string& path, int epsg, double x0, double 
   band->SetNoDataValue(nodata);
   EXPECT_EQ(band->RasterIO(GF_Write, 0, 0, w, h, v.data(), w, h, GDT_Float32, 0, 0), CE_None);
   return path;
+}
+
+Ground hilly_ground(int n, double spacing, double x0, double y0, double cliff, double noise) {
+  Ground g;
+  g.x0 = x0, g.y0 = y0, g.spacing = spacing, g.nx = n, g.ny = n;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double x = i * spacing, y = j * spacing;
+      double h = 40 * std::sin(x / 170) * std::cos(y / 230) + (x > cliff * n * spacing ? 30 : 0);
+      h += double((i * 7919 + j * 104729) % 97) / 97.0 * noise;
+      g.heights.push_back(float(h));
+      g.measured.push_back(1);
+    }
+  return g;
+}
+
+std::string shared_data(const std::string& rel) {
+  const char* env = std::getenv("MERIAN_SHARED_DATA");
+  return std::string(env && *env ? env : MERIAN_TEST_DATA "/../../../shared/data") + "/" + rel;
 }
 
 }  // namespace merian::test
